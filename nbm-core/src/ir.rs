@@ -1,0 +1,372 @@
+//! The model IR: every equation of motion in Newton–Euler form (inertia plus element forces), and
+//! its expansion into sparse terms `sign × parameter × kinematic factor × variable`.
+//!
+//! Everything downstream reads this one description: the generated residual and acceleration use
+//! the force form, the matrices and Jacobians use the terms, and the symbolic printer shows both.
+
+use crate::layout::Layout;
+
+/// A parameter symbol. Each is one runtime value of the model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Param {
+    /// Inertia of a coordinate: J0, J of a station, m, ma or mb.
+    Inertia(usize),
+    /// Shaft segment s (index into `Layout::stations`), leading into station s.
+    ShaftStiffness(usize),
+    ShaftDamping(usize),
+    /// Chain element of main mass i (index into `Layout::mains`), from the previous point.
+    ChainStiffness(usize),
+    ChainDamping(usize),
+    ClosingStiffness(usize),
+    ClosingDamping(usize),
+    ClosingForce(usize),
+    /// Chain element of additional mass a (index into `Layout::additionals`).
+    AdditionalStiffness(usize),
+    AdditionalDamping(usize),
+    /// Entry (a, b) of the bending stiffness K = α⁻¹ (indices into `Layout::bendings`).
+    BendingStiffness(usize, usize),
+    BendingDamping(usize, usize),
+}
+
+/// A kinematic factor: a function of the state through a cam's position function or the drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Factor {
+    One,
+    /// Π of cam c.
+    Lift(usize),
+    /// Π′ of cam c.
+    Slope(usize),
+    /// Π″ φ̇ of cam c, the coefficient of φ̇ in the centripetal term `m Π″ φ̇²`.
+    CurvatureRate(usize),
+    /// The drive torque M0(t, φ0, φ̇0).
+    Drive,
+}
+
+/// What a term multiplies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Var {
+    Acc(usize),
+    Vel(usize),
+    Pos(usize),
+    /// A forcing term (goes to `Feq` with its sign flipped).
+    One,
+}
+
+/// `sign × param × factor × var` (a missing param is 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Term {
+    pub negative: bool,
+    pub param: Option<Param>,
+    pub factor: Factor,
+    pub var: Var,
+}
+
+/// Which of the matrices `Mj q̈ + Mb q̇ + Mc q = Feq` a term belongs to (SPEC §4, canonical split).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Block {
+    Mj,
+    Mb,
+    Mc,
+    Feq,
+}
+
+impl Term {
+    /// The matrix and column this term contributes to (`None` column for `Feq`).
+    pub fn block(&self) -> (Block, Option<usize>) {
+        match self.var {
+            Var::Acc(k) => (Block::Mj, Some(k)),
+            Var::Vel(k) => (Block::Mb, Some(k)),
+            Var::Pos(k) => (Block::Mc, Some(k)),
+            Var::One => (Block::Feq, None),
+        }
+    }
+}
+
+/// An element force, positive in compression (SPEC §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Force {
+    /// M0, acting on the motor.
+    Drive,
+    /// T_s of the shaft segment leading into station s.
+    Shaft(usize),
+    /// F_i of main mass i's chain element; F of the first main mass is the contact force.
+    Chain(usize),
+    /// H_i, the closing spring of main mass i.
+    Closing(usize),
+    /// G_a of additional mass a's chain element.
+    Additional(usize),
+    /// Σ_l K_bl w_l + B_bl ẇ_l, the shaft's elastic and damping force on bending station b.
+    Bending(usize),
+}
+
+/// How a row's inertia enters: `I q̈` or, for a follower mass, `I (P̈ + q̈)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Inertial {
+    Plain,
+    Follower { cam: usize },
+}
+
+/// One force in a row: `± force`, times Π′ of a cam where the force acts through that cam.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ForceUse {
+    pub negative: bool,
+    pub force: Force,
+    pub through_cam: Option<usize>,
+}
+
+/// One equation of motion: `inertia − Σ right-hand forces = r`, written as the inertial part
+/// plus the signed forces of the residual.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Row {
+    pub coord: usize,
+    pub inertial: Inertial,
+    pub forces: Vec<ForceUse>,
+}
+
+/// The two endpoints of an elastic element: the displacement coordinates whose difference
+/// `from − to` it resists (`None` is a fixed point, e.g. the contact point without bending).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Ends {
+    pub from: Option<usize>,
+    pub to: usize,
+}
+
+/// The model IR.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Ir {
+    pub layout: Layout,
+    /// One row per coordinate, in coordinate order.
+    pub rows: Vec<Row>,
+}
+
+impl Ir {
+    pub fn new(layout: Layout) -> Ir {
+        let n = layout.dof();
+        let mut rows: Vec<Row> = (0..n)
+            .map(|coord| Row {
+                coord,
+                inertial: Inertial::Plain,
+                forces: Vec::new(),
+            })
+            .collect();
+        let mut add = |coord: usize, negative: bool, force: Force, through_cam: Option<usize>| {
+            rows[coord].forces.push(ForceUse {
+                negative,
+                force,
+                through_cam,
+            })
+        };
+
+        add(0, true, Force::Drive, None);
+        // Shaft segment s joins station s−1 (the motor for s = 0) and station s, in series.
+        for (s, station) in layout.stations.iter().enumerate() {
+            add(station.coord - 1, false, Force::Shaft(s), None);
+            add(station.coord, true, Force::Shaft(s), None);
+        }
+        for (i, main) in layout.mains.iter().enumerate() {
+            let cam = &layout.cams[main.cam];
+            if main.index == 1 {
+                add(cam.station, false, Force::Chain(i), Some(main.cam));
+                if let Some(w) = cam.bending {
+                    add(w, false, Force::Chain(i), None);
+                }
+            } else {
+                add(layout.mains[i - 1].coord, false, Force::Chain(i), None);
+            }
+            add(main.coord, true, Force::Chain(i), None);
+            add(main.coord, false, Force::Closing(i), None);
+        }
+        for (a, additional) in layout.additionals.iter().enumerate() {
+            let from = if additional.index == 1 {
+                layout.mains[additional.anchor].coord
+            } else {
+                layout.additionals[a - 1].coord
+            };
+            add(from, false, Force::Additional(a), None);
+            add(additional.coord, true, Force::Additional(a), None);
+        }
+        for (b, bending) in layout.bendings.iter().enumerate() {
+            add(bending.coord, false, Force::Bending(b), None);
+        }
+        for main in &layout.mains {
+            rows[main.coord].inertial = Inertial::Follower { cam: main.cam };
+        }
+        for additional in &layout.additionals {
+            rows[additional.coord].inertial = Inertial::Follower {
+                cam: additional.cam,
+            };
+        }
+        Ir { layout, rows }
+    }
+
+    pub fn dof(&self) -> usize {
+        self.layout.dof()
+    }
+
+    /// Every force of the model once, in the order the rows first use it.
+    pub fn forces(&self) -> Vec<Force> {
+        let mut forces = Vec::new();
+        for usage in self.rows.iter().flat_map(|row| &row.forces) {
+            if !forces.contains(&usage.force) {
+                forces.push(usage.force);
+            }
+        }
+        forces
+    }
+
+    /// The coordinate of the shaft station carrying cam c.
+    pub fn cam_coord(&self, cam: usize) -> usize {
+        self.layout.cams[cam].station
+    }
+
+    /// The endpoints of an elastic force element (not of `Drive`, `Closing` or `Bending`).
+    pub fn ends(&self, force: Force) -> Option<Ends> {
+        let l = &self.layout;
+        match force {
+            Force::Shaft(s) => Some(Ends {
+                from: Some(l.stations[s].coord - 1),
+                to: l.stations[s].coord,
+            }),
+            Force::Chain(i) => {
+                let main = &l.mains[i];
+                let from = if main.index == 1 {
+                    l.cams[main.cam].bending
+                } else {
+                    Some(l.mains[i - 1].coord)
+                };
+                Some(Ends {
+                    from,
+                    to: main.coord,
+                })
+            }
+            Force::Additional(a) => {
+                let additional = &l.additionals[a];
+                let from = if additional.index == 1 {
+                    l.mains[additional.anchor].coord
+                } else {
+                    l.additionals[a - 1].coord
+                };
+                Some(Ends {
+                    from: Some(from),
+                    to: additional.coord,
+                })
+            }
+            Force::Drive | Force::Closing(_) | Force::Bending(_) => None,
+        }
+    }
+
+    /// The stiffness and damping symbols of an elastic element.
+    pub fn spring(&self, force: Force) -> Option<(Param, Param)> {
+        match force {
+            Force::Shaft(s) => Some((Param::ShaftStiffness(s), Param::ShaftDamping(s))),
+            Force::Chain(i) => Some((Param::ChainStiffness(i), Param::ChainDamping(i))),
+            Force::Closing(i) => Some((Param::ClosingStiffness(i), Param::ClosingDamping(i))),
+            Force::Additional(a) => Some((
+                Param::AdditionalStiffness(a),
+                Param::AdditionalDamping(a),
+            )),
+            Force::Drive | Force::Bending(_) => None,
+        }
+    }
+
+    /// The coordinate whose inertia turns a damping factor ζ of this element into b = 2ζ√(I c).
+    pub fn damped_inertia(&self, force: Force) -> Option<usize> {
+        let l = &self.layout;
+        match force {
+            Force::Shaft(s) => Some(l.stations[s].coord),
+            Force::Chain(i) | Force::Closing(i) => Some(l.mains[i].coord),
+            Force::Additional(a) => Some(l.additionals[a].coord),
+            Force::Drive | Force::Bending(_) => None,
+        }
+    }
+
+    /// An element force as terms.
+    pub fn force_terms(&self, force: Force) -> Vec<Term> {
+        let term = |negative, param, factor, var| Term {
+            negative,
+            param,
+            factor,
+            var,
+        };
+        let mut terms = Vec::new();
+        match force {
+            Force::Drive => terms.push(term(false, None, Factor::Drive, Var::One)),
+            Force::Closing(i) => {
+                let y = self.layout.mains[i].coord;
+                let cam = self.layout.mains[i].cam;
+                let c = Some(Param::ClosingStiffness(i));
+                let b = Some(Param::ClosingDamping(i));
+                terms.push(term(false, c, Factor::Lift(cam), Var::One));
+                terms.push(term(false, c, Factor::One, Var::Pos(y)));
+                terms.push(term(false, b, Factor::Slope(cam), Var::Vel(self.cam_coord(cam))));
+                terms.push(term(false, b, Factor::One, Var::Vel(y)));
+                terms.push(term(false, Some(Param::ClosingForce(i)), Factor::One, Var::One));
+            }
+            Force::Bending(b) => {
+                for (l, other) in self.layout.bendings.iter().enumerate() {
+                    let k = Some(Param::BendingStiffness(b, l));
+                    let d = Some(Param::BendingDamping(b, l));
+                    terms.push(term(false, k, Factor::One, Var::Pos(other.coord)));
+                    terms.push(term(false, d, Factor::One, Var::Vel(other.coord)));
+                }
+            }
+            Force::Shaft(_) | Force::Chain(_) | Force::Additional(_) => {
+                let ends = self.ends(force).expect("elastic element");
+                let (c, b) = self.spring(force).expect("elastic element");
+                for (param, var) in [(c, Var::Pos as fn(usize) -> Var), (b, Var::Vel)] {
+                    if let Some(from) = ends.from {
+                        terms.push(term(false, Some(param), Factor::One, var(from)));
+                    }
+                    terms.push(term(true, Some(param), Factor::One, var(ends.to)));
+                }
+            }
+        }
+        terms
+    }
+
+    /// The terms of the inertial part of a row.
+    pub fn inertial_terms(&self, row: &Row) -> Vec<Term> {
+        let inertia = Some(Param::Inertia(row.coord));
+        let own = Term {
+            negative: false,
+            param: inertia,
+            factor: Factor::One,
+            var: Var::Acc(row.coord),
+        };
+        match row.inertial {
+            Inertial::Plain => vec![own],
+            Inertial::Follower { cam } => {
+                let phi = self.cam_coord(cam);
+                vec![
+                    own,
+                    Term {
+                        factor: Factor::Slope(cam),
+                        var: Var::Acc(phi),
+                        ..own
+                    },
+                    Term {
+                        factor: Factor::CurvatureRate(cam),
+                        var: Var::Vel(phi),
+                        ..own
+                    },
+                ]
+            }
+        }
+    }
+
+    /// Every term of a row of the residual.
+    pub fn row_terms(&self, row: &Row) -> Vec<Term> {
+        let mut terms = self.inertial_terms(row);
+        for usage in &row.forces {
+            for mut t in self.force_terms(usage.force) {
+                t.negative ^= usage.negative;
+                if let Some(cam) = usage.through_cam {
+                    debug_assert_eq!(t.factor, Factor::One, "a force through a cam has plain terms");
+                    t.factor = Factor::Slope(cam);
+                }
+                terms.push(t);
+            }
+        }
+        terms
+    }
+}

@@ -1,0 +1,240 @@
+//! The structure of a valid n-BM: which elements exist, their coordinates and how they connect.
+//!
+//! Coordinates follow SPEC §2.3: `q = [φ0 | S1 stations | S2 main masses | S3 additional masses |
+//! S4 bending]`, each block by branch, then by position in the branch's chain from the cam outwards.
+
+/// What one branch column of DE (and MVE) asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BranchLayout {
+    /// S1 stations (shaft segments with their inertia) this branch adds to the driver shaft.
+    pub stations: usize,
+    /// S2 main masses; the branch has a cam when this is at least 1.
+    pub mains: usize,
+    /// S3 additional masses.
+    pub additionals: usize,
+    /// Whether the cam station bends (S4).
+    pub bending: bool,
+    /// 1-based index of the main mass the additional chain hangs on (the last one by default).
+    pub anchor: usize,
+}
+
+/// An S1 station: a shaft segment from the previous station plus the inertia it leads into.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Station {
+    pub branch: usize,
+    /// 1-based position in the branch.
+    pub index: usize,
+    pub coord: usize,
+}
+
+/// The cam of a branch with main masses.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Cam {
+    pub branch: usize,
+    /// Coordinate of the shaft station carrying the cam (0 is the motor).
+    pub station: usize,
+    /// Coordinate of the bending deflection under this cam, if the cam station bends.
+    pub bending: Option<usize>,
+}
+
+/// An S2 main mass with the chain element from the previous point and its closing spring.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Main {
+    pub branch: usize,
+    pub index: usize,
+    pub coord: usize,
+    /// Index into [`Layout::cams`].
+    pub cam: usize,
+}
+
+/// An S3 additional mass with the element from the previous point of its chain.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Additional {
+    pub branch: usize,
+    pub index: usize,
+    pub coord: usize,
+    pub cam: usize,
+    /// Index into [`Layout::mains`] of the main mass the chain hangs on.
+    pub anchor: usize,
+}
+
+/// An S4 bending station under a cam.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Bending {
+    pub branch: usize,
+    pub coord: usize,
+    pub cam: usize,
+}
+
+/// The structure of a valid descriptor. Built by [`crate::validate::validate`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Layout {
+    /// One entry per branch column; `branches[j - 1]` is branch j.
+    pub branches: Vec<BranchLayout>,
+    /// Whether DE has the fourth (S4) row.
+    pub four_rows: bool,
+    /// Coordinate names in order (SPEC §2.3).
+    pub coordinates: Vec<String>,
+    /// S1 stations, in series order (coordinates 1..=stations.len()).
+    pub stations: Vec<Station>,
+    pub cams: Vec<Cam>,
+    pub mains: Vec<Main>,
+    pub additionals: Vec<Additional>,
+    pub bendings: Vec<Bending>,
+}
+
+impl Layout {
+    /// Builds the layout of branches that already satisfy every DE and MVE rule.
+    pub fn new(branches: Vec<BranchLayout>, four_rows: bool) -> Layout {
+        let station_count: usize = branches.iter().map(|b| b.stations).sum();
+        let main_count: usize = branches.iter().map(|b| b.mains).sum();
+        let additional_count: usize = branches.iter().map(|b| b.additionals).sum();
+        let mut layout = Layout {
+            branches: branches.clone(),
+            four_rows,
+            coordinates: vec!["phi0".to_string()],
+            stations: Vec::new(),
+            cams: Vec::new(),
+            mains: Vec::new(),
+            additionals: Vec::new(),
+            bendings: Vec::new(),
+        };
+        let first_main = 1 + station_count;
+        let first_additional = first_main + main_count;
+        let first_bending = first_additional + additional_count;
+        let name = |prefix: &str, branch: usize, index: usize, count: usize| {
+            if count > 1 {
+                format!("{prefix}{branch}.{index}")
+            } else {
+                format!("{prefix}{branch}")
+            }
+        };
+
+        // Pass 1: stations, and which station each branch's cam sits on.
+        let mut last_station = 0;
+        let mut cam_station = Vec::with_capacity(branches.len());
+        for (j0, b) in branches.iter().enumerate() {
+            for i in 1..=b.stations {
+                last_station += 1;
+                layout.stations.push(Station {
+                    branch: j0 + 1,
+                    index: i,
+                    coord: last_station,
+                });
+                layout.coordinates.push(name("phi", j0 + 1, i, b.stations));
+            }
+            cam_station.push(last_station);
+        }
+
+        // Pass 2: cams, main masses, additional masses and bending, each block in branch order.
+        let mut bending_coord = first_bending;
+        for (j0, b) in branches.iter().enumerate() {
+            if b.mains == 0 {
+                continue;
+            }
+            let bending = b.bending.then(|| {
+                bending_coord += 1;
+                bending_coord - 1
+            });
+            layout.cams.push(Cam {
+                branch: j0 + 1,
+                station: cam_station[j0],
+                bending,
+            });
+        }
+        let mut main_names = Vec::new();
+        let mut additional_names = Vec::new();
+        let mut bending_names = Vec::new();
+        for (cam_index, cam) in layout.cams.iter().enumerate() {
+            let b = branches[cam.branch - 1];
+            let first_main_of_branch = layout.mains.len();
+            for i in 1..=b.mains {
+                layout.mains.push(Main {
+                    branch: cam.branch,
+                    index: i,
+                    coord: first_main + layout.mains.len(),
+                    cam: cam_index,
+                });
+                main_names.push(name("y", cam.branch, i, b.mains));
+            }
+            for i in 1..=b.additionals {
+                layout.additionals.push(Additional {
+                    branch: cam.branch,
+                    index: i,
+                    coord: first_additional + layout.additionals.len(),
+                    cam: cam_index,
+                    anchor: first_main_of_branch + b.anchor - 1,
+                });
+                additional_names.push(name("z", cam.branch, i, b.additionals));
+            }
+            if let Some(coord) = cam.bending {
+                layout.bendings.push(Bending {
+                    branch: cam.branch,
+                    coord,
+                    cam: cam_index,
+                });
+                bending_names.push(format!("w{}", cam.branch));
+            }
+        }
+        layout.coordinates.extend(main_names);
+        layout.coordinates.extend(additional_names);
+        layout.coordinates.extend(bending_names);
+        layout
+    }
+
+    /// Number of degrees of freedom, N.
+    pub fn dof(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// The number of branches, n.
+    pub fn branch_count(&self) -> usize {
+        self.branches.len()
+    }
+
+    /// The main masses of a cam's branch, from the cam outwards (indices into `mains`).
+    pub fn chain_of(&self, cam: usize) -> impl Iterator<Item = usize> + '_ {
+        (0..self.mains.len()).filter(move |&m| self.mains[m].cam == cam)
+    }
+
+    /// The additional masses of a cam's branch, from the anchor outwards (indices into `additionals`).
+    pub fn additional_chain_of(&self, cam: usize) -> impl Iterator<Item = usize> + '_ {
+        (0..self.additionals.len()).filter(move |&a| self.additionals[a].cam == cam)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn typical(mains: usize, additionals: usize, bending: bool) -> BranchLayout {
+        BranchLayout {
+            stations: 1,
+            mains,
+            additionals,
+            bending,
+            anchor: mains.max(1),
+        }
+    }
+
+    #[test]
+    fn table1_e_names_two_main_masses_with_indices() {
+        let layout = Layout::new(vec![typical(2, 0, false), typical(1, 1, false)], false);
+        assert_eq!(
+            layout.coordinates,
+            ["phi0", "phi1", "phi2", "y1.1", "y1.2", "y2", "z2"]
+        );
+        assert_eq!(layout.additionals[0].anchor, 2);
+    }
+
+    #[test]
+    fn cam_without_own_station_sits_on_the_last_station_before_it() {
+        let no_station = BranchLayout {
+            stations: 0,
+            ..typical(1, 0, false)
+        };
+        let layout = Layout::new(vec![no_station, typical(1, 0, false), no_station], false);
+        let stations: Vec<usize> = layout.cams.iter().map(|c| c.station).collect();
+        assert_eq!(stations, [0, 1, 1]);
+    }
+}

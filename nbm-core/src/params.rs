@@ -1,0 +1,1522 @@
+//! The `params` schema of SPEC §7 (serde types) and its resolution into [`ResolvedParams`].
+//!
+//! The schema types mirror the YAML as written: every value is optional, so that a value left
+//! unset is reported by [`resolve`] as *missing* (naming the element) rather than failing to parse,
+//! and every mapping denies unknown keys. Alternatives that exclude each other (`zeta` | `b`,
+//! `angle` | `angle_deg`, the cam's position functions, …) are separate optional keys, checked by
+//! [`resolve`], so that each is reported at its own key.
+//!
+//! Defaults and overrides: `branch` applies to every branch and `branches.<j>` to branch j. For a
+//! chain (`shaft`, `main`, `additional`), both are expanded to the chain's length (a mapping is
+//! every element's entry; a list gives entry i to element i and repeats its last entry), then
+//! merged entry by entry and key by key, the override winning. Keys that only make sense together
+//! merge as a group: `zeta`/`b`, `angle`/`angle_deg`, `phase`/`phase_deg`, and a cam's position
+//! function (an override naming a law replaces the default's law, one naming only a phase keeps it).
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::marker::PhantomData;
+
+use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
+use serde::de::{self, Deserialize, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
+
+use crate::descriptor::{DescriptorError, Site};
+use crate::layout::Layout;
+use crate::values::{
+    AdditionalValues, BendingStationValues, BendingValues, CamValues, ClosingValues, DampingValue,
+    DriveValue, LawName, MainValues, MotorValues, PositionValue, ResolvedParams, SegmentValue,
+    ShaftValue, StationValues, SupportKindValue, SupportValue,
+};
+
+/// The `params` mapping as written.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `params` mapping (keys `motor`, `branch`, `branches`, `bending`)"
+)]
+pub struct ParamsSpec {
+    pub motor: Option<MotorSpec>,
+    /// Defaults for every branch.
+    pub branch: Option<BranchSpec>,
+    /// Per-branch overrides by branch number (1..=n). Kept signed so that a key out of range is
+    /// reported by [`resolve`] with the range, rather than as a type error.
+    #[serde(default)]
+    pub branches: BTreeMap<i64, BranchSpec>,
+    /// Only with a 4-row DE.
+    pub bending: Option<BendingSpec>,
+}
+
+/// A value for every element of a chain, or a list with entry i for element i (a list shorter
+/// than the chain repeats its last entry).
+#[derive(Clone, Debug, PartialEq)]
+pub enum OneOrList<T> {
+    One(T),
+    List(Vec<T>),
+}
+
+impl<T> OneOrList<T> {
+    /// The entry for chain element `i` (0-based) and, for a list, its index in the list.
+    fn entry(&self, i: usize) -> Option<(&T, Option<usize>)> {
+        match self {
+            OneOrList::One(value) => Some((value, None)),
+            OneOrList::List(list) => {
+                let k = i.min(list.len().checked_sub(1)?);
+                list.get(k).map(|value| (value, Some(k)))
+            }
+        }
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for OneOrList<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct OneOrListVisitor<T>(PhantomData<T>);
+
+        // The node's own kind decides: a sequence is the list, anything else is the one value
+        // (handed to `T` so that a wrong kind is reported by what `T` expects).
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for OneOrListVisitor<T> {
+            type Value = OneOrList<T>;
+
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a value for every element, or a list of values (one per element)")
+            }
+
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+                Vec::deserialize(SeqAccessDeserializer::new(seq)).map(OneOrList::List)
+            }
+
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+                T::deserialize(MapAccessDeserializer::new(map)).map(OneOrList::One)
+            }
+
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
+                T::deserialize(v.into_deserializer()).map(OneOrList::One)
+            }
+
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                T::deserialize(v.into_deserializer()).map(OneOrList::One)
+            }
+
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Self::Value, E> {
+                T::deserialize(v.into_deserializer()).map(OneOrList::One)
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                T::deserialize(v.into_deserializer()).map(OneOrList::One)
+            }
+        }
+
+        deserializer.deserialize_any(OneOrListVisitor(PhantomData))
+    }
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `motor` mapping (keys `inertia`, `drive`)"
+)]
+pub struct MotorSpec {
+    pub inertia: Option<f64>,
+    pub drive: Option<DriveSpec>,
+}
+
+/// `{ constant: M }` or `{ linear: { torque, speed, slope } }`.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `drive` mapping: `{ constant: M }` or `{ linear: { torque, speed, slope } }`"
+)]
+pub struct DriveSpec {
+    pub constant: Option<f64>,
+    pub linear: Option<LinearDriveSpec>,
+}
+
+/// `M = torque + slope (speed − φ̇0)`.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `linear` drive mapping (keys `torque`, `speed`, `slope`)"
+)]
+pub struct LinearDriveSpec {
+    pub torque: Option<f64>,
+    pub speed: Option<f64>,
+    pub slope: Option<f64>,
+}
+
+/// The defaults of every branch (`branch`) or one branch's overrides (`branches.<j>`).
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a branch mapping (keys `shaft`, `cam`, `main`, `additional`)"
+)]
+pub struct BranchSpec {
+    pub shaft: Option<OneOrList<ShaftSpec>>,
+    pub cam: Option<CamSpec>,
+    pub main: Option<OneOrList<MainSpec>>,
+    pub additional: Option<OneOrList<AdditionalSpec>>,
+}
+
+/// An S1 station and the shaft segment leading into it.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `shaft` mapping (keys `inertia`, `stiffness`, `zeta` or `b`)"
+)]
+pub struct ShaftSpec {
+    pub inertia: Option<f64>,
+    pub stiffness: Option<f64>,
+    pub zeta: Option<f64>,
+    pub b: Option<f64>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `main` mapping (keys `mass`, `stiffness`, `zeta` or `b`, `closing`)"
+)]
+pub struct MainSpec {
+    pub mass: Option<f64>,
+    pub stiffness: Option<f64>,
+    pub zeta: Option<f64>,
+    pub b: Option<f64>,
+    /// Omitted everywhere: no closing spring (stiffness, damping and force 0).
+    pub closing: Option<ClosingSpec>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `closing` mapping (keys `stiffness`, `zeta` or `b`, `force`)"
+)]
+pub struct ClosingSpec {
+    pub stiffness: Option<f64>,
+    pub zeta: Option<f64>,
+    pub b: Option<f64>,
+    /// Defaults to 0.
+    pub force: Option<f64>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an `additional` mapping (keys `mass`, `stiffness`, `zeta` or `b`)"
+)]
+pub struct AdditionalSpec {
+    pub mass: Option<f64>,
+    pub stiffness: Option<f64>,
+    pub zeta: Option<f64>,
+    pub b: Option<f64>,
+}
+
+/// A cam: exactly one position function (`profile`, `table`, `fourier`, `linear`) and a phase
+/// (`phase` in radians or `phase_deg`; 0 when neither is given).
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `cam` mapping (one of `profile`, `table`, `fourier`, `linear`, and `phase` or \
+                 `phase_deg`)"
+)]
+pub struct CamSpec {
+    pub profile: Option<Vec<SegmentSpec>>,
+    /// Lift samples at uniform angles over one revolution, starting at angle 0, written as a
+    /// plain list: `table: [0.0, 0.001, …]`.
+    pub table: Option<Vec<f64>>,
+    pub fourier: Option<FourierSpec>,
+    pub linear: Option<LinearCamSpec>,
+    pub phase: Option<f64>,
+    pub phase_deg: Option<f64>,
+}
+
+/// One segment of a profile: exactly one of `dwell`, `rise`, `return`.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a profile segment: `{ dwell: { angle_deg } }`, `{ rise: { law, angle_deg, lift } }` \
+                 or `{ return: { law, angle_deg } }`"
+)]
+pub struct SegmentSpec {
+    pub dwell: Option<DwellSpec>,
+    pub rise: Option<RiseSpec>,
+    pub r#return: Option<ReturnSpec>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `dwell` mapping (key `angle` or `angle_deg`)"
+)]
+pub struct DwellSpec {
+    pub angle: Option<f64>,
+    pub angle_deg: Option<f64>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `rise` mapping (keys `law`, `angle` or `angle_deg`, `lift`)"
+)]
+pub struct RiseSpec {
+    /// A name of [`LawName::as_str`].
+    pub law: Option<String>,
+    pub angle: Option<f64>,
+    pub angle_deg: Option<f64>,
+    pub lift: Option<f64>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `return` mapping (keys `law`, `angle` or `angle_deg`)"
+)]
+pub struct ReturnSpec {
+    pub law: Option<String>,
+    pub angle: Option<f64>,
+    pub angle_deg: Option<f64>,
+}
+
+/// `a0 + Σ a[k−1] cos kφ + b[k−1] sin kφ`; every key defaults to zero (no terms).
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `fourier` mapping (keys `a0`, `a`, `b`)"
+)]
+pub struct FourierSpec {
+    pub a0: Option<f64>,
+    #[serde(default)]
+    pub a: Vec<f64>,
+    #[serde(default)]
+    pub b: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `linear` cam mapping (key `ratio`)"
+)]
+pub struct LinearCamSpec {
+    pub ratio: Option<f64>,
+}
+
+/// Bending (S4): the stations, the shaft (exactly one of `beam`, `flexibility`) and the modal
+/// damping ratio `zeta` (0 when not given).
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `bending` mapping (keys `zeta`, `stations`, and `beam` or `flexibility`)"
+)]
+pub struct BendingSpec {
+    pub zeta: Option<f64>,
+    pub stations: Option<BendingStationsSpec>,
+    pub beam: Option<BeamSpec>,
+    /// n4 × n4, row by row [m/N].
+    pub flexibility: Option<Vec<Vec<f64>>>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `stations` mapping (keys `at`, `mass`)"
+)]
+pub struct BendingStationsSpec {
+    /// One axial position per bending station, in branch order.
+    pub at: Option<Vec<f64>>,
+    pub mass: Option<OneOrList<f64>>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `beam` mapping (keys `length`, `EI`, `supports`)"
+)]
+pub struct BeamSpec {
+    pub length: Option<f64>,
+    #[serde(rename = "EI")]
+    pub ei: Option<f64>,
+    pub supports: Option<Vec<SupportSpec>>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a support mapping (keys `at`, `kind`)"
+)]
+pub struct SupportSpec {
+    pub at: Option<f64>,
+    /// `pinned` or `clamped`.
+    pub kind: Option<String>,
+}
+
+/// Why a `params` mapping does not resolve: values left unset (the user may still supply them,
+/// e.g. at run time) and values that contradict each other or the layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolveError {
+    pub missing: Vec<DescriptorError>,
+    pub invalid: Vec<DescriptorError>,
+}
+
+/// Applies branch defaults, per-branch overrides (keys 1..n, merged over `branch` key by key,
+/// deeply), the "a list shorter than a chain repeats its last entry" rule, zeta-or-b, and degrees
+/// → radians. Every value that remains unset is a `missing` error naming the element by
+/// coordinate name and key; inconsistent values are `invalid`. Sites are
+/// [`Site::Params`] paths from `params`; a missing key's path is where it would be written.
+pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, ResolveError> {
+    let mut r = Resolver {
+        spec,
+        layout,
+        missing: Vec::new(),
+        invalid: Vec::new(),
+    };
+    r.check_overrides();
+    let motor = r.motor();
+    let stations: Vec<_> = layout
+        .stations
+        .iter()
+        .map(|s| r.station(s.branch, s.index, s.coord))
+        .collect();
+    let cams: Vec<_> = layout.cams.iter().map(|c| r.cam(c.branch)).collect();
+    let mains: Vec<_> = layout
+        .mains
+        .iter()
+        .map(|m| r.main(m.branch, m.index, m.coord))
+        .collect();
+    let additionals: Vec<_> = layout
+        .additionals
+        .iter()
+        .map(|a| r.additional(a.branch, a.index, a.coord))
+        .collect();
+    let bending = r.bending();
+
+    let resolved = (|| {
+        Some(ResolvedParams {
+            motor: motor?,
+            stations: stations.into_iter().collect::<Option<_>>()?,
+            cams: cams.into_iter().collect::<Option<_>>()?,
+            mains: mains.into_iter().collect::<Option<_>>()?,
+            additionals: additionals.into_iter().collect::<Option<_>>()?,
+            bending: bending?,
+        })
+    })();
+    match resolved {
+        Some(params) if r.missing.is_empty() && r.invalid.is_empty() => Ok(params),
+        _ => Err(ResolveError {
+            // A default is looked up once per element it applies to: report each problem once.
+            missing: dedup(r.missing),
+            invalid: dedup(r.invalid),
+        }),
+    }
+}
+
+fn dedup(errors: Vec<DescriptorError>) -> Vec<DescriptorError> {
+    let mut kept: Vec<DescriptorError> = Vec::with_capacity(errors.len());
+    for error in errors {
+        if !kept.contains(&error) {
+            kept.push(error);
+        }
+    }
+    kept
+}
+
+/// A key path from `params`.
+type Path = Vec<String>;
+
+fn join(base: &[String], keys: &[&str]) -> Path {
+    base.iter()
+        .cloned()
+        .chain(keys.iter().map(|k| k.to_string()))
+        .collect()
+}
+
+/// An angle given in radians or degrees.
+enum Angle {
+    Given(f64),
+    Absent,
+    /// Both keys were given (already reported).
+    Invalid,
+}
+
+/// Where one chain element's entries are, most specific first (the branch override, then the
+/// default), each with its path; `home` is where a missing key is reported: the most specific
+/// entry that exists, or the default's place when there is none.
+struct Layers<'s, T> {
+    found: Vec<(&'s T, Path)>,
+    home: Path,
+    /// Prefix of key names in messages (`closing.` for the closing spring).
+    label: &'static str,
+}
+
+impl<'s, T> Layers<'s, T> {
+    fn get<V>(&self, value: impl Fn(&'s T) -> Option<V>) -> Option<V> {
+        self.found.iter().find_map(|&(entry, _)| value(entry))
+    }
+
+    fn is_empty(&self) -> bool {
+        self.found.is_empty()
+    }
+}
+
+/// Accessor of one chain section of a branch mapping.
+type Section<T> = fn(&BranchSpec) -> Option<&OneOrList<T>>;
+
+struct Resolver<'a> {
+    spec: &'a ParamsSpec,
+    layout: &'a Layout,
+    missing: Vec<DescriptorError>,
+    invalid: Vec<DescriptorError>,
+}
+
+impl<'a> Resolver<'a> {
+    fn missing(&mut self, path: Path, message: String) {
+        self.missing
+            .push(DescriptorError::new(Site::Params(path), message));
+    }
+
+    fn invalid(&mut self, path: Path, message: String) {
+        self.invalid
+            .push(DescriptorError::new(Site::Params(path), message));
+    }
+
+    /// A value that has no default: reported missing at `path` when unset.
+    fn need(&mut self, value: Option<f64>, path: Path, element: &str, key: &str) -> Option<f64> {
+        if value.is_none() {
+            self.missing(path, format!("{element}: `{key}` is not given"));
+        }
+        value
+    }
+
+    /// The override of branch `branch`, if any.
+    fn override_of(&self, branch: usize) -> Option<&'a BranchSpec> {
+        i64::try_from(branch)
+            .ok()
+            .and_then(|key| self.spec.branches.get(&key))
+    }
+
+    /// The entries of chain element `index` (1-based) of `branch` in section `name`.
+    fn chain<T>(
+        &self,
+        branch: usize,
+        index: usize,
+        name: &str,
+        section: Section<T>,
+    ) -> Layers<'a, T> {
+        let default_path = join(&[], &["branch", name]);
+        let sources = [
+            (
+                self.override_of(branch),
+                join(&[], &["branches", &branch.to_string(), name]),
+            ),
+            (self.spec.branch.as_ref(), default_path.clone()),
+        ];
+        let found: Vec<(&'a T, Path)> = sources
+            .into_iter()
+            .filter_map(|(spec, path)| {
+                let (entry, k) = section(spec?)?.entry(index - 1)?;
+                let path = match k {
+                    Some(k) => join(&path, &[&k.to_string()]),
+                    None => path,
+                };
+                Some((entry, path))
+            })
+            .collect();
+        let home = found.first().map_or(default_path, |(_, p)| p.clone());
+        Layers {
+            found,
+            home,
+            label: "",
+        }
+    }
+
+    fn required<T>(
+        &mut self,
+        layers: &Layers<'a, T>,
+        element: &str,
+        key: &str,
+        value: impl Fn(&'a T) -> Option<f64>,
+    ) -> Option<f64> {
+        let found = layers.get(value);
+        let label = format!("{}{key}", layers.label);
+        self.need(found, join(&layers.home, &[key]), element, &label)
+    }
+
+    /// ζ or b from the most specific entry giving either; undamped when none does. A conflict
+    /// is reported once for the entry, not per element it applies to, so the message names no
+    /// element.
+    fn damping<T>(
+        &mut self,
+        layers: &Layers<'a, T>,
+        pair: impl Fn(&'a T) -> (Option<f64>, Option<f64>),
+    ) -> Option<DampingValue> {
+        for (entry, path) in &layers.found {
+            match pair(*entry) {
+                (Some(zeta), None) => return Some(DampingValue::Zeta(zeta)),
+                (None, Some(b)) => return Some(DampingValue::Coefficient(b)),
+                (Some(_), Some(_)) => {
+                    self.invalid(
+                        join(path, &["b"]),
+                        format!(
+                            "both `{0}zeta` and `{0}b` are given; give one (the \
+                             damping factor ζ, or the coefficient b itself)",
+                            layers.label
+                        ),
+                    );
+                    return None;
+                }
+                (None, None) => {}
+            }
+        }
+        Some(DampingValue::Zeta(0.0))
+    }
+
+    /// `key` in radians or `key_deg` in degrees, not both (a conflict names no element, as in
+    /// [`Self::damping`]).
+    fn angle(
+        &mut self,
+        radians: Option<f64>,
+        degrees: Option<f64>,
+        path: &[String],
+        key: &str,
+    ) -> Angle {
+        match (radians, degrees) {
+            (Some(a), None) => Angle::Given(a),
+            (None, Some(a)) => Angle::Given(a.to_radians()),
+            (None, None) => Angle::Absent,
+            (Some(_), Some(_)) => {
+                self.invalid(
+                    join(path, &[&format!("{key}_deg")]),
+                    format!(
+                        "both `{key}` (radians) and `{key}_deg` (degrees) are given; \
+                         give one"
+                    ),
+                );
+                Angle::Invalid
+            }
+        }
+    }
+
+    /// Override keys and lists that cannot apply: branch numbers out of range, sections for
+    /// elements the branch does not have, lists longer than their chain, empty lists.
+    fn check_overrides(&mut self) {
+        let n = self.layout.branch_count();
+        if let Some(default) = &self.spec.branch {
+            let base = join(&[], &["branch"]);
+            self.check_list(default.shaft.as_ref(), &base, "shaft", None);
+            self.check_list(default.main.as_ref(), &base, "main", None);
+            self.check_list(default.additional.as_ref(), &base, "additional", None);
+        }
+        for (&key, over) in &self.spec.branches {
+            let base = join(&[], &["branches", &key.to_string()]);
+            let branch = usize::try_from(key)
+                .ok()
+                .filter(|j| (1..=n).contains(j))
+                .map(|j| (j, self.layout.branches[j - 1]));
+            let Some((j, b)) = branch else {
+                self.invalid(
+                    base,
+                    format!(
+                        "branch key {key}: `branches` are numbered 1 to {n}, one per DE branch \
+                         column"
+                    ),
+                );
+                continue;
+            };
+            let sections = [
+                ("shaft", over.shaft.is_some(), b.stations, 0, "S1 station"),
+                ("main", over.main.is_some(), b.mains, 1, "main mass"),
+                (
+                    "additional",
+                    over.additional.is_some(),
+                    b.additionals,
+                    2,
+                    "additional mass",
+                ),
+                (
+                    "cam",
+                    over.cam.is_some(),
+                    b.mains,
+                    1,
+                    "main mass, hence no cam",
+                ),
+            ];
+            for (name, given, count, row, what) in sections {
+                if given && count == 0 {
+                    self.invalid(
+                        join(&base, &[name]),
+                        format!(
+                            "branch {j} has no {what} (DE[{row}][{j}] = 0), so `{name}` cannot \
+                             apply to it"
+                        ),
+                    );
+                }
+            }
+            self.check_list(
+                over.shaft.as_ref(),
+                &base,
+                "shaft",
+                Some((j, b.stations, 0)),
+            );
+            self.check_list(over.main.as_ref(), &base, "main", Some((j, b.mains, 1)));
+            self.check_list(
+                over.additional.as_ref(),
+                &base,
+                "additional",
+                Some((j, b.additionals, 2)),
+            );
+        }
+    }
+
+    /// An empty list gives no entry; an override's list must not be longer than its chain (a
+    /// default's may: it applies to chains of every length).
+    fn check_list<T>(
+        &mut self,
+        list: Option<&OneOrList<T>>,
+        base: &[String],
+        name: &str,
+        chain: Option<(usize, usize, usize)>,
+    ) {
+        let Some(OneOrList::List(list)) = list else {
+            return;
+        };
+        if list.is_empty() {
+            self.invalid(
+                join(base, &[name]),
+                format!(
+                    "`{name}` is an empty list: give a mapping for every element, or a list with \
+                     one entry per element (a short list repeats its last entry)"
+                ),
+            );
+        } else if let Some((j, count, row)) = chain {
+            if count > 0 && list.len() > count {
+                self.invalid(
+                    join(base, &[name, &count.to_string()]),
+                    format!(
+                        "`{name}` lists {} entries but the chain of branch {j} has {count} \
+                         (DE[{row}][{j}] = {count}): an override gives at most one entry per \
+                         element",
+                        list.len()
+                    ),
+                );
+            }
+        }
+    }
+
+    fn motor(&mut self) -> Option<MotorValues> {
+        const ELEMENT: &str = "phi0 (motor)";
+        let motor = self.spec.motor.as_ref();
+        let inertia = self.need(
+            motor.and_then(|m| m.inertia),
+            join(&[], &["motor", "inertia"]),
+            ELEMENT,
+            "inertia",
+        );
+        let drive_path = join(&[], &["motor", "drive"]);
+        let drive = match motor.and_then(|m| m.drive.as_ref()) {
+            Some(DriveSpec {
+                constant: Some(torque),
+                linear: None,
+            }) => Some(DriveValue::Constant(*torque)),
+            Some(DriveSpec {
+                constant: None,
+                linear: Some(linear),
+            }) => {
+                let path = join(&drive_path, &["linear"]);
+                let key = |r: &mut Self, value: Option<f64>, name: &str| {
+                    r.need(
+                        value,
+                        join(&path, &[name]),
+                        ELEMENT,
+                        &format!("drive.linear.{name}"),
+                    )
+                };
+                let torque = key(self, linear.torque, "torque");
+                let speed = key(self, linear.speed, "speed");
+                let slope = key(self, linear.slope, "slope");
+                Some(DriveValue::Linear {
+                    torque: torque?,
+                    speed: speed?,
+                    slope: slope?,
+                })
+            }
+            Some(DriveSpec {
+                constant: Some(_),
+                linear: Some(_),
+            }) => {
+                self.invalid(
+                    join(&drive_path, &["linear"]),
+                    format!(
+                        "{ELEMENT}: `drive` gives both `constant` and `linear`; give exactly one"
+                    ),
+                );
+                None
+            }
+            _ => {
+                self.missing(
+                    drive_path,
+                    format!(
+                        "{ELEMENT}: `drive` is not given (`constant: M` or `linear: {{ torque, \
+                         speed, slope }}`)"
+                    ),
+                );
+                None
+            }
+        };
+        Some(MotorValues {
+            inertia: inertia?,
+            drive: drive?,
+        })
+    }
+
+    fn coordinate(&self, coord: usize) -> &str {
+        self.layout
+            .coordinates
+            .get(coord)
+            .map_or("?", String::as_str)
+    }
+
+    fn station(&mut self, branch: usize, index: usize, coord: usize) -> Option<StationValues> {
+        let element = format!(
+            "{} (branch {branch}, station {index})",
+            self.coordinate(coord)
+        );
+        let layers = self.chain(branch, index, "shaft", |b| b.shaft.as_ref());
+        let inertia = self.required(&layers, &element, "inertia", |s| s.inertia);
+        let stiffness = self.required(&layers, &element, "stiffness", |s| s.stiffness);
+        let damping = self.damping(&layers, |s| (s.zeta, s.b));
+        Some(StationValues {
+            inertia: inertia?,
+            stiffness: stiffness?,
+            damping: damping?,
+        })
+    }
+
+    fn main(&mut self, branch: usize, index: usize, coord: usize) -> Option<MainValues> {
+        let element = format!(
+            "{} (branch {branch}, main mass {index})",
+            self.coordinate(coord)
+        );
+        let layers = self.chain(branch, index, "main", |b| b.main.as_ref());
+        let mass = self.required(&layers, &element, "mass", |m| m.mass);
+        let stiffness = self.required(&layers, &element, "stiffness", |m| m.stiffness);
+        let damping = self.damping(&layers, |m| (m.zeta, m.b));
+
+        // The closing spring merges key by key across the same entries.
+        let found: Vec<(&ClosingSpec, Path)> = layers
+            .found
+            .iter()
+            .filter_map(|(m, path)| Some((m.closing.as_ref()?, join(path, &["closing"]))))
+            .collect();
+        let home = found
+            .first()
+            .map_or_else(|| join(&layers.home, &["closing"]), |(_, p)| p.clone());
+        let closing = Layers {
+            found,
+            home,
+            label: "closing.",
+        };
+        let closing = if closing.is_empty() {
+            Some(ClosingValues {
+                stiffness: 0.0,
+                damping: DampingValue::Zeta(0.0),
+                force: 0.0,
+            })
+        } else {
+            let stiffness = self.required(&closing, &element, "stiffness", |c| c.stiffness);
+            let damping = self.damping(&closing, |c| (c.zeta, c.b));
+            let force = closing.get(|c| c.force).unwrap_or(0.0);
+            Some(ClosingValues {
+                stiffness: stiffness?,
+                damping: damping?,
+                force,
+            })
+        };
+        Some(MainValues {
+            mass: mass?,
+            stiffness: stiffness?,
+            damping: damping?,
+            closing: closing?,
+        })
+    }
+
+    fn additional(
+        &mut self,
+        branch: usize,
+        index: usize,
+        coord: usize,
+    ) -> Option<AdditionalValues> {
+        let element = format!(
+            "{} (branch {branch}, additional mass {index})",
+            self.coordinate(coord)
+        );
+        let layers = self.chain(branch, index, "additional", |b| b.additional.as_ref());
+        let mass = self.required(&layers, &element, "mass", |a| a.mass);
+        let stiffness = self.required(&layers, &element, "stiffness", |a| a.stiffness);
+        let damping = self.damping(&layers, |a| (a.zeta, a.b));
+        Some(AdditionalValues {
+            mass: mass?,
+            stiffness: stiffness?,
+            damping: damping?,
+        })
+    }
+
+    fn cam(&mut self, branch: usize) -> Option<CamValues> {
+        let default_path = join(&[], &["branch", "cam"]);
+        let sources = [
+            (
+                self.override_of(branch).and_then(|b| b.cam.as_ref()),
+                join(&[], &["branches", &branch.to_string(), "cam"]),
+            ),
+            (
+                self.spec.branch.as_ref().and_then(|b| b.cam.as_ref()),
+                default_path.clone(),
+            ),
+        ];
+        let found: Vec<(&CamSpec, Path)> = sources
+            .into_iter()
+            .filter_map(|(cam, path)| Some((cam?, path)))
+            .collect();
+        let element = format!("cam of branch {branch}");
+
+        let position = match found.iter().find(|(cam, _)| !laws_of(cam).is_empty()) {
+            Some((cam, path)) => self.position(cam, path),
+            None => {
+                let home = found.first().map_or(default_path, |(_, p)| p.clone());
+                self.missing(
+                    home,
+                    format!(
+                        "{element}: no position function is given (one of `profile`, `table`, \
+                         `fourier`, `linear`)"
+                    ),
+                );
+                None
+            }
+        };
+        let phase = match found
+            .iter()
+            .find(|(cam, _)| cam.phase.is_some() || cam.phase_deg.is_some())
+        {
+            Some((cam, path)) => self.angle(cam.phase, cam.phase_deg, path, "phase"),
+            None => Angle::Given(0.0),
+        };
+        let phase = match phase {
+            Angle::Given(phase) => Some(phase),
+            Angle::Absent | Angle::Invalid => None,
+        };
+        Some(CamValues {
+            position: position?,
+            phase: phase?,
+        })
+    }
+
+    /// The position function of a cam mapping that names at least one.
+    fn position(&mut self, cam: &CamSpec, path: &[String]) -> Option<PositionValue> {
+        let laws = laws_of(cam);
+        if let [first, second, ..] = laws[..] {
+            self.invalid(
+                join(path, &[second]),
+                format!(
+                    "cam: `{first}` and `{second}` are both given; a cam has exactly one position \
+                     function (`profile`, `table`, `fourier` or `linear`)"
+                ),
+            );
+            return None;
+        }
+        if let Some(profile) = &cam.profile {
+            let segments: Vec<_> = profile
+                .iter()
+                .enumerate()
+                .map(|(k, s)| self.segment(s, &join(path, &["profile", &k.to_string()]), k))
+                .collect();
+            return segments
+                .into_iter()
+                .collect::<Option<_>>()
+                .map(PositionValue::Profile);
+        }
+        if let Some(table) = &cam.table {
+            return Some(PositionValue::Table(table.clone()));
+        }
+        if let Some(fourier) = &cam.fourier {
+            return Some(PositionValue::Fourier {
+                a0: fourier.a0.unwrap_or(0.0),
+                a: fourier.a.clone(),
+                b: fourier.b.clone(),
+            });
+        }
+        let linear = cam.linear.as_ref()?;
+        let ratio = self.need(
+            linear.ratio,
+            join(path, &["linear", "ratio"]),
+            "linear cam",
+            "ratio",
+        );
+        Some(PositionValue::Linear { ratio: ratio? })
+    }
+
+    fn segment(&mut self, segment: &SegmentSpec, path: &Path, k: usize) -> Option<SegmentValue> {
+        let label = format!("cam profile segment {}", k + 1);
+        let kinds: Vec<&str> = [
+            ("dwell", segment.dwell.is_some()),
+            ("rise", segment.rise.is_some()),
+            ("return", segment.r#return.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, given)| given.then_some(name))
+        .collect();
+        if kinds.len() != 1 {
+            self.invalid(
+                path.clone(),
+                format!(
+                    "{label} gives {}; a segment is exactly one of `dwell`, `rise`, `return`",
+                    if kinds.is_empty() {
+                        "none".to_string()
+                    } else {
+                        kinds.join(" and ")
+                    }
+                ),
+            );
+            return None;
+        }
+        let element = format!("{label} ({})", kinds[0]);
+        let path = join(path, &[kinds[0]]);
+        let angle = |r: &mut Self, radians, degrees| match r.angle(radians, degrees, &path, "angle")
+        {
+            Angle::Given(a) => Some(a),
+            Angle::Absent => {
+                r.missing(
+                    join(&path, &["angle_deg"]),
+                    format!("{element}: `angle` (or `angle_deg`) is not given"),
+                );
+                None
+            }
+            Angle::Invalid => None,
+        };
+        if let Some(dwell) = &segment.dwell {
+            let angle = angle(self, dwell.angle, dwell.angle_deg)?;
+            Some(SegmentValue::Dwell { angle })
+        } else if let Some(rise) = &segment.rise {
+            let law = self.law(rise.law.as_deref(), &path, &element);
+            let angle = angle(self, rise.angle, rise.angle_deg);
+            let lift = self.need(rise.lift, join(&path, &["lift"]), &element, "lift");
+            Some(SegmentValue::Rise {
+                law: law?,
+                angle: angle?,
+                lift: lift?,
+            })
+        } else {
+            let back = segment.r#return.as_ref()?;
+            let law = self.law(back.law.as_deref(), &path, &element);
+            let angle = angle(self, back.angle, back.angle_deg);
+            Some(SegmentValue::Return {
+                law: law?,
+                angle: angle?,
+            })
+        }
+    }
+
+    fn law(&mut self, name: Option<&str>, path: &[String], element: &str) -> Option<LawName> {
+        let path = join(path, &["law"]);
+        let Some(name) = name else {
+            self.missing(path, format!("{element}: `law` is not given"));
+            return None;
+        };
+        let law = LawName::ALL.into_iter().find(|law| law.as_str() == name);
+        if law.is_none() {
+            let names: Vec<&str> = LawName::ALL.iter().map(|law| law.as_str()).collect();
+            self.invalid(
+                path,
+                format!(
+                    "{element}: unknown law `{name}`; the laws are {}",
+                    names.join(", ")
+                ),
+            );
+        }
+        law
+    }
+
+    /// `Some(None)` without bending; `None` when a bending value is missing or invalid.
+    fn bending(&mut self) -> Option<Option<BendingValues>> {
+        const ELEMENT: &str = "bending (S4)";
+        let base = join(&[], &["bending"]);
+        let spec = self.spec.bending.as_ref();
+        if !self.layout.four_rows {
+            if spec.is_some() {
+                self.invalid(
+                    base,
+                    "`bending` is given but DE has 3 rows (no S4 bending); add the S4 row to DE or \
+                     remove `bending`"
+                        .to_string(),
+                );
+                return None;
+            }
+            return Some(None);
+        }
+        let Some(spec) = spec else {
+            self.missing(
+                base,
+                format!("{ELEMENT}: `bending` is not given, and DE has the S4 row"),
+            );
+            return None;
+        };
+        let count = self.layout.bendings.len();
+        let stations_path = join(&base, &["stations"]);
+        let stations = spec.stations.as_ref();
+
+        let at_path = join(&stations_path, &["at"]);
+        let at = match stations.and_then(|s| s.at.as_ref()) {
+            None => {
+                self.missing(at_path, format!("{ELEMENT}: `stations.at` is not given"));
+                None
+            }
+            Some(at) if at.len() != count => {
+                self.invalid(
+                    at_path,
+                    format!(
+                        "{ELEMENT}: `stations.at` lists {} position(s) but DE has {count} bending \
+                         station(s) (the S4 row)",
+                        at.len()
+                    ),
+                );
+                None
+            }
+            Some(at) => Some(at.clone()),
+        };
+
+        let mass_path = join(&stations_path, &["mass"]);
+        let masses = match stations.and_then(|s| s.mass.as_ref()) {
+            None => {
+                self.missing(
+                    mass_path,
+                    format!("{ELEMENT}: `stations.mass` is not given"),
+                );
+                None
+            }
+            Some(OneOrList::List(list)) if list.is_empty() || list.len() > count => {
+                self.invalid(
+                    mass_path,
+                    format!(
+                        "{ELEMENT}: `stations.mass` lists {} mass(es); give one mass for every \
+                         station, or a list of 1 to {count} (a short list repeats its last entry)",
+                        list.len()
+                    ),
+                );
+                None
+            }
+            Some(mass) => (0..count)
+                .map(|i| mass.entry(i).map(|(m, _)| *m))
+                .collect::<Option<Vec<f64>>>(),
+        };
+
+        let shaft = match (&spec.beam, &spec.flexibility) {
+            (Some(beam), None) => self.beam(beam, &join(&base, &["beam"])),
+            (None, Some(alpha)) => self.flexibility(alpha, &join(&base, &["flexibility"]), count),
+            (Some(_), Some(_)) => {
+                self.invalid(
+                    join(&base, &["flexibility"]),
+                    format!("{ELEMENT}: both `beam` and `flexibility` are given; give exactly one"),
+                );
+                None
+            }
+            (None, None) => {
+                self.missing(
+                    base,
+                    format!("{ELEMENT}: the shaft is not given (`beam` or `flexibility`)"),
+                );
+                None
+            }
+        };
+
+        let stations = at?
+            .into_iter()
+            .zip(masses?)
+            .map(|(at, mass)| BendingStationValues { mass, at })
+            .collect();
+        Some(Some(BendingValues {
+            zeta: spec.zeta.unwrap_or(0.0),
+            stations,
+            shaft: shaft?,
+        }))
+    }
+
+    fn beam(&mut self, beam: &BeamSpec, path: &[String]) -> Option<ShaftValue> {
+        const ELEMENT: &str = "bending (S4) beam";
+        let length = self.need(beam.length, join(path, &["length"]), ELEMENT, "length");
+        let ei = self.need(beam.ei, join(path, &["EI"]), ELEMENT, "EI");
+        let supports_path = join(path, &["supports"]);
+        let supports = match &beam.supports {
+            None => {
+                self.missing(supports_path, format!("{ELEMENT}: `supports` is not given"));
+                None
+            }
+            Some(supports) => {
+                let resolved: Vec<_> = supports
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| self.support(s, &join(&supports_path, &[&k.to_string()]), k))
+                    .collect();
+                resolved.into_iter().collect::<Option<Vec<_>>>()
+            }
+        };
+        Some(ShaftValue::Beam {
+            length: length?,
+            ei: ei?,
+            supports: supports?,
+        })
+    }
+
+    fn support(
+        &mut self,
+        support: &SupportSpec,
+        path: &[String],
+        k: usize,
+    ) -> Option<SupportValue> {
+        let element = format!("bending (S4) beam support {}", k + 1);
+        let at = self.need(support.at, join(path, &["at"]), &element, "at");
+        let kind_path = join(path, &["kind"]);
+        let kind = match support.kind.as_deref() {
+            Some("pinned") => Some(SupportKindValue::Pinned),
+            Some("clamped") => Some(SupportKindValue::Clamped),
+            Some(other) => {
+                self.invalid(
+                    kind_path,
+                    format!("{element}: unknown kind `{other}`; the kinds are pinned, clamped"),
+                );
+                None
+            }
+            None => {
+                self.missing(kind_path, format!("{element}: `kind` is not given"));
+                None
+            }
+        };
+        Some(SupportValue {
+            at: at?,
+            kind: kind?,
+        })
+    }
+
+    fn flexibility(
+        &mut self,
+        alpha: &[Vec<f64>],
+        path: &[String],
+        count: usize,
+    ) -> Option<ShaftValue> {
+        if alpha.len() != count {
+            self.invalid(
+                path.to_vec(),
+                format!(
+                    "bending (S4): `flexibility` has {} row(s) but must be {count}×{count} (one \
+                     row and column per bending station)",
+                    alpha.len()
+                ),
+            );
+            return None;
+        }
+        let mut ok = true;
+        for (i, row) in alpha.iter().enumerate() {
+            if row.len() != count {
+                ok = false;
+                self.invalid(
+                    join(path, &[&i.to_string()]),
+                    format!(
+                        "bending (S4): `flexibility` row {i} has {} entries but must have {count} \
+                         (the matrix is {count}×{count}, one row and column per bending station)",
+                        row.len()
+                    ),
+                );
+            }
+        }
+        ok.then(|| ShaftValue::Flexibility(alpha.to_vec()))
+    }
+}
+
+/// The position functions a cam mapping names, in schema order.
+fn laws_of(cam: &CamSpec) -> Vec<&'static str> {
+    [
+        ("profile", cam.profile.is_some()),
+        ("table", cam.table.is_some()),
+        ("fourier", cam.fourier.is_some()),
+        ("linear", cam.linear.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(name, given)| given.then_some(name))
+    .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::validate::validate;
+
+    fn layout(de: &[&[i64]]) -> Layout {
+        let de: Vec<Vec<i64>> = de.iter().map(|r| r.to_vec()).collect();
+        validate(&de, None).unwrap()
+    }
+
+    /// Branch 1: a station, a cam, three main masses and one additional mass; branch 2: the same
+    /// with one main mass.
+    fn two_branches() -> Layout {
+        layout(&[&[1, 1, 1], &[0, 3, 1], &[0, 1, 1]])
+    }
+
+    fn main_mass(mass: f64) -> MainSpec {
+        MainSpec {
+            mass: Some(mass),
+            stiffness: Some(3.0e6),
+            ..MainSpec::default()
+        }
+    }
+
+    fn linear_cam(ratio: f64) -> CamSpec {
+        CamSpec {
+            linear: Some(LinearCamSpec { ratio: Some(ratio) }),
+            ..CamSpec::default()
+        }
+    }
+
+    /// Complete for [`two_branches`].
+    fn complete() -> ParamsSpec {
+        ParamsSpec {
+            motor: Some(MotorSpec {
+                inertia: Some(0.5),
+                drive: Some(DriveSpec {
+                    constant: Some(10.0),
+                    linear: None,
+                }),
+            }),
+            branch: Some(BranchSpec {
+                shaft: Some(OneOrList::One(ShaftSpec {
+                    inertia: Some(2.0e-3),
+                    stiffness: Some(5.0e4),
+                    ..ShaftSpec::default()
+                })),
+                cam: Some(linear_cam(0.5)),
+                main: Some(OneOrList::List(vec![main_mass(0.3), main_mass(0.2)])),
+                additional: Some(OneOrList::One(AdditionalSpec {
+                    mass: Some(0.1),
+                    stiffness: Some(1.0e7),
+                    ..AdditionalSpec::default()
+                })),
+            }),
+            ..ParamsSpec::default()
+        }
+    }
+
+    fn site(path: &[&str]) -> Site {
+        Site::Params(path.iter().map(|s| s.to_string()).collect())
+    }
+
+    fn sites(errors: &[DescriptorError]) -> Vec<Site> {
+        errors.iter().map(|e| e.site.clone()).collect()
+    }
+
+    #[test]
+    fn a_short_list_repeats_its_last_entry_and_damping_defaults_to_none() {
+        let resolved = resolve(&complete(), &two_branches()).unwrap();
+        let masses: Vec<f64> = resolved.mains.iter().map(|m| m.mass).collect();
+        assert_eq!(masses, [0.3, 0.2, 0.2, 0.3]);
+        assert_eq!(resolved.mains[0].damping, DampingValue::Zeta(0.0));
+        assert_eq!(
+            resolved.mains[0].closing,
+            ClosingValues {
+                stiffness: 0.0,
+                damping: DampingValue::Zeta(0.0),
+                force: 0.0
+            }
+        );
+        assert_eq!(resolved.cams[1].phase, 0.0);
+        assert_eq!(resolved.bending, None);
+    }
+
+    #[test]
+    fn overrides_merge_key_by_key_over_the_expanded_default() {
+        let mut spec = complete();
+        let default_main = spec.branch.as_mut().unwrap().main.as_mut().unwrap();
+        if let OneOrList::List(list) = default_main {
+            list[0].zeta = Some(0.05);
+            list[1].closing = Some(ClosingSpec {
+                stiffness: Some(2.0e4),
+                zeta: Some(0.02),
+                force: Some(300.0),
+                b: None,
+            });
+        }
+        let override_main = MainSpec {
+            b: Some(7.0),
+            closing: Some(ClosingSpec {
+                force: Some(100.0),
+                ..ClosingSpec::default()
+            }),
+            ..MainSpec::default()
+        };
+        spec.branches.insert(
+            1,
+            BranchSpec {
+                main: Some(OneOrList::List(vec![MainSpec::default(), override_main])),
+                cam: Some(CamSpec {
+                    phase_deg: Some(90.0),
+                    ..CamSpec::default()
+                }),
+                ..BranchSpec::default()
+            },
+        );
+        spec.branches.insert(
+            2,
+            BranchSpec {
+                cam: Some(linear_cam(2.0)),
+                ..BranchSpec::default()
+            },
+        );
+        let resolved = resolve(&spec, &two_branches()).unwrap();
+        let main = &resolved.mains;
+        assert_eq!(main[0].damping, DampingValue::Zeta(0.05));
+        // The override's `b` replaces the default's damping, its closing force only the force.
+        for m in &main[1..3] {
+            assert_eq!(m.mass, 0.2);
+            assert_eq!(m.damping, DampingValue::Coefficient(7.0));
+            assert_eq!(m.closing.stiffness, 2.0e4);
+            assert_eq!(m.closing.damping, DampingValue::Zeta(0.02));
+            assert_eq!(m.closing.force, 100.0);
+        }
+        assert_eq!(main[3].closing.force, 0.0);
+        // A phase keeps the default's law; a law replaces it.
+        assert_eq!(
+            resolved.cams[0].position,
+            PositionValue::Linear { ratio: 0.5 }
+        );
+        assert!((resolved.cams[0].phase - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert_eq!(
+            resolved.cams[1].position,
+            PositionValue::Linear { ratio: 2.0 }
+        );
+    }
+
+    #[test]
+    fn unset_values_are_missing_and_name_the_element() {
+        let mut spec = complete();
+        if let Some(OneOrList::List(list)) = &mut spec.branch.as_mut().unwrap().main {
+            list[1].mass = None;
+        }
+        spec.motor = None;
+        let error = resolve(&spec, &two_branches()).unwrap_err();
+        assert!(error.invalid.is_empty());
+        let messages: Vec<&str> = error.missing.iter().map(|e| e.message.as_str()).collect();
+        assert_eq!(
+            messages,
+            [
+                "phi0 (motor): `inertia` is not given",
+                "phi0 (motor): `drive` is not given (`constant: M` or `linear: { torque, speed, \
+                 slope }`)",
+                "y1.2 (branch 1, main mass 2): `mass` is not given",
+                "y1.3 (branch 1, main mass 3): `mass` is not given",
+            ]
+        );
+        assert_eq!(
+            sites(&error.missing),
+            [
+                site(&["motor", "inertia"]),
+                site(&["motor", "drive"]),
+                site(&["branch", "main", "1", "mass"]),
+                site(&["branch", "main", "1", "mass"]),
+            ]
+        );
+    }
+
+    #[test]
+    fn contradictions_are_invalid() {
+        let mut spec = complete();
+        if let Some(OneOrList::One(shaft)) = &mut spec.branch.as_mut().unwrap().shaft {
+            shaft.zeta = Some(0.1);
+            shaft.b = Some(3.0);
+        }
+        spec.branches.insert(0, BranchSpec::default());
+        spec.branches.insert(3, BranchSpec::default());
+        spec.bending = Some(BendingSpec::default());
+        let error = resolve(&spec, &two_branches()).unwrap_err();
+        assert!(error.missing.is_empty(), "{:?}", error.missing);
+        assert_eq!(
+            sites(&error.invalid),
+            [
+                site(&["branches", "0"]),
+                site(&["branches", "3"]),
+                site(&["branch", "shaft", "b"]),
+                site(&["bending"]),
+            ]
+        );
+        assert!(error.invalid[0]
+            .message
+            .contains("`branches` are numbered 1 to 2"));
+        assert!(error.invalid[2]
+            .message
+            .starts_with("both `zeta` and `b` are given"));
+        assert!(error.invalid[3].message.contains("DE has 3 rows"));
+    }
+
+    #[test]
+    fn overrides_for_elements_a_branch_lacks_are_invalid() {
+        let layout = layout(&[&[1, 1, 1], &[0, 1, 0], &[0, 0, 0]]);
+        let mut spec = complete();
+        spec.branches.insert(
+            2,
+            BranchSpec {
+                cam: Some(linear_cam(1.0)),
+                main: Some(OneOrList::One(main_mass(1.0))),
+                ..BranchSpec::default()
+            },
+        );
+        spec.branches.insert(
+            1,
+            BranchSpec {
+                main: Some(OneOrList::List(vec![main_mass(1.0), main_mass(2.0)])),
+                ..BranchSpec::default()
+            },
+        );
+        let error = resolve(&spec, &layout).unwrap_err();
+        assert_eq!(
+            sites(&error.invalid),
+            [
+                site(&["branches", "1", "main", "1"]),
+                site(&["branches", "2", "main"]),
+                site(&["branches", "2", "cam"]),
+            ]
+        );
+        assert!(error.invalid[0]
+            .message
+            .contains("lists 2 entries but the chain of branch 1 has 1 (DE[1][1] = 1)"));
+        assert!(error.invalid[2]
+            .message
+            .starts_with("branch 2 has no main mass, hence no cam"));
+    }
+
+    #[test]
+    fn bending_values_follow_the_bending_stations() {
+        let layout = layout(&[&[1, 1, 1], &[0, 1, 1], &[0, 0, 0], &[0, 1, 1]]);
+        let mut spec = complete();
+        let missing = resolve(&spec, &layout).unwrap_err();
+        assert_eq!(sites(&missing.missing), [site(&["bending"])]);
+
+        spec.bending = Some(BendingSpec {
+            zeta: Some(0.02),
+            stations: Some(BendingStationsSpec {
+                at: Some(vec![0.5, 1.0]),
+                mass: Some(OneOrList::List(vec![1.0])),
+            }),
+            beam: None,
+            flexibility: Some(vec![vec![1e-6, 0.0], vec![0.0, 1e-6]]),
+        });
+        let bending = resolve(&spec, &layout).unwrap().bending.unwrap();
+        assert_eq!(
+            bending.stations,
+            [
+                BendingStationValues { mass: 1.0, at: 0.5 },
+                BendingStationValues { mass: 1.0, at: 1.0 }
+            ]
+        );
+
+        let stations = spec.bending.as_mut().unwrap();
+        stations.stations.as_mut().unwrap().at = Some(vec![0.5]);
+        stations.flexibility = Some(vec![vec![1e-6], vec![0.0, 1e-6]]);
+        let error = resolve(&spec, &layout).unwrap_err();
+        assert_eq!(
+            sites(&error.invalid),
+            [
+                site(&["bending", "stations", "at"]),
+                site(&["bending", "flexibility", "0"]),
+            ]
+        );
+    }
+}

@@ -1,0 +1,126 @@
+//! Lowering both front ends into one validated model: inline tokens through nbm-core's
+//! validation, YAML files through nbm-core's loader. Every error found is kept, with its span.
+
+use std::path::{Path, PathBuf};
+
+use nbm_core::ir::Ir;
+use nbm_core::yaml::{self, ParamsState};
+use nbm_core::{DescriptorError, ResolvedParams, Site};
+use proc_macro2::Span;
+use syn::Error;
+
+use crate::input::{Inline, Input, Source, SpannedMatrix};
+
+/// Tests run the macro from a copied crate (trybuild); this variable, when set, replaces
+/// CARGO_MANIFEST_DIR as the base of descriptor paths.
+const MANIFEST_DIR_OVERRIDE: &str = "NBM_MANIFEST_DIR";
+
+pub struct Lowered {
+    pub ir: Ir,
+    /// The descriptor's own params, when they give every value.
+    pub params: Option<ResolvedParams>,
+    /// The descriptor file, tracked so that editing it rebuilds the user crate.
+    pub file: Option<PathBuf>,
+}
+
+pub struct Failure {
+    pub errors: Vec<Error>,
+    pub file: Option<PathBuf>,
+}
+
+pub fn lower(input: &Input) -> Result<Lowered, Failure> {
+    match &input.source {
+        Source::Inline(inline) => lower_inline(input, inline).map_err(|errors| Failure {
+            errors,
+            file: None,
+        }),
+        Source::File(path) => lower_file(path),
+    }
+}
+
+fn lower_inline(input: &Input, inline: &Inline) -> Result<Lowered, Vec<Error>> {
+    let Some(de) = &inline.de else {
+        return Err(vec![Error::new(
+            inline.brace,
+            format!("the descriptor of `{}` has no `de` matrix", input.name),
+        )]);
+    };
+    let mve_values = inline.mve.as_ref().map(SpannedMatrix::values);
+    match nbm_core::validate::validate(&de.values(), mve_values.as_deref()) {
+        Ok(layout) => Ok(Lowered {
+            ir: Ir::new(layout),
+            params: None,
+            file: None,
+        }),
+        Err(errors) => Err(errors
+            .iter()
+            .map(|e| Error::new(site_span(e, de, inline), &e.message))
+            .collect()),
+    }
+}
+
+/// The token a descriptor error is about.
+fn site_span(error: &DescriptorError, de: &SpannedMatrix, inline: &Inline) -> Span {
+    let in_matrix = |m: Option<&SpannedMatrix>, row: Option<usize>, col: Option<usize>| {
+        let Some(m) = m else { return inline.brace };
+        let Some(r) = row.and_then(|r| m.rows.get(r)) else {
+            return m.span;
+        };
+        col.and_then(|c| r.entries.get(c))
+            .map_or(r.span, |(_, span)| *span)
+    };
+    match error.site {
+        Site::De => de.span,
+        Site::DeRow(row) => in_matrix(Some(de), Some(row), None),
+        Site::DeEntry { row, col } => in_matrix(Some(de), Some(row), Some(col)),
+        Site::Mve => in_matrix(inline.mve.as_ref(), None, None),
+        Site::MveRow(row) => in_matrix(inline.mve.as_ref(), Some(row), None),
+        Site::MveEntry { row, col } => in_matrix(inline.mve.as_ref(), Some(row), Some(col)),
+        Site::Descriptor | Site::Params(_) => inline.brace,
+    }
+}
+
+fn lower_file(literal: &syn::LitStr) -> Result<Lowered, Failure> {
+    let relative = literal.value();
+    let fail = |message: String, file: Option<PathBuf>| Failure {
+        errors: vec![Error::new(literal.span(), message)],
+        file,
+    };
+    if Path::new(&relative).is_absolute() {
+        return Err(fail(
+            format!("`{relative}` is an absolute path: give the descriptor's path relative to the crate's CARGO_MANIFEST_DIR"),
+            None,
+        ));
+    }
+    let base = std::env::var_os(MANIFEST_DIR_OVERRIDE)
+        .or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
+        .map(PathBuf::from)
+        .unwrap_or_default();
+    let path = base.join(&relative);
+    let source = match std::fs::read_to_string(&path) {
+        Ok(source) => source,
+        Err(e) => {
+            return Err(fail(
+                format!("cannot read the descriptor `{relative}` (paths are relative to the crate's CARGO_MANIFEST_DIR): {e}"),
+                None,
+            ))
+        }
+    };
+    match yaml::load(&source) {
+        Ok(loaded) => Ok(Lowered {
+            ir: Ir::new(loaded.layout),
+            params: match loaded.params {
+                ParamsState::Complete(params) => Some(params),
+                ParamsState::Absent | ParamsState::Incomplete(_) => None,
+            },
+            file: Some(path),
+        }),
+        Err(errors) => Err(Failure {
+            errors: errors
+                .iter()
+                .map(|e| Error::new(literal.span(), format!("{relative}:{e}")))
+                .collect(),
+            file: Some(path),
+        }),
+    }
+}

@@ -1,0 +1,34 @@
+//! nbm-runtime: what every nbm model runs on.
+//!
+//! `#![no_std]` unless the `std` feature (on by default) is enabled; `alloc` is required for
+//! building a model (profile tables, beam analysis), never for evaluating one.
+#![no_std]
+
+extern crate alloc;
+#[cfg(feature = "std")]
+extern crate std;
+
+pub mod beam;
+pub mod drive;
+#[cfg(feature = "std")]
+mod load;
+pub mod model;
+pub mod params;
+pub mod position;
+
+#[doc(hidden)]
+pub mod __private;
+
+pub use model::{Jacobians, Matrices, Model};
+pub use nalgebra;
+pub use nbm_macros::nbm_model;
+pub use params::ParamError;
+#[cfg(feature = "std")]
+pub use load::LoadError;
+pub use beam::{Beam, BeamError, Support, SupportKind};
+pub use drive::{Drive, DriveLaw, Torque};
+pub use params::{
+    AdditionalParams, Bending, BendingParams, BendingStation, CamParams, ClosingParams, Damping,
+    MainParams, MotorParams, Problem, Shaft, StationParams,
+};
+pub use position::{Cam, Law, Lift, PositionFunction, PositionLaw, ProfileError, Segment};

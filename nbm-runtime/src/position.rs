@@ -1,0 +1,770 @@
+//! Position functions Π(φ): cam profiles built from standard laws, lift tables, Fourier series,
+//! linear ratios and user code (SPEC §5).
+//!
+//! Everything is validated and precomputed in [`Cam::new`]; [`Cam::eval`] then only reads, so it
+//! never allocates and never panics (a non-finite angle gives a NaN lift); user functions are
+//! called as they are.
+
+use alloc::sync::Arc;
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::{PI, TAU};
+use core::fmt;
+
+/// Lift and its first three derivatives with respect to the cam angle.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Lift {
+    pub value: f64,
+    pub d1: f64,
+    pub d2: f64,
+    pub d3: f64,
+}
+
+const NAN_LIFT: Lift = Lift {
+    value: f64::NAN,
+    d1: f64::NAN,
+    d2: f64::NAN,
+    d3: f64::NAN,
+};
+
+/// User-supplied position functions.
+pub trait PositionFunction {
+    fn eval(&self, angle: f64) -> Lift;
+}
+
+/// The standard cam laws of SPEC §5, normalized to a unit rise over a unit interval.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Law {
+    Cycloidal,
+    Harmonic,
+    Poly345,
+    Poly4567,
+    ModifiedSine,
+    ModifiedTrapezoid,
+}
+
+impl Law {
+    /// s(u)/h and its derivatives d/du, d²/du², d³/du³ for u in [0,1] (normalized: h = 1).
+    /// Exactly the SPEC §5 table.
+    pub fn eval(self, u: f64) -> [f64; 4] {
+        match self {
+            Law::Cycloidal => {
+                let (s, c) = libm::sincos(TAU * u);
+                [u - s / TAU, 1.0 - c, TAU * s, TAU * TAU * c]
+            }
+            Law::Harmonic => {
+                let (s, c) = libm::sincos(PI * u);
+                [
+                    0.5 * (1.0 - c),
+                    0.5 * PI * s,
+                    0.5 * PI * PI * c,
+                    -0.5 * PI * PI * PI * s,
+                ]
+            }
+            Law::Poly345 => {
+                let u2 = u * u;
+                [
+                    u2 * u * (10.0 + u * (-15.0 + 6.0 * u)),
+                    u2 * (30.0 + u * (-60.0 + 30.0 * u)),
+                    u * (60.0 + u * (-180.0 + 120.0 * u)),
+                    60.0 + u * (-360.0 + 360.0 * u),
+                ]
+            }
+            Law::Poly4567 => {
+                let u2 = u * u;
+                [
+                    u2 * u2 * (35.0 + u * (-84.0 + u * (70.0 - 20.0 * u))),
+                    u2 * u * (140.0 + u * (-420.0 + u * (420.0 - 140.0 * u))),
+                    u2 * (420.0 + u * (-1680.0 + u * (2100.0 - 840.0 * u))),
+                    u * (840.0 + u * (-5040.0 + u * (8400.0 - 4200.0 * u))),
+                ]
+            }
+            Law::ModifiedSine => modified_sine(u),
+            Law::ModifiedTrapezoid => modified_trapezoid(u),
+        }
+    }
+
+    /// Whether s'' is zero at both ends (false only for Harmonic), i.e. the law joins a dwell
+    /// without an acceleration jump.
+    pub fn joins_dwell_smoothly(self) -> bool {
+        !matches!(self, Law::Harmonic)
+    }
+
+    /// s''(0) and s''(1), exactly: evaluating the formulas would leave rounding residues (e.g.
+    /// 2π·sin 2π ≠ 0) that a jump test could not tell from a real jump.
+    fn end_accelerations(self) -> [f64; 2] {
+        if self.joins_dwell_smoothly() {
+            [0.0, 0.0]
+        } else {
+            [0.5 * PI * PI, -0.5 * PI * PI]
+        }
+    }
+}
+
+fn modified_sine(u: f64) -> [f64; 4] {
+    let k = 1.0 / (4.0 + PI);
+    // The outer pieces are quarter waves of period 1/2; the middle one a wave of period 3/2.
+    let outer = |offset: f64| {
+        let (s, c) = libm::sincos(4.0 * PI * u);
+        [
+            k * (offset + PI * u - 0.25 * s),
+            k * PI * (1.0 - c),
+            k * 4.0 * PI * PI * s,
+            k * 16.0 * PI * PI * PI * c,
+        ]
+    };
+    if u <= 0.125 {
+        outer(0.0)
+    } else if u <= 0.875 {
+        let (s, c) = libm::sincos(4.0 * PI * u / 3.0 + PI / 3.0);
+        [
+            k * (2.0 + PI * u - 2.25 * s),
+            k * PI * (1.0 - 3.0 * c),
+            k * 4.0 * PI * PI * s,
+            k * 16.0 * PI * PI * PI / 3.0 * c,
+        ]
+    } else {
+        outer(4.0)
+    }
+}
+
+fn modified_trapezoid(u: f64) -> [f64; 4] {
+    let k = 1.0 / (2.0 + PI);
+    let (s, c) = libm::sincos(4.0 * PI * u);
+    if u <= 0.125 {
+        [
+            k * (2.0 * u - s / TAU),
+            k * 2.0 * (1.0 - c),
+            k * 8.0 * PI * s,
+            k * 32.0 * PI * PI * c,
+        ]
+    } else if u <= 0.375 {
+        [
+            k * (4.0 * PI * u * u + (2.0 - PI) * u + (PI * PI - 8.0) / (16.0 * PI)),
+            k * (8.0 * PI * u + 2.0 - PI),
+            k * 8.0 * PI,
+            0.0,
+        ]
+    } else if u <= 0.625 {
+        [
+            k * ((2.0 + TAU) * u + s / TAU - 0.5 * PI),
+            k * (2.0 + TAU + 2.0 * c),
+            -k * 8.0 * PI * s,
+            -k * 32.0 * PI * PI * c,
+        ]
+    } else if u <= 0.875 {
+        [
+            k * (-4.0 * PI * u * u + (2.0 + 7.0 * PI) * u - (33.0 * PI * PI - 8.0) / (16.0 * PI)),
+            k * (-8.0 * PI * u + 2.0 + 7.0 * PI),
+            -k * 8.0 * PI,
+            0.0,
+        ]
+    } else {
+        [
+            k * (2.0 * u - s / TAU + PI),
+            k * 2.0 * (1.0 - c),
+            k * 8.0 * PI * s,
+            k * 32.0 * PI * PI * c,
+        ]
+    }
+}
+
+/// One segment of a cam profile; angles in radians.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Segment {
+    Dwell {
+        angle: f64,
+    },
+    Rise {
+        law: Law,
+        angle: f64,
+        lift: f64,
+    },
+    /// Back to 0 from the lift reached so far.
+    Return {
+        law: Law,
+        angle: f64,
+    },
+}
+
+/// What a user writes in parameters (plain data, validated when the model is built).
+#[derive(Clone)]
+pub enum PositionLaw {
+    Profile(Vec<Segment>),
+    /// Lift samples at the uniform angles 2πk/n, k = 0..n (n = the table's length, the sample at
+    /// 2π being the first one again), over one revolution.
+    Table(Vec<f64>),
+    /// a0 + Σ_k a[k-1] cos kφ + b[k-1] sin kφ; a shorter list is padded with zeros.
+    Fourier {
+        a0: f64,
+        a: Vec<f64>,
+        b: Vec<f64>,
+    },
+    /// Π = ratio·φ (not periodic).
+    Linear {
+        ratio: f64,
+    },
+    User(Arc<dyn PositionFunction + Send + Sync>),
+}
+
+impl fmt::Debug for PositionLaw {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PositionLaw::Profile(segments) => f.debug_tuple("Profile").field(segments).finish(),
+            PositionLaw::Table(samples) => f.debug_tuple("Table").field(samples).finish(),
+            PositionLaw::Fourier { a0, a, b } => f
+                .debug_struct("Fourier")
+                .field("a0", a0)
+                .field("a", a)
+                .field("b", b)
+                .finish(),
+            PositionLaw::Linear { ratio } => {
+                f.debug_struct("Linear").field("ratio", ratio).finish()
+            }
+            PositionLaw::User(_) => f.write_str("User(..)"),
+        }
+    }
+}
+
+/// Why a position law cannot be used. Segment and sample fields are 0-based indices; the
+/// messages count segments from 1, as a person reading the parameter list does.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProfileError {
+    Empty,
+    NonFiniteAngle {
+        segment: usize,
+    },
+    NonPositiveAngle {
+        segment: usize,
+    },
+    /// `total` in radians.
+    AnglesDoNotCloseRevolution {
+        total: f64,
+    },
+    LiftDoesNotReturn {
+        final_lift: f64,
+    },
+    NonFiniteLift {
+        segment: usize,
+    },
+    TableTooShort {
+        len: usize,
+    },
+    NonFiniteSample {
+        index: usize,
+    },
+    NonFiniteCoefficient,
+}
+
+impl fmt::Display for ProfileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ProfileError::Empty => f.write_str("the profile has no segments"),
+            ProfileError::NonFiniteAngle { segment } => {
+                write!(f, "segment {}: the angle is not finite", segment + 1)
+            }
+            ProfileError::NonPositiveAngle { segment } => {
+                write!(f, "segment {}: the angle must be positive", segment + 1)
+            }
+            ProfileError::AnglesDoNotCloseRevolution { total } => {
+                // Rounded to 1e-9°, far below the 1e-9 relative tolerance (3.6e-7°), so a total
+                // that was rejected never prints as 360 but 350° does not print as 350.00000000000006.
+                let degrees = libm::round(total.to_degrees() * 1e9) / 1e9;
+                write!(
+                    f,
+                    "the profile's angles add up to {degrees}° instead of 360°"
+                )
+            }
+            ProfileError::LiftDoesNotReturn { final_lift } => write!(
+                f,
+                "the profile ends at a lift of {final_lift} m instead of returning to 0"
+            ),
+            ProfileError::NonFiniteLift { segment } => {
+                write!(f, "segment {}: the lift is not finite", segment + 1)
+            }
+            ProfileError::TableTooShort { len } => {
+                write!(f, "a lift table needs at least 3 samples, got {len}")
+            }
+            ProfileError::NonFiniteSample { index } => {
+                write!(f, "the lift table's sample {index} (0-based) is not finite")
+            }
+            ProfileError::NonFiniteCoefficient => {
+                f.write_str("a coefficient of the position function is not finite")
+            }
+        }
+    }
+}
+
+impl core::error::Error for ProfileError {}
+
+/// A profile segment ready to evaluate: `law == None` is a dwell.
+#[derive(Clone, Copy, Debug)]
+struct Piece {
+    start: f64,
+    end: f64,
+    angle: f64,
+    /// Lift before the segment.
+    base: f64,
+    /// Lift change over the segment.
+    step: f64,
+    law: Option<Law>,
+}
+
+impl Piece {
+    fn eval(&self, w: f64) -> Lift {
+        match self.law {
+            None => Lift {
+                value: self.base,
+                ..Lift::default()
+            },
+            Some(law) => {
+                // Clamped because the last segment also receives angles in the rounding gap
+                // between the summed angles and 2π.
+                let u = ((w - self.start) / self.angle).clamp(0.0, 1.0);
+                let [s0, s1, s2, s3] = law.eval(u);
+                let inv = 1.0 / self.angle;
+                Lift {
+                    value: self.base + self.step * s0,
+                    d1: self.step * s1 * inv,
+                    d2: self.step * s2 * inv * inv,
+                    d3: self.step * s3 * inv * inv * inv,
+                }
+            }
+        }
+    }
+
+    /// Π'' at the start and at the end of the segment.
+    fn end_accelerations(&self) -> [f64; 2] {
+        match self.law {
+            None => [0.0, 0.0],
+            Some(law) => {
+                let scale = self.step / (self.angle * self.angle);
+                let [a0, a1] = law.end_accelerations();
+                [scale * a0, scale * a1]
+            }
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Profile {
+    pieces: Vec<Piece>,
+}
+
+impl Profile {
+    fn new(segments: &[Segment]) -> Result<Profile, ProfileError> {
+        if segments.is_empty() {
+            return Err(ProfileError::Empty);
+        }
+        let mut pieces = Vec::with_capacity(segments.len());
+        let mut start = 0.0;
+        let mut lift = 0.0_f64;
+        let mut max_lift = 0.0_f64;
+        for (index, segment) in segments.iter().enumerate() {
+            let (angle, step, law) = match *segment {
+                Segment::Dwell { angle } => (angle, 0.0, None),
+                Segment::Rise { law, angle, lift } => {
+                    if !lift.is_finite() {
+                        return Err(ProfileError::NonFiniteLift { segment: index });
+                    }
+                    (angle, lift, Some(law))
+                }
+                Segment::Return { law, angle } => (angle, -lift, Some(law)),
+            };
+            if !angle.is_finite() {
+                return Err(ProfileError::NonFiniteAngle { segment: index });
+            }
+            if angle <= 0.0 {
+                return Err(ProfileError::NonPositiveAngle { segment: index });
+            }
+            pieces.push(Piece {
+                start,
+                end: start + angle,
+                angle,
+                base: lift,
+                step,
+                law,
+            });
+            start += angle;
+            // A return lands on exactly 0 rather than on lift − lift's rounding.
+            lift = if matches!(segment, Segment::Return { .. }) {
+                0.0
+            } else {
+                lift + step
+            };
+            max_lift = max_lift.max(libm::fabs(lift));
+        }
+        if libm::fabs(start - TAU) > 1e-9 * TAU {
+            return Err(ProfileError::AnglesDoNotCloseRevolution { total: start });
+        }
+        if libm::fabs(lift) > 1e-12 * max_lift {
+            return Err(ProfileError::LiftDoesNotReturn { final_lift: lift });
+        }
+        Ok(Profile { pieces })
+    }
+
+    fn eval(&self, w: f64) -> Lift {
+        match self
+            .pieces
+            .iter()
+            .find(|piece| w < piece.end)
+            .or(self.pieces.last())
+        {
+            Some(piece) => piece.eval(w),
+            None => NAN_LIFT,
+        }
+    }
+
+    fn max_lift(&self) -> f64 {
+        self.pieces.iter().fold(0.0, |max, piece| {
+            max.max(libm::fabs(piece.base))
+                .max(libm::fabs(piece.base + piece.step))
+        })
+    }
+
+    fn acceleration_jumps(&self) -> Vec<usize> {
+        let n = self.pieces.len();
+        let mut jumps = Vec::new();
+        for (index, piece) in self.pieces.iter().enumerate() {
+            let [first, last] = piece.end_accelerations();
+            let previous = self.pieces[(index + n - 1) % n].end_accelerations()[1];
+            let next = self.pieces[(index + 1) % n].end_accelerations()[0];
+            let jumps_at = |own: f64, other: f64| {
+                own != 0.0
+                    && libm::fabs(own - other) > 1e-9 * libm::fabs(own).max(libm::fabs(other))
+            };
+            if jumps_at(first, previous) || jumps_at(last, next) {
+                jumps.push(index);
+            }
+        }
+        jumps
+    }
+}
+
+/// Periodic cubic spline through uniformly spaced samples: C² everywhere, Π‴ piecewise constant.
+#[derive(Clone, Debug)]
+struct Spline {
+    spacing: f64,
+    /// Per interval k, the cubic a + b t + c t² + d t³ in t = φ − k·spacing.
+    coefficients: Vec<[f64; 4]>,
+}
+
+impl Spline {
+    fn new(samples: &[f64]) -> Result<Spline, ProfileError> {
+        let n = samples.len();
+        if n < 3 {
+            return Err(ProfileError::TableTooShort { len: n });
+        }
+        if let Some(index) = samples.iter().position(|y| !y.is_finite()) {
+            return Err(ProfileError::NonFiniteSample { index });
+        }
+        let h = TAU / n as f64;
+        let sample = |k: usize| samples[k % n];
+        // Second derivatives M_k from M_{k-1} + 4 M_k + M_{k+1} = 6/h² (y_{k-1} − 2 y_k + y_{k+1}),
+        // a cyclic tridiagonal system.
+        let rhs: Vec<f64> = (0..n)
+            .map(|k| 6.0 / (h * h) * (sample(k + n - 1) - 2.0 * sample(k) + sample(k + 1)))
+            .collect();
+        let m = solve_cyclic_141(&rhs);
+        let coefficients = (0..n)
+            .map(|k| {
+                let (y0, y1) = (sample(k), sample(k + 1));
+                let (m0, m1) = (m[k], m[(k + 1) % n]);
+                [
+                    y0,
+                    (y1 - y0) / h - h * (2.0 * m0 + m1) / 6.0,
+                    0.5 * m0,
+                    (m1 - m0) / (6.0 * h),
+                ]
+            })
+            .collect();
+        Ok(Spline {
+            spacing: h,
+            coefficients,
+        })
+    }
+
+    fn eval(&self, w: f64) -> Lift {
+        let last = self.coefficients.len().saturating_sub(1);
+        // `as usize` saturates, and the clamp keeps w = 2π (a rounding result) in the last interval.
+        let k = (libm::floor(w / self.spacing) as usize).min(last);
+        let Some(&[a, b, c, d]) = self.coefficients.get(k) else {
+            return NAN_LIFT;
+        };
+        let t = w - k as f64 * self.spacing;
+        Lift {
+            value: a + t * (b + t * (c + t * d)),
+            d1: b + t * (2.0 * c + t * 3.0 * d),
+            d2: 2.0 * c + t * 6.0 * d,
+            d3: 6.0 * d,
+        }
+    }
+
+    fn max_lift(&self) -> f64 {
+        let h = self.spacing;
+        self.coefficients
+            .iter()
+            .map(|&[a, b, c, d]| {
+                let at = |t: f64| libm::fabs(a + t * (b + t * (c + t * d)));
+                // Interior extrema are the roots of S' = b + 2c t + 3d t² inside [0, h].
+                let mut max = at(0.0).max(at(h));
+                for t in quadratic_roots(3.0 * d, 2.0 * c, b).into_iter().flatten() {
+                    if (0.0..=h).contains(&t) {
+                        max = max.max(at(t));
+                    }
+                }
+                max
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Real roots of p t² + q t + r (either may be None).
+fn quadratic_roots(p: f64, q: f64, r: f64) -> [Option<f64>; 2] {
+    if p == 0.0 {
+        return [(q != 0.0).then(|| -r / q), None];
+    }
+    let discriminant = q * q - 4.0 * p * r;
+    if discriminant < 0.0 {
+        return [None, None];
+    }
+    // The numerically stable pairing: never subtract nearly equal numbers.
+    let s = -0.5 * (q + libm::copysign(libm::sqrt(discriminant), q));
+    [Some(s / p), (s != 0.0).then(|| r / s)]
+}
+
+/// Solves the cyclic system with 4 on the diagonal and 1 on both off-diagonals and corners
+/// (the periodic spline's), by the Sherman–Morrison correction of a tridiagonal solve.
+fn solve_cyclic_141(rhs: &[f64]) -> Vec<f64> {
+    let n = rhs.len();
+    let gamma = -4.0;
+    let mut diagonal = vec![4.0; n];
+    diagonal[0] -= gamma;
+    diagonal[n - 1] -= 1.0 / gamma;
+    let x = solve_tridiagonal_1(&diagonal, rhs);
+    let mut u = vec![0.0; n];
+    u[0] = gamma;
+    u[n - 1] = 1.0;
+    let z = solve_tridiagonal_1(&diagonal, &u);
+    let factor = (x[0] + x[n - 1] / gamma) / (1.0 + z[0] + z[n - 1] / gamma);
+    x.iter().zip(&z).map(|(x, z)| x - factor * z).collect()
+}
+
+/// Thomas algorithm for a tridiagonal system with unit off-diagonals.
+fn solve_tridiagonal_1(diagonal: &[f64], rhs: &[f64]) -> Vec<f64> {
+    let n = rhs.len();
+    let mut upper = vec![0.0; n];
+    let mut x = vec![0.0; n];
+    let mut previous_upper = 0.0;
+    let mut previous_x = 0.0;
+    for k in 0..n {
+        let pivot = diagonal[k] - previous_upper;
+        upper[k] = 1.0 / pivot;
+        x[k] = (rhs[k] - previous_x) / pivot;
+        previous_upper = upper[k];
+        previous_x = x[k];
+    }
+    for k in (0..n - 1).rev() {
+        x[k] -= upper[k] * x[k + 1];
+    }
+    x
+}
+
+#[derive(Clone, Debug)]
+struct Fourier {
+    a0: f64,
+    /// (a_k, b_k) for k = 1, 2, …
+    terms: Vec<(f64, f64)>,
+}
+
+impl Fourier {
+    fn new(a0: f64, a: &[f64], b: &[f64]) -> Result<Fourier, ProfileError> {
+        let all_finite =
+            a0.is_finite() && a.iter().chain(b).all(|coefficient| coefficient.is_finite());
+        if !all_finite {
+            return Err(ProfileError::NonFiniteCoefficient);
+        }
+        let terms = (0..a.len().max(b.len()))
+            .map(|k| {
+                (
+                    a.get(k).copied().unwrap_or(0.0),
+                    b.get(k).copied().unwrap_or(0.0),
+                )
+            })
+            .collect();
+        Ok(Fourier { a0, terms })
+    }
+
+    fn eval(&self, w: f64) -> Lift {
+        let mut lift = Lift {
+            value: self.a0,
+            ..Lift::default()
+        };
+        for (index, &(a, b)) in self.terms.iter().enumerate() {
+            let k = (index + 1) as f64;
+            let (s, c) = libm::sincos(k * w);
+            let even = a * c + b * s;
+            let odd = b * c - a * s;
+            lift.value += even;
+            lift.d1 += k * odd;
+            lift.d2 -= k * k * even;
+            lift.d3 -= k * k * k * odd;
+        }
+        lift
+    }
+
+    /// The peak of |Π|: the best of a sampling fine enough to land in the peak's basin (16 points
+    /// per period of the highest harmonic), polished by Newton steps on Π' = 0.
+    fn max_lift(&self) -> f64 {
+        let samples = 16 * self.terms.len().max(4);
+        let spacing = TAU / samples as f64;
+        let (best_angle, best) = (0..samples)
+            .map(|k| {
+                let angle = k as f64 * spacing;
+                (angle, libm::fabs(self.eval(angle).value))
+            })
+            .fold((0.0, 0.0), |best, candidate| {
+                if candidate.1 > best.1 {
+                    candidate
+                } else {
+                    best
+                }
+            });
+        let mut angle = best_angle;
+        for _ in 0..20 {
+            let lift = self.eval(angle);
+            if lift.d2 == 0.0 {
+                break;
+            }
+            let step = (lift.d1 / lift.d2).clamp(-spacing, spacing);
+            angle -= step;
+            if libm::fabs(step) <= 1e-14 {
+                break;
+            }
+        }
+        best.max(libm::fabs(self.eval(angle).value))
+    }
+}
+
+#[derive(Clone)]
+enum Kind {
+    Profile(Profile),
+    Table(Spline),
+    Fourier(Fourier),
+    Linear(f64),
+    User(Arc<dyn PositionFunction + Send + Sync>),
+}
+
+impl fmt::Debug for Kind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Kind::Profile(profile) => f.debug_tuple("Profile").field(profile).finish(),
+            Kind::Table(spline) => f.debug_tuple("Table").field(spline).finish(),
+            Kind::Fourier(fourier) => f.debug_tuple("Fourier").field(fourier).finish(),
+            Kind::Linear(ratio) => f.debug_tuple("Linear").field(ratio).finish(),
+            Kind::User(_) => f.write_str("User(..)"),
+        }
+    }
+}
+
+/// `x` reduced to [0, 2π], or None where it is not finite (which would make the reduction NaN
+/// anyway, but a dwell would then hide it behind its constant lift). The clamp catches x/2π
+/// rounding up to the next integer (a tiny negative remainder) and, past 2⁵³, a reduction that
+/// has lost every digit.
+#[inline]
+fn reduce(x: f64) -> Option<f64> {
+    x.is_finite()
+        .then(|| (x - TAU * libm::floor(x / TAU)).clamp(0.0, TAU))
+}
+
+/// Samples for the peak of a user function, which is known only through its values.
+const USER_PEAK_SAMPLES: usize = 4096;
+
+/// A validated, ready-to-evaluate cam: position function plus phase. Evaluates Π(φ − phase).
+#[derive(Clone, Debug)]
+pub struct Cam {
+    kind: Kind,
+    phase: f64,
+    max_lift: f64,
+}
+
+impl Cam {
+    /// Validates and precomputes `law`. A non-finite `phase` is accepted here (every lift is then
+    /// NaN); parameter validation rejects it before it gets this far.
+    pub fn new(law: &PositionLaw, phase: f64) -> Result<Cam, ProfileError> {
+        let (kind, max_lift) = match law {
+            PositionLaw::Profile(segments) => {
+                let profile = Profile::new(segments)?;
+                let max = profile.max_lift();
+                (Kind::Profile(profile), max)
+            }
+            PositionLaw::Table(samples) => {
+                let spline = Spline::new(samples)?;
+                let max = spline.max_lift();
+                (Kind::Table(spline), max)
+            }
+            PositionLaw::Fourier { a0, a, b } => {
+                let fourier = Fourier::new(*a0, a, b)?;
+                let max = fourier.max_lift();
+                (Kind::Fourier(fourier), max)
+            }
+            PositionLaw::Linear { ratio } => {
+                if !ratio.is_finite() {
+                    return Err(ProfileError::NonFiniteCoefficient);
+                }
+                (Kind::Linear(*ratio), libm::fabs(*ratio) * TAU)
+            }
+            PositionLaw::User(function) => {
+                let max = (0..USER_PEAK_SAMPLES)
+                    .map(|k| {
+                        let angle = TAU * k as f64 / USER_PEAK_SAMPLES as f64;
+                        libm::fabs(function.eval(angle).value)
+                    })
+                    .fold(0.0, f64::max);
+                (Kind::User(Arc::clone(function)), max)
+            }
+        };
+        Ok(Cam {
+            kind,
+            phase,
+            max_lift,
+        })
+    }
+
+    /// Π and its derivatives at cam-shaft angle `angle`, i.e. the law at `angle − phase`. User
+    /// functions receive that angle as it is; the periodic laws reduce it to [0, 2π) first.
+    #[inline]
+    pub fn eval(&self, angle: f64) -> Lift {
+        let x = angle - self.phase;
+        match &self.kind {
+            Kind::Profile(profile) => reduce(x).map_or(NAN_LIFT, |w| profile.eval(w)),
+            Kind::Table(spline) => reduce(x).map_or(NAN_LIFT, |w| spline.eval(w)),
+            Kind::Fourier(fourier) => reduce(x).map_or(NAN_LIFT, |w| fourier.eval(w)),
+            Kind::Linear(ratio) if x.is_finite() => Lift {
+                value: ratio * x,
+                d1: *ratio,
+                d2: 0.0,
+                d3: 0.0,
+            },
+            Kind::Linear(_) => NAN_LIFT,
+            Kind::User(function) => function.eval(x),
+        }
+    }
+
+    /// The largest |lift| over a revolution (for normalizing perturbations); for Linear,
+    /// |ratio|·2π. Exact for profiles and tables; for Fourier series and user functions, found by
+    /// sampling (and Newton polishing for Fourier).
+    pub fn max_lift(&self) -> f64 {
+        self.max_lift
+    }
+
+    /// Indices of profile segments whose law jumps in acceleration where it meets its neighbours
+    /// (Harmonic next to anything with a different acceleration, e.g. a dwell); empty for
+    /// non-profiles. Used to warn "infinite jerk".
+    pub fn acceleration_jumps(&self) -> Vec<usize> {
+        match &self.kind {
+            Kind::Profile(profile) => profile.acceleration_jumps(),
+            _ => Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,64 @@
+//! Generated code allocates nothing: a counting global allocator sees no allocation while the
+//! 16-BM evaluates its residual, accelerations, matrices, Jacobians and energy.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use nbm::models::Camshaft16;
+use nbm_runtime::nalgebra::SVector;
+use nbm_runtime::{Jacobians, Matrices, Model};
+use rand::SeedableRng;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        System.alloc(layout)
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(Cell::get);
+    f();
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+#[test]
+fn evaluating_the_16bm_allocates_nothing() {
+    let model = Camshaft16::new(Default::default()).expect("the example's parameters are valid");
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    let states: Vec<_> = (0..50)
+        .map(|_| nbm::random::state(&mut rng, &Camshaft16::COORDINATES))
+        .collect();
+    let mut r = SVector::zeros();
+    let mut qdd = SVector::zeros();
+    let mut matrices = Box::new(Matrices::zeros());
+    let mut jacobians = Box::new(Jacobians::zeros());
+    let mut energy = 0.0;
+    // Make sure the counter itself works before trusting a zero.
+    assert_eq!(allocations_during(|| drop(Box::new(1.0))), 1);
+
+    let counted = allocations_during(|| {
+        for s in &states {
+            model.residual(s.t, &s.q, &s.qd, &s.qdd, &mut r);
+            model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
+            model.matrices(s.t, &s.q, &s.qd, &mut matrices);
+            model.jacobians(s.t, &s.q, &s.qd, &s.qdd, &mut jacobians);
+            energy += model.energy(&s.q, &s.qd);
+        }
+    });
+    assert_eq!(counted, 0);
+    assert!(energy.is_finite() && r.iter().chain(qdd.iter()).all(|x| x.is_finite()));
+}

@@ -1,0 +1,93 @@
+//! What the compiler makes of a descriptor's structure: degrees of freedom, coordinate names,
+//! the symbolic model, and the build's dependency on the descriptor file.
+
+use nbm::models::*;
+
+#[test]
+fn table1_degrees_of_freedom_and_coordinates() {
+    assert_eq!(TableA::DOF, 5);
+    assert_eq!(TableA::COORDINATES, ["phi0", "phi1", "phi2", "y1", "y2"]);
+    assert_eq!(TableB::DOF, 7);
+    assert_eq!(TableB::COORDINATES, ["phi0", "phi1", "phi2", "y1", "y2", "w1", "w2"]);
+    assert_eq!(TableC::DOF, 7);
+    assert_eq!(TableC::COORDINATES, ["phi0", "phi1", "phi2", "y1", "y2", "z1", "z2"]);
+    assert_eq!(TableD::DOF, 9);
+    assert_eq!(
+        TableD::COORDINATES,
+        ["phi0", "phi1", "phi2", "y1", "y2", "z1", "z2", "w1", "w2"]
+    );
+    assert_eq!(TableE::DOF, 7);
+    assert_eq!(TableE::COORDINATES, ["phi0", "phi1", "phi2", "y1.1", "y1.2", "y2", "z2"]);
+}
+
+#[test]
+fn camshaft16_has_65_coordinates_in_the_papers_order() {
+    assert_eq!(Camshaft16::DOF, 65);
+    let mut expected = vec!["phi0".to_string()];
+    for prefix in ["phi", "y", "z", "w"] {
+        expected.extend((1..=16).map(|j| format!("{prefix}{j}")));
+    }
+    assert_eq!(Camshaft16::COORDINATES.to_vec(), expected);
+}
+
+#[test]
+fn irregular_models_name_chains_and_skip_missing_elements() {
+    assert_eq!(CamOnMotor::COORDINATES, ["phi0", "phi2", "y1", "y2", "z2"]);
+    assert_eq!(
+        LongBranch::COORDINATES,
+        ["phi0", "phi1", "phi2", "y1.1", "y1.2", "y1.3", "y2", "z1.1", "z1.2"]
+    );
+    assert_eq!(
+        NoCam::COORDINATES,
+        ["phi0", "phi1.1", "phi1.2", "phi2", "phi3", "y2", "y3", "z2"]
+    );
+    assert_eq!(ThreeSupports::DOF, 1 + 3 + 4 + 3 + 3);
+}
+
+/// The symbolic form of Table 1 (a), checked by hand against SPEC §4.
+#[test]
+fn table1_a_symbolic_model() {
+    assert_eq!(TableA::EQUATIONS_TEXT, include_str!("snapshots/table1_a.txt"));
+}
+
+/// Table 1 (e): two main masses, an additional mass, in LaTeX.
+#[test]
+fn table1_e_symbolic_model_in_latex() {
+    assert_eq!(TableE::EQUATIONS_LATEX, include_str!("snapshots/table1_e.tex"));
+}
+
+#[test]
+fn camshaft16_symbolic_model_has_every_equation() {
+    let text = Camshaft16::EQUATIONS_TEXT;
+    let residual_rows = text.lines().filter(|l| l.starts_with("r[")).count();
+    assert_eq!(residual_rows, 65);
+    // The bending rows couple every station through K: 16 × 16 entries in Mc.
+    let bending_stiffness = text
+        .lines()
+        .filter(|l| l.starts_with("Mc[w") && l.contains("K["))
+        .count();
+    assert_eq!(bending_stiffness, 16 * 16);
+    // Every cam contact force acts on its station through Π′.
+    for j in 1..=16 {
+        assert!(text.contains(&format!("r[phi{j}] = J{j}*phi{j}''")), "station {j}");
+        assert!(text.contains(&format!("F{j}*P'{j}")), "contact force of branch {j}");
+    }
+}
+
+/// Cargo rebuilds a crate when a file in its dep-info changes: the descriptor must be there.
+#[test]
+fn the_descriptor_file_is_a_build_dependency() {
+    let executable = std::env::current_exe().expect("test executable");
+    let deps = executable.parent().expect("deps directory");
+    let listed = std::fs::read_dir(deps)
+        .expect("deps directory")
+        .filter_map(Result::ok)
+        .filter(|entry| {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            name.starts_with("libnbm-") || name.starts_with("nbm-")
+        })
+        .filter(|entry| entry.path().extension().is_some_and(|e| e == "d"))
+        .filter_map(|entry| std::fs::read_to_string(entry.path()).ok())
+        .any(|depinfo| depinfo.contains("examples/models/camshaft16.yaml"));
+    assert!(listed, "no dep-info of the nbm library in {} lists the descriptor", deps.display());
+}

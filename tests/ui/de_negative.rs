@@ -1,0 +1,3 @@
+use nbm_runtime::nbm_model;
+nbm_model! { pub struct Negative { de: [[1, 1], [0, -1], [0, 0]] } }
+fn main() {}

@@ -1,0 +1,8 @@
+de:
+  - [1, 1]
+  - [0, 1]
+  - [0, 0]
+params:
+  motor: { inertia: 0.5, drive: { constant: 10.0 } }
+  branch:
+    main: { mass: 0.3, stifness: 5.0e6 }
