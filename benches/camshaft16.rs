@@ -1,1 +1,86 @@
-fn main() {}
+//! The 16-BM (65 DOF): generated code against the dense baseline (assemble `DMatrix` Mj, Mb, Mc,
+//! Feq from the model's terms at every call, solve by LU), measured in the same run.
+//!
+//! `cargo bench --bench camshaft16`; README.md reports the ratios.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nbm::baseline::DenseModel;
+use nbm::models::Camshaft16;
+use nbm_runtime::nalgebra::{DVector, SVector};
+use nbm_runtime::{Jacobians, Matrices, Model};
+use rand::SeedableRng;
+
+fn camshaft16(c: &mut Criterion) {
+    let model = Camshaft16::new(Default::default()).expect("valid parameters");
+    let dense = DenseModel::from_yaml(include_str!("../examples/models/camshaft16.yaml"))
+        .expect("valid descriptor");
+    let mut rng = rand::rngs::StdRng::seed_from_u64(16);
+    let s = nbm::random::state(&mut rng, &Camshaft16::COORDINATES);
+    let (q, qd, qdd) = (
+        DVector::from_column_slice(s.q.as_slice()),
+        DVector::from_column_slice(s.qd.as_slice()),
+        DVector::from_column_slice(s.qdd.as_slice()),
+    );
+    let mut out = SVector::<f64, 65>::zeros();
+    let mut matrices = Box::new(Matrices::<65>::zeros());
+    let mut jacobians = Box::new(Jacobians::<65>::zeros());
+
+    let mut group = c.benchmark_group("camshaft16");
+    group.bench_function("acceleration/generated", |b| {
+        b.iter(|| model.acceleration(black_box(s.t), black_box(&s.q), black_box(&s.qd), &mut out))
+    });
+    group.bench_function("acceleration/dense_lu", |b| {
+        b.iter(|| dense.acceleration(black_box(s.t), black_box(&q), black_box(&qd)))
+    });
+    group.bench_function("residual/generated", |b| {
+        b.iter(|| {
+            model.residual(
+                black_box(s.t),
+                black_box(&s.q),
+                black_box(&s.qd),
+                black_box(&s.qdd),
+                &mut out,
+            )
+        })
+    });
+    group.bench_function("residual/dense", |b| {
+        b.iter(|| {
+            dense.residual(
+                black_box(s.t),
+                black_box(&q),
+                black_box(&qd),
+                black_box(&qdd),
+            )
+        })
+    });
+    group.bench_function("matrices/generated", |b| {
+        b.iter(|| {
+            model.matrices(
+                black_box(s.t),
+                black_box(&s.q),
+                black_box(&s.qd),
+                &mut matrices,
+            )
+        })
+    });
+    group.bench_function("matrices/dense", |b| {
+        b.iter(|| dense.matrices(black_box(s.t), black_box(&q), black_box(&qd)))
+    });
+    group.bench_function("jacobians/generated", |b| {
+        b.iter(|| {
+            model.jacobians(
+                black_box(s.t),
+                black_box(&s.q),
+                black_box(&s.qd),
+                black_box(&s.qdd),
+                &mut jacobians,
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, camshaft16);
+criterion_main!(benches);

@@ -53,7 +53,11 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("{:>8} {:>16}", "q", "q''");
     for (name, &value) in Camshaft16::COORDINATES.iter().zip(qdd.iter()) {
         let value = value + 0.0; // prints -0 as 0
-        let unit = if name.starts_with("phi") { "rad/s²" } else { "m/s²" };
+        let unit = if name.starts_with("phi") {
+            "rad/s²"
+        } else {
+            "m/s²"
+        };
         println!("{name:>8} {value:>16.6e} {unit}");
     }
     println!("energy: {:.6} J", model.energy(&q, &qd));

@@ -7,7 +7,8 @@ use nbm_core::yaml::{self, ParamsState};
 use nbm_runtime::drive::{Drive, Torque};
 use nbm_runtime::nalgebra::{DMatrix, DVector};
 use nbm_runtime::params::{
-    self, AdditionalParams, BendingStation, CamParams, MainParams, MotorParams, Shaft, StationParams,
+    self, AdditionalParams, BendingStation, CamParams, MainParams, MotorParams, Shaft,
+    StationParams,
 };
 use nbm_runtime::position::{Cam, Lift};
 
@@ -51,13 +52,17 @@ impl DenseModel {
         inertia.extend(values.mains.iter().map(|m| m.mass));
         inertia.extend(values.additionals.iter().map(|a| a.mass));
         let mut bending_masses = Vec::new();
-        let (mut bending_stiffness, mut bending_damping) = (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0));
+        let (mut bending_stiffness, mut bending_damping) =
+            (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0));
         if let Some(b) = &values.bending {
-            let stations: Vec<BendingStation> = b.stations.iter().map(BendingStation::from).collect();
+            let stations: Vec<BendingStation> =
+                b.stations.iter().map(BendingStation::from).collect();
             let shaft = Shaft::try_from(&b.shaft).map_err(|e| e.to_string())?;
             let names: Vec<&str> = l.bendings.iter().map(|w| name(w.coord)).collect();
-            (bending_masses, bending_stiffness, bending_damping) =
+            let matrices =
                 params::bending_matrices(&stations, &shaft, b.zeta, &names).map_err(err)?;
+            (bending_masses, bending_stiffness, bending_damping) =
+                (matrices.masses, matrices.stiffness, matrices.damping);
         }
         inertia.extend(&bending_masses);
         for (coord, &i) in inertia.iter().enumerate() {
@@ -66,7 +71,8 @@ impl DenseModel {
 
         let spring = |stiffness: f64, damping, coord: usize, what| -> Result<(f64, f64), String> {
             let k = params::non_negative(stiffness, name(coord), what).map_err(err)?;
-            let b = params::damping_coefficient(damping, k, inertia[coord], name(coord), what).map_err(err)?;
+            let b = params::damping_coefficient(damping, k, inertia[coord], name(coord), what)
+                .map_err(err)?;
             Ok((k, b))
         };
         let mut shaft = Vec::new();
@@ -78,7 +84,12 @@ impl DenseModel {
         for (m, v) in l.mains.iter().zip(&values.mains) {
             let p = MainParams::from(v);
             chain.push(spring(p.stiffness, p.damping, m.coord, "stiffness")?);
-            let (c, b) = spring(p.closing.stiffness, p.closing.damping, m.coord, "closing.stiffness")?;
+            let (c, b) = spring(
+                p.closing.stiffness,
+                p.closing.damping,
+                m.coord,
+                "closing.stiffness",
+            )?;
             closing.push((c, b, p.closing.force));
         }
         let mut additional = Vec::new();
@@ -168,13 +179,24 @@ impl DenseModel {
     }
 
     /// The residual `Mj q̈ + Mb q̇ + Mc q − Feq`.
-    pub fn residual(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, qdd: &DVector<f64>) -> DVector<f64> {
+    pub fn residual(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qdd: &DVector<f64>,
+    ) -> DVector<f64> {
         let m = self.matrices(t, q, qd);
         &m.mj * qdd + &m.mb * qd + &m.mc * q - &m.feq
     }
 
     /// The accelerations, by LU of the dense Mj.
-    pub fn acceleration(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>) -> Option<DVector<f64>> {
+    pub fn acceleration(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+    ) -> Option<DVector<f64>> {
         let m = self.matrices(t, q, qd);
         let rhs = &m.feq - &m.mb * qd - &m.mc * q;
         m.mj.lu().solve(&rhs)

@@ -38,12 +38,23 @@ fn matrices<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> Box<Matrice
 }
 
 /// `Mj q̈ + Mb q̇ + Mc q − Feq = r`, to `tolerance` relative to each row's scale.
-pub fn matrix_form<const N: usize, M: Model<N>>(model: &M, s: &State<N>, tolerance: f64) -> Result<(), String> {
+pub fn matrix_form<const N: usize, M: Model<N>>(
+    model: &M,
+    s: &State<N>,
+    tolerance: f64,
+) -> Result<(), String> {
     let m = matrices(model, s);
     let r = residual(model, s.t, &s.q, &s.qd, &s.qdd);
     let form = m.mj * s.qdd + m.mb * s.qd + m.mc * s.q - m.feq;
     let scale = row_scales(&m, s);
-    compare_rows(model, &r, &form, &scale, tolerance, "residual vs matrix form")
+    compare_rows(
+        model,
+        &r,
+        &form,
+        &scale,
+        tolerance,
+        "residual vs matrix form",
+    )
 }
 
 fn compare_rows<const N: usize, M: Model<N>>(
@@ -57,7 +68,7 @@ fn compare_rows<const N: usize, M: Model<N>>(
     let names = model.coordinates();
     for i in 0..N {
         let error = (a[i] - b[i]).abs();
-        if !(error <= tolerance * scale[i].max(f64::MIN_POSITIVE)) {
+        if error.is_nan() || error > tolerance * scale[i].max(f64::MIN_POSITIVE) {
             return Err(format!(
                 "{what}: row {} differs by {error:e} (values {:e} and {:e}, row scale {:e})",
                 names[i], a[i], b[i], scale[i]
@@ -69,7 +80,11 @@ fn compare_rows<const N: usize, M: Model<N>>(
 
 /// The accelerations from `acceleration` make the residual vanish, to `tolerance` relative to
 /// the largest force of the model at that state.
-pub fn acceleration_solves<const N: usize, M: Model<N>>(model: &M, s: &State<N>, tolerance: f64) -> Result<(), String> {
+pub fn acceleration_solves<const N: usize, M: Model<N>>(
+    model: &M,
+    s: &State<N>,
+    tolerance: f64,
+) -> Result<(), String> {
     let mut qdd = SVector::zeros();
     model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
     let r = residual(model, s.t, &s.q, &s.qd, &qdd);
@@ -79,7 +94,9 @@ pub fn acceleration_solves<const N: usize, M: Model<N>>(model: &M, s: &State<N>,
     if worst <= tolerance * largest && qdd.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(format!("residual at the computed accelerations is {worst:e}, largest force {largest:e}"))
+        Err(format!(
+            "residual at the computed accelerations is {worst:e}, largest force {largest:e}"
+        ))
     }
 }
 
@@ -90,7 +107,10 @@ fn jacobians<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> Box<Jacobi
 }
 
 /// `Mj` equals `∂r/∂q̈` of the Jacobians.
-pub fn mass_matrix_is_jacobian<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> Result<(), String> {
+pub fn mass_matrix_is_jacobian<const N: usize, M: Model<N>>(
+    model: &M,
+    s: &State<N>,
+) -> Result<(), String> {
     let m = matrices(model, s);
     let j = jacobians(model, s);
     let difference = (m.mj - j.dr_dqdd).amax();
@@ -98,7 +118,9 @@ pub fn mass_matrix_is_jacobian<const N: usize, M: Model<N>>(model: &M, s: &State
     if difference <= 1e-14 * scale {
         Ok(())
     } else {
-        Err(format!("Mj and dr/dq'' differ by {difference:e} (scale {scale:e})"))
+        Err(format!(
+            "Mj and dr/dq'' differ by {difference:e} (scale {scale:e})"
+        ))
     }
 }
 
@@ -119,7 +141,11 @@ fn component<const N: usize>(s: &mut State<N>, argument: Argument, k: usize) -> 
 }
 
 /// Central finite differences of the residual along each coordinate of one argument.
-fn finite_difference<const N: usize, M: Model<N>>(model: &M, s: &State<N>, argument: Argument) -> SMatrix<f64, N, N> {
+fn finite_difference<const N: usize, M: Model<N>>(
+    model: &M,
+    s: &State<N>,
+    argument: Argument,
+) -> SMatrix<f64, N, N> {
     let mut fd = SMatrix::<f64, N, N>::zeros();
     for k in 0..N {
         let mut plus = s.clone();
@@ -159,7 +185,7 @@ pub fn jacobians_match_finite_differences<const N: usize, M: Model<N>>(
             let scale = analytic.row(i).amax().max(fd.row(i).amax());
             for k in 0..N {
                 let error = (analytic[(i, k)] - fd[(i, k)]).abs();
-                if !(error <= tolerance * scale) {
+                if error.is_nan() || error > tolerance * scale {
                     return Err(format!(
                         "{label}[{}, {}]: analytic {:e}, finite difference {:e} (row scale {scale:e})",
                         names[i],
@@ -177,7 +203,11 @@ pub fn jacobians_match_finite_differences<const N: usize, M: Model<N>>(
 /// Along the motion `(q̇, q̈)` with q̈ from `acceleration`, `dE/dt` vanishes (the model must be
 /// undamped and undriven): `∂E/∂q · q̇` and `∂E/∂q̇ · q̈` cancel to `tolerance` relative to the
 /// larger of the two.
-pub fn energy_is_conserved<const N: usize, M: Model<N>>(model: &M, s: &State<N>, tolerance: f64) -> Result<(), String> {
+pub fn energy_is_conserved<const N: usize, M: Model<N>>(
+    model: &M,
+    s: &State<N>,
+    tolerance: f64,
+) -> Result<(), String> {
     let mut qdd = SVector::zeros();
     model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
     // Central differences, Richardson-extrapolated. The step must be large against the round-off

@@ -97,7 +97,10 @@ pub fn smooth_cam<R: Rng>(rng: &mut R) -> CamParams {
         position: PositionLaw::Fourier {
             a0: lift / 2.0,
             a: vec![-lift / 2.0, rng.gen_range(-0.1..0.1) * lift],
-            b: vec![rng.gen_range(-0.1..0.1) * lift, rng.gen_range(-0.05..0.05) * lift],
+            b: vec![
+                rng.gen_range(-0.1..0.1) * lift,
+                rng.gen_range(-0.05..0.05) * lift,
+            ],
         },
         phase: rng.gen_range(0.0..2.0 * PI),
     }
@@ -109,15 +112,30 @@ pub fn cam<R: Rng>(rng: &mut R) -> CamParams {
     let lift = rng.gen_range(0.005..0.012);
     let position = match rng.gen_range(0..4) {
         0 | 1 => {
-            let laws = [Law::Cycloidal, Law::Poly345, Law::Poly4567, Law::ModifiedSine, Law::ModifiedTrapezoid];
+            let laws = [
+                Law::Cycloidal,
+                Law::Poly345,
+                Law::Poly4567,
+                Law::ModifiedSine,
+                Law::ModifiedTrapezoid,
+            ];
             let rise = rng.gen_range(60.0..120.0_f64).to_radians();
             let top = rng.gen_range(0.0..60.0_f64).to_radians();
             let back = rng.gen_range(60.0..120.0_f64).to_radians();
             PositionLaw::Profile(vec![
-                Segment::Rise { law: laws[rng.gen_range(0..laws.len())], angle: rise, lift },
+                Segment::Rise {
+                    law: laws[rng.gen_range(0..laws.len())],
+                    angle: rise,
+                    lift,
+                },
                 Segment::Dwell { angle: top },
-                Segment::Return { law: laws[rng.gen_range(0..laws.len())], angle: back },
-                Segment::Dwell { angle: 2.0 * PI - rise - top - back },
+                Segment::Return {
+                    law: laws[rng.gen_range(0..laws.len())],
+                    angle: back,
+                },
+                Segment::Dwell {
+                    angle: 2.0 * PI - rise - top - back,
+                },
             ])
         }
         2 => PositionLaw::Table(
@@ -134,7 +152,10 @@ pub fn cam<R: Rng>(rng: &mut R) -> CamParams {
             b: vec![0.05 * lift, -0.02 * lift],
         },
     };
-    CamParams { position, phase: rng.gen_range(0.0..2.0 * PI) }
+    CamParams {
+        position,
+        phase: rng.gen_range(0.0..2.0 * PI),
+    }
 }
 
 pub fn main<R: Rng>(rng: &mut R, damped: bool) -> MainParams {
@@ -159,10 +180,18 @@ pub fn additional<R: Rng>(rng: &mut R, damped: bool) -> AdditionalParams {
 }
 
 /// Bending stations spread along a shaft of length 1.2 m on the given supports.
-pub fn bending<const B: usize, R: Rng>(rng: &mut R, damped: bool, supports: &[(f64, SupportKind)]) -> BendingParams<B> {
+pub fn bending<const B: usize, R: Rng>(
+    rng: &mut R,
+    damped: bool,
+    supports: &[(f64, SupportKind)],
+) -> BendingParams<B> {
     let length = 1.2;
     BendingParams {
-        zeta: if damped { rng.gen_range(0.01..0.05) } else { 0.0 },
+        zeta: if damped {
+            rng.gen_range(0.01..0.05)
+        } else {
+            0.0
+        },
         stations: std::array::from_fn(|b| BendingStation {
             mass: rng.gen_range(0.5..1.5),
             at: length * (b as f64 + 0.5) / B as f64 + rng.gen_range(-0.01..0.01),
@@ -170,7 +199,13 @@ pub fn bending<const B: usize, R: Rng>(rng: &mut R, damped: bool, supports: &[(f
         shaft: Shaft::Beam(Beam {
             length,
             ei: rng.gen_range(5e3..1e4),
-            supports: supports.iter().map(|&(at, kind)| Support { at: at * length, kind }).collect(),
+            supports: supports
+                .iter()
+                .map(|&(at, kind)| Support {
+                    at: at * length,
+                    kind,
+                })
+                .collect(),
         }),
     }
 }

@@ -19,12 +19,32 @@ fn cargo(args: &[&str]) -> std::process::Output {
 #[test]
 fn a_no_std_crate_builds_with_the_macro_and_runtime() {
     let build = cargo(&["build", "--quiet"]);
-    assert!(build.status.success(), "{}", String::from_utf8_lossy(&build.stderr));
+    assert!(
+        build.status.success(),
+        "{}",
+        String::from_utf8_lossy(&build.stderr)
+    );
 
-    let tree = cargo(&["tree", "--edges", "normal,features,no-proc-macro", "--prefix", "none"]);
-    assert!(tree.status.success(), "{}", String::from_utf8_lossy(&tree.stderr));
+    let tree = cargo(&[
+        "tree",
+        "--edges",
+        "normal,features,no-proc-macro",
+        "--prefix",
+        "none",
+    ]);
+    assert!(
+        tree.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tree.stderr)
+    );
     let tree = String::from_utf8_lossy(&tree.stdout);
-    let with_std: Vec<&str> = tree.lines().filter(|l| l.contains("feature \"std\"")).collect();
+    let with_std: Vec<&str> = tree
+        .lines()
+        .filter(|l| l.contains("feature \"std\""))
+        .collect();
     assert!(with_std.is_empty(), "std is enabled by: {with_std:?}");
-    assert!(!tree.contains("nbm-core"), "nbm-core (std only) is linked:\n{tree}");
+    assert!(
+        !tree.contains("nbm-core"),
+        "nbm-core (std only) is linked:\n{tree}"
+    );
 }

@@ -3,11 +3,11 @@
 //! every analytic Jacobian equals central finite differences, and an undamped, undriven model
 //! conserves energy along its motion.
 
+use nbm::models::*;
 use nbm::oracle::{self, State};
 use nbm::random::Kind;
 use nbm::random_params;
 use nbm_runtime::beam::SupportKind;
-use nbm::models::*;
 use nbm_runtime::Model;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -17,7 +17,8 @@ const THREE_SUPPORTS: &[(f64, SupportKind)] = &[
     (0.5, SupportKind::Pinned),
     (1.0, SupportKind::Pinned),
 ];
-const TWO_BEARINGS: &[(f64, SupportKind)] = &[(0.0, SupportKind::Pinned), (1.0, SupportKind::Pinned)];
+const TWO_BEARINGS: &[(f64, SupportKind)] =
+    &[(0.0, SupportKind::Pinned), (1.0, SupportKind::Pinned)];
 const CANTILEVER: &[(f64, SupportKind)] = &[(0.0, SupportKind::Clamped)];
 
 const PARAMETER_SETS: usize = 10;
@@ -52,7 +53,8 @@ fn check_conservative<const N: usize, M: Model<N>>(models: impl Fn(&mut StdRng) 
     for _ in 0..PARAMETER_SETS {
         let model = models(&mut rng);
         for _ in 0..STATES_PER_SET {
-            let s: State<N> = nbm::random::state_at_speed(&mut rng, &model.coordinates(), 2.0..10.0);
+            let s: State<N> =
+                nbm::random::state_at_speed(&mut rng, &model.coordinates(), 2.0..10.0);
             if let Err(e) = oracle::energy_is_conserved(&model, &s, 1e-8) {
                 panic!("{e}\nat {s:?}");
             }
@@ -80,12 +82,27 @@ oracle_tests!(table1_c, table1_c_energy, TableC, TableCParams, 3);
 oracle_tests!(table1_d, table1_d_energy, TableD, TableDParams, 4, bending: CANTILEVER);
 oracle_tests!(table1_e, table1_e_energy, TableE, TableEParams, 5);
 oracle_tests!(camshaft16, camshaft16_energy, Camshaft16, Camshaft16Params, 6, bending: TWO_BEARINGS);
-oracle_tests!(cam_on_motor, cam_on_motor_energy, CamOnMotor, CamOnMotorParams, 7);
-oracle_tests!(long_branch, long_branch_energy, LongBranch, LongBranchParams, 8);
+oracle_tests!(
+    cam_on_motor,
+    cam_on_motor_energy,
+    CamOnMotor,
+    CamOnMotorParams,
+    7
+);
+oracle_tests!(
+    long_branch,
+    long_branch_energy,
+    LongBranch,
+    LongBranchParams,
+    8
+);
 oracle_tests!(no_cam, no_cam_energy, NoCam, NoCamParams, 9);
 oracle_tests!(three_supports, three_supports_energy, ThreeSupports, ThreeSupportsParams, 10, bending: THREE_SUPPORTS);
 
 #[test]
 fn camshaft16_with_its_own_parameters() {
-    check_forced(|_| Camshaft16::new(Camshaft16Params::default()).unwrap(), 11);
+    check_forced(
+        |_| Camshaft16::new(Camshaft16Params::default()).unwrap(),
+        11,
+    );
 }

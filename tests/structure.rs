@@ -8,16 +8,25 @@ fn table1_degrees_of_freedom_and_coordinates() {
     assert_eq!(TableA::DOF, 5);
     assert_eq!(TableA::COORDINATES, ["phi0", "phi1", "phi2", "y1", "y2"]);
     assert_eq!(TableB::DOF, 7);
-    assert_eq!(TableB::COORDINATES, ["phi0", "phi1", "phi2", "y1", "y2", "w1", "w2"]);
+    assert_eq!(
+        TableB::COORDINATES,
+        ["phi0", "phi1", "phi2", "y1", "y2", "w1", "w2"]
+    );
     assert_eq!(TableC::DOF, 7);
-    assert_eq!(TableC::COORDINATES, ["phi0", "phi1", "phi2", "y1", "y2", "z1", "z2"]);
+    assert_eq!(
+        TableC::COORDINATES,
+        ["phi0", "phi1", "phi2", "y1", "y2", "z1", "z2"]
+    );
     assert_eq!(TableD::DOF, 9);
     assert_eq!(
         TableD::COORDINATES,
         ["phi0", "phi1", "phi2", "y1", "y2", "z1", "z2", "w1", "w2"]
     );
     assert_eq!(TableE::DOF, 7);
-    assert_eq!(TableE::COORDINATES, ["phi0", "phi1", "phi2", "y1.1", "y1.2", "y2", "z2"]);
+    assert_eq!(
+        TableE::COORDINATES,
+        ["phi0", "phi1", "phi2", "y1.1", "y1.2", "y2", "z2"]
+    );
 }
 
 #[test]
@@ -47,13 +56,19 @@ fn irregular_models_name_chains_and_skip_missing_elements() {
 /// The symbolic form of Table 1 (a), checked by hand against SPEC §4.
 #[test]
 fn table1_a_symbolic_model() {
-    assert_eq!(TableA::EQUATIONS_TEXT, include_str!("snapshots/table1_a.txt"));
+    assert_eq!(
+        TableA::EQUATIONS_TEXT,
+        include_str!("snapshots/table1_a.txt")
+    );
 }
 
 /// Table 1 (e): two main masses, an additional mass, in LaTeX.
 #[test]
 fn table1_e_symbolic_model_in_latex() {
-    assert_eq!(TableE::EQUATIONS_LATEX, include_str!("snapshots/table1_e.tex"));
+    assert_eq!(
+        TableE::EQUATIONS_LATEX,
+        include_str!("snapshots/table1_e.tex")
+    );
 }
 
 #[test]
@@ -69,8 +84,14 @@ fn camshaft16_symbolic_model_has_every_equation() {
     assert_eq!(bending_stiffness, 16 * 16);
     // Every cam contact force acts on its station through Π′.
     for j in 1..=16 {
-        assert!(text.contains(&format!("r[phi{j}] = J{j}*phi{j}''")), "station {j}");
-        assert!(text.contains(&format!("F{j}*P'{j}")), "contact force of branch {j}");
+        assert!(
+            text.contains(&format!("r[phi{j}] = J{j}*phi{j}''")),
+            "station {j}"
+        );
+        assert!(
+            text.contains(&format!("F{j}*P'{j}")),
+            "contact force of branch {j}"
+        );
     }
 }
 
@@ -89,5 +110,9 @@ fn the_descriptor_file_is_a_build_dependency() {
         .filter(|entry| entry.path().extension().is_some_and(|e| e == "d"))
         .filter_map(|entry| std::fs::read_to_string(entry.path()).ok())
         .any(|depinfo| depinfo.contains("examples/models/camshaft16.yaml"));
-    assert!(listed, "no dep-info of the nbm library in {} lists the descriptor", deps.display());
+    assert!(
+        listed,
+        "no dep-info of the nbm library in {} lists the descriptor",
+        deps.display()
+    );
 }

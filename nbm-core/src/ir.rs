@@ -261,10 +261,9 @@ impl Ir {
             Force::Shaft(s) => Some((Param::ShaftStiffness(s), Param::ShaftDamping(s))),
             Force::Chain(i) => Some((Param::ChainStiffness(i), Param::ChainDamping(i))),
             Force::Closing(i) => Some((Param::ClosingStiffness(i), Param::ClosingDamping(i))),
-            Force::Additional(a) => Some((
-                Param::AdditionalStiffness(a),
-                Param::AdditionalDamping(a),
-            )),
+            Force::Additional(a) => {
+                Some((Param::AdditionalStiffness(a), Param::AdditionalDamping(a)))
+            }
             Force::Drive | Force::Bending(_) => None,
         }
     }
@@ -298,9 +297,19 @@ impl Ir {
                 let b = Some(Param::ClosingDamping(i));
                 terms.push(term(false, c, Factor::Lift(cam), Var::One));
                 terms.push(term(false, c, Factor::One, Var::Pos(y)));
-                terms.push(term(false, b, Factor::Slope(cam), Var::Vel(self.cam_coord(cam))));
+                terms.push(term(
+                    false,
+                    b,
+                    Factor::Slope(cam),
+                    Var::Vel(self.cam_coord(cam)),
+                ));
                 terms.push(term(false, b, Factor::One, Var::Vel(y)));
-                terms.push(term(false, Some(Param::ClosingForce(i)), Factor::One, Var::One));
+                terms.push(term(
+                    false,
+                    Some(Param::ClosingForce(i)),
+                    Factor::One,
+                    Var::One,
+                ));
             }
             Force::Bending(b) => {
                 for (l, other) in self.layout.bendings.iter().enumerate() {
@@ -361,7 +370,11 @@ impl Ir {
             for mut t in self.force_terms(usage.force) {
                 t.negative ^= usage.negative;
                 if let Some(cam) = usage.through_cam {
-                    debug_assert_eq!(t.factor, Factor::One, "a force through a cam has plain terms");
+                    debug_assert_eq!(
+                        t.factor,
+                        Factor::One,
+                        "a force through a cam has plain terms"
+                    );
                     t.factor = Factor::Slope(cam);
                 }
                 terms.push(t);

@@ -97,9 +97,7 @@ impl Notation<'_> {
             Param::ClosingStiffness(i) => self.symbol("c'", self.suffix(l.mains[i].coord)),
             Param::ClosingDamping(i) => self.symbol("b'", self.suffix(l.mains[i].coord)),
             Param::ClosingForce(i) => self.symbol("g", self.suffix(l.mains[i].coord)),
-            Param::AdditionalStiffness(a) => {
-                self.symbol("ca", self.suffix(l.additionals[a].coord))
-            }
+            Param::AdditionalStiffness(a) => self.symbol("ca", self.suffix(l.additionals[a].coord)),
             Param::AdditionalDamping(a) => self.symbol("ba", self.suffix(l.additionals[a].coord)),
             Param::BendingStiffness(a, b) => self.matrix_symbol("K", a, b),
             Param::BendingDamping(a, b) => self.matrix_symbol("B", a, b),
@@ -319,7 +317,8 @@ impl Notation<'_> {
         for row in &self.ir.rows {
             for t in self.ir.row_terms(row) {
                 let (block, col) = t.block();
-                let coefficient = self.product([t.param.map(|p| self.param(p)), self.factor(t.factor)]);
+                let coefficient =
+                    self.product([t.param.map(|p| self.param(p)), self.factor(t.factor)]);
                 // Feq collects the forcing terms with the sign of the right-hand side.
                 let negative = t.negative ^ (block == Block::Feq);
                 entries
@@ -336,7 +335,9 @@ impl Notation<'_> {
             (Block::Feq, "Feq"),
         ] {
             self.section(out, title);
-            for ((_, row, col), items) in entries.range((block, 0, 0)..=(block, usize::MAX, usize::MAX)) {
+            for ((_, row, col), items) in
+                entries.range((block, 0, 0)..=(block, usize::MAX, usize::MAX))
+            {
                 let label = format!("{block:?}");
                 let lhs = match (self.latex(), block) {
                     (false, Block::Feq) => format!("Feq[{}]", names[*row]),

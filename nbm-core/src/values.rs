@@ -67,10 +67,19 @@ impl LawName {
 /// One segment of a cam profile; angles in radians.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SegmentValue {
-    Dwell { angle: f64 },
-    Rise { law: LawName, angle: f64, lift: f64 },
+    Dwell {
+        angle: f64,
+    },
+    Rise {
+        law: LawName,
+        angle: f64,
+        lift: f64,
+    },
     /// Back to zero lift from the lift reached so far.
-    Return { law: LawName, angle: f64 },
+    Return {
+        law: LawName,
+        angle: f64,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -78,9 +87,15 @@ pub enum PositionValue {
     Profile(Vec<SegmentValue>),
     /// Lift samples at uniform angles over one revolution, starting at angle 0.
     Table(Vec<f64>),
-    Fourier { a0: f64, a: Vec<f64>, b: Vec<f64> },
+    Fourier {
+        a0: f64,
+        a: Vec<f64>,
+        b: Vec<f64>,
+    },
     /// `Π = ratio · φ`.
-    Linear { ratio: f64 },
+    Linear {
+        ratio: f64,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -7,8 +7,8 @@ use nbm_core::values::{
 };
 use nbm_core::yaml::{load, load_params, ParamsState};
 
-/// A copy of the workspace's `models/camshaft16.yaml` (kept here so that nbm-core tests stand
-/// alone).
+/// The 16-BM as first specified, a fixed fixture whose line numbers the tests rely on (the
+/// example's own `examples/models/camshaft16.yaml` is free to evolve).
 const CAMSHAFT16: &str = r#"# A 16-branch camshaft (the paper's study case shape): every branch typical, shaft bending on two
 # bearings. Values are plausible for a 30 mm steel camshaft driving 16 spring-closed followers.
 de:

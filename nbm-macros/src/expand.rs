@@ -51,9 +51,8 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
         .params
         .as_ref()
         .map(|p| crate::values::default_impl(ir, &params_name, p));
-    let params_doc = format!(
-        "Every parameter of [`{name}`], element by element in coordinate order (SPEC §3)."
-    );
+    let params_doc =
+        format!("Every parameter of [`{name}`], element by element in coordinate order (SPEC §3).");
     let model_doc = format!(
         "An n-BM with {} branches and {} degrees of freedom, compiled by `nbm_model!`.\n\n\
          Coordinates: `{}`.",
@@ -96,6 +95,7 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
             drive: ::nbm_runtime::drive::Drive,
         }
 
+        #[allow(clippy::all)]
         impl #name {
             /// Degrees of freedom, N.
             pub const DOF: usize = #n;
@@ -138,10 +138,17 @@ fn descriptor_yaml(ir: &Ir) -> String {
     };
     let de: Vec<String> = (0..rows).map(row).collect();
     let mut yaml = format!("de: [{}]\n", de.join(", "));
-    if l.branches.iter().any(|b| b.additionals > 0 && b.anchor != b.mains) {
+    if l.branches
+        .iter()
+        .any(|b| b.additionals > 0 && b.anchor != b.mains)
+    {
         let zeros = format!("{:?}", vec![0; l.branches.len() + 1]);
         let mut anchors = vec![0];
-        anchors.extend(l.branches.iter().map(|b| if b.additionals > 0 { b.anchor } else { 0 }));
+        anchors.extend(
+            l.branches
+                .iter()
+                .map(|b| if b.additionals > 0 { b.anchor } else { 0 }),
+        );
         let mut mve = vec![zeros.clone(), zeros.clone(), format!("{anchors:?}")];
         if l.four_rows {
             mve.push(zeros);
@@ -454,7 +461,11 @@ impl Emitter<'_> {
                 .map(|t| {
                     (
                         t.negative,
-                        product([t.param.map(|p| self.param(p)), self.factor(t.factor), Self::var(t.var)]),
+                        product([
+                            t.param.map(|p| self.param(p)),
+                            self.factor(t.factor),
+                            Self::var(t.var),
+                        ]),
                     )
                 })
                 .collect();
@@ -489,7 +500,11 @@ impl Emitter<'_> {
     /// `P̈` of each cam from the accelerations in `source`.
     fn cam_accelerations(&self, source: &TokenStream) -> TokenStream {
         let bindings = self.ir.layout.cams.iter().enumerate().map(|(c, cam)| {
-            let (ident, pdd, phi) = (Self::cam(c), format_ident!("lift_acc{c}"), index(cam.station));
+            let (ident, pdd, phi) = (
+                Self::cam(c),
+                format_ident!("lift_acc{c}"),
+                index(cam.station),
+            );
             quote! { let #pdd = #ident.d1 * #source[#phi] + #ident.d2 * qd[#phi] * qd[#phi]; }
         });
         quote! { #(#bindings)* }
@@ -603,9 +618,13 @@ impl Emitter<'_> {
     /// Analytic partials of every term: through its variable, and through its kinematic factor
     /// (Π → Π′ → Π″ → Π‴ along the cam angle, Π″ φ̇ along the cam speed, the drive's partials).
     fn jacobians(&self) -> TokenStream {
-        let mut entries: BTreeMap<(Partial, usize, usize), Vec<(bool, TokenStream)>> = BTreeMap::new();
+        let mut entries: BTreeMap<(Partial, usize, usize), Vec<(bool, TokenStream)>> =
+            BTreeMap::new();
         let mut add = |partial, col, row, negative, value| {
-            entries.entry((partial, col, row)).or_default().push((negative, value));
+            entries
+                .entry((partial, col, row))
+                .or_default()
+                .push((negative, value));
         };
         for row in &self.ir.rows {
             for t in self.ir.row_terms(row) {
@@ -619,7 +638,10 @@ impl Emitter<'_> {
                 let param = t.param.map(|p| self.param(p));
                 let var = Self::var(t.var);
                 let along_angle = |cam: usize, derivative: TokenStream| {
-                    (self.ir.cam_coord(cam), product([param.clone(), Some(derivative), var.clone()]))
+                    (
+                        self.ir.cam_coord(cam),
+                        product([param.clone(), Some(derivative), var.clone()]),
+                    )
                 };
                 match t.factor {
                     Factor::One => {}
@@ -641,8 +663,10 @@ impl Emitter<'_> {
                         add(Partial::Qd, col, row.coord, t.negative, value);
                     }
                     Factor::Drive => {
-                        let d_angle = product([param.clone(), Some(quote! { drive.d_angle }), var.clone()]);
-                        let d_speed = product([param.clone(), Some(quote! { drive.d_speed }), var.clone()]);
+                        let d_angle =
+                            product([param.clone(), Some(quote! { drive.d_angle }), var.clone()]);
+                        let d_speed =
+                            product([param.clone(), Some(quote! { drive.d_speed }), var.clone()]);
                         add(Partial::Q, 0, row.coord, t.negative, d_angle);
                         add(Partial::Qd, 0, row.coord, t.negative, d_speed);
                     }
@@ -691,8 +715,12 @@ impl Emitter<'_> {
             match force {
                 Force::Drive => {}
                 Force::Shaft(_) | Force::Chain(_) | Force::Additional(_) => {
-                    let Some((stiffness, _)) = self.ir.spring(force) else { continue };
-                    let Some(ends) = self.ir.ends(force) else { continue };
+                    let Some((stiffness, _)) = self.ir.spring(force) else {
+                        continue;
+                    };
+                    let Some(ends) = self.ir.ends(force) else {
+                        continue;
+                    };
                     let stiffness = self.param(stiffness);
                     let to = index(ends.to);
                     let stretch = match ends.from {

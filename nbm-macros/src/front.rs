@@ -30,10 +30,9 @@ pub struct Failure {
 
 pub fn lower(input: &Input) -> Result<Lowered, Failure> {
     match &input.source {
-        Source::Inline(inline) => lower_inline(input, inline).map_err(|errors| Failure {
-            errors,
-            file: None,
-        }),
+        Source::Inline(inline) => {
+            lower_inline(input, inline).map_err(|errors| Failure { errors, file: None })
+        }
         Source::File(path) => lower_file(path),
     }
 }

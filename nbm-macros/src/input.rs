@@ -94,7 +94,10 @@ fn parse_inline(content: ParseStream, brace: Span) -> syn::Result<Inline> {
             }
         };
         if slot.is_some() {
-            return Err(syn::Error::new(key.span(), format!("`{key}` is given twice")));
+            return Err(syn::Error::new(
+                key.span(),
+                format!("`{key}` is given twice"),
+            ));
         }
         *slot = Some(parse_matrix(content, &key.to_string())?);
         if !content.is_empty() {
@@ -115,7 +118,9 @@ fn parse_matrix(input: ParseStream, what: &str) -> syn::Result<SpannedMatrix> {
     let mut rows = Vec::new();
     while !content.is_empty() {
         if !content.peek(syn::token::Bracket) {
-            return Err(content.error(format!("each row of `{what}` must be a list in brackets, e.g. [1, 1, 0]")));
+            return Err(content.error(format!(
+                "each row of `{what}` must be a list in brackets, e.g. [1, 1, 0]"
+            )));
         }
         let row;
         let row_bracket = bracketed!(row in content);
@@ -147,12 +152,15 @@ fn entry_value(expr: &Expr, what: &str) -> syn::Result<i64> {
         )
     };
     match expr {
-        Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(int), .. }) => {
-            int.base10_parse::<i64>().map_err(|_| not_integer())
-        }
-        Expr::Unary(syn::ExprUnary { op: syn::UnOp::Neg(_), expr: inner, .. }) => {
-            entry_value(inner, what).map(|v| -v)
-        }
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(int),
+            ..
+        }) => int.base10_parse::<i64>().map_err(|_| not_integer()),
+        Expr::Unary(syn::ExprUnary {
+            op: syn::UnOp::Neg(_),
+            expr: inner,
+            ..
+        }) => entry_value(inner, what).map(|v| -v),
         _ => Err(not_integer()),
     }
 }

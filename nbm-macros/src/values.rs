@@ -32,6 +32,7 @@ pub fn from_values(ir: &Ir, name: &Ident, params_name: &Ident) -> TokenStream {
         .then(|| quote! { bending: nbm::bending_params(values.bending.as_ref())?, });
     quote! {
         ::nbm_runtime::__private::with_std! {
+            #[allow(clippy::all)]
             impl #params_name {
                 /// Parameters from YAML: a bare `params` mapping, or a whole descriptor whose
                 /// structure must be this model's.
@@ -87,11 +88,11 @@ fn damping(value: DampingValue) -> TokenStream {
         DampingValue::Zeta(z) => {
             let z = num(z);
             quote! { #p::Damping::Zeta(#z) }
-        },
+        }
         DampingValue::Coefficient(b) => {
             let b = num(b);
             quote! { #p::Damping::Coefficient(#b) }
-        },
+        }
     }
 }
 
@@ -117,7 +118,11 @@ fn position(value: &PositionValue) -> TokenStream {
                     let angle = num(angle);
                     quote! { #pos::Segment::Dwell { angle: #angle } }
                 }
-                SegmentValue::Rise { law: l, angle, lift } => {
+                SegmentValue::Rise {
+                    law: l,
+                    angle,
+                    lift,
+                } => {
                     let (l, angle, lift) = (law(l), num(angle), num(lift));
                     quote! { #pos::Segment::Rise { law: #l, angle: #angle, lift: #lift } }
                 }
@@ -154,11 +159,16 @@ pub fn default_impl(ir: &Ir, params_name: &Ident, values: &ResolvedParams) -> To
             let m = num(m);
             quote! { ::nbm_runtime::drive::Drive::Constant(#m) }
         }
-        DriveValue::Linear { torque, speed, slope } => {
+        DriveValue::Linear {
+            torque,
+            speed,
+            slope,
+        } => {
             let (torque, speed, slope) = (num(torque), num(speed), num(slope));
             quote! {
-            ::nbm_runtime::drive::Drive::Linear { torque: #torque, speed: #speed, slope: #slope }
-        }}
+                ::nbm_runtime::drive::Drive::Linear { torque: #torque, speed: #speed, slope: #slope }
+            }
+        }
     };
     let stations = values.stations.iter().map(|s| {
         let (inertia, stiffness, d) = (num(s.inertia), num(s.stiffness), damping(s.damping));
@@ -231,6 +241,7 @@ pub fn default_impl(ir: &Ir, params_name: &Ident, values: &ResolvedParams) -> To
         });
     quote! {
         /// The parameters written in the descriptor.
+        #[allow(clippy::all)]
         impl ::core::default::Default for #params_name {
             fn default() -> Self {
                 Self {

@@ -2,11 +2,11 @@
 
 pub use alloc::vec::Vec;
 
+use crate::drive::Drive;
+use crate::params::ParamError;
 pub use crate::params::{
     bending, cam, damping_coefficient, finite, non_negative, positive, Bending,
 };
-use crate::drive::Drive;
-use crate::params::ParamError;
 
 pub fn validate_drive(drive: &Drive, element: &str) -> Result<(), ParamError> {
     drive.validate(element)

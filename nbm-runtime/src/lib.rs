@@ -19,14 +19,14 @@ pub mod position;
 #[doc(hidden)]
 pub mod __private;
 
+pub use beam::{Beam, BeamError, Support, SupportKind};
+pub use drive::{Drive, DriveLaw, Torque};
+#[cfg(feature = "std")]
+pub use load::LoadError;
 pub use model::{Jacobians, Matrices, Model};
 pub use nalgebra;
 pub use nbm_macros::nbm_model;
 pub use params::ParamError;
-#[cfg(feature = "std")]
-pub use load::LoadError;
-pub use beam::{Beam, BeamError, Support, SupportKind};
-pub use drive::{Drive, DriveLaw, Torque};
 pub use params::{
     AdditionalParams, Bending, BendingParams, BendingStation, CamParams, ClosingParams, Damping,
     MainParams, MotorParams, Problem, Shaft, StationParams,

@@ -8,9 +8,9 @@ use std::vec::Vec;
 use nalgebra::DMatrix;
 use nbm_core::params::ParamsSpec;
 use nbm_core::values::{
-    AdditionalValues, BendingStationValues, BendingValues, CamValues, DampingValue, DriveValue, LawName, MainValues,
-    MotorValues, PositionValue, ResolvedParams, SegmentValue, ShaftValue, StationValues,
-    SupportKindValue,
+    AdditionalValues, BendingStationValues, BendingValues, CamValues, DampingValue, DriveValue,
+    LawName, MainValues, MotorValues, PositionValue, ResolvedParams, SegmentValue, ShaftValue,
+    StationValues, SupportKindValue,
 };
 use nbm_core::yaml::{self, SourceError};
 use nbm_core::Layout;

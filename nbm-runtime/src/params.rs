@@ -274,15 +274,24 @@ pub fn bending<const B: usize>(
     params: &BendingParams<B>,
     names: [&str; B],
 ) -> Result<Bending<B>, ParamError> {
-    let (masses, stiffness, damping) =
-        bending_matrices(&params.stations, &params.shaft, params.zeta, &names)?;
-    let mut fixed = [0.0; B];
-    fixed.copy_from_slice(&masses);
+    let matrices = bending_matrices(&params.stations, &params.shaft, params.zeta, &names)?;
+    let mut masses = [0.0; B];
+    masses.copy_from_slice(&matrices.masses);
     Ok(Bending {
-        masses: fixed,
-        stiffness: to_static(&stiffness),
-        damping: to_static(&damping),
+        masses,
+        stiffness: to_static(&matrices.stiffness),
+        damping: to_static(&matrices.damping),
     })
+}
+
+/// Validated bending data for any number of stations (see [`bending_matrices`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BendingMatrices {
+    pub masses: Vec<f64>,
+    /// K = α⁻¹.
+    pub stiffness: DMatrix<f64>,
+    /// B = 2ζ M^½ (M^-½ K M^-½)^½ M^½.
+    pub damping: DMatrix<f64>,
 }
 
 /// Masses, stiffness K = α⁻¹ and damping B of any number of bending stations, named by `names`.
@@ -296,7 +305,7 @@ pub fn bending_matrices(
     shaft: &Shaft,
     zeta: f64,
     names: &[&str],
-) -> Result<(Vec<f64>, DMatrix<f64>, DMatrix<f64>), ParamError> {
+) -> Result<BendingMatrices, ParamError> {
     let b = stations.len();
     let shaft_name = names.first().copied().unwrap_or("bending");
     let mut masses = Vec::with_capacity(b);
@@ -369,7 +378,11 @@ pub fn bending_matrices(
     let inverse = alpha.cholesky().ok_or_else(not_definite)?.inverse();
     let stiffness = (&inverse + inverse.transpose()) * 0.5;
     let damping = modal_damping(&stiffness, &masses, zeta);
-    Ok((masses, stiffness, damping))
+    Ok(BendingMatrices {
+        masses,
+        stiffness,
+        damping,
+    })
 }
 
 /// The B×B matrix held in `matrix`; an entry it lacks (a size checked elsewhere) reads as NaN.
