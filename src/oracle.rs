@@ -31,6 +31,12 @@ pub fn row_scales<const N: usize>(m: &Matrices<N>, s: &State<N>) -> SVector<f64,
     m.mj.abs() * s.qdd.abs() + m.mb.abs() * s.qd.abs() + m.mc.abs() * s.q.abs() + m.feq.abs()
 }
 
+fn accelerations<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> SVector<f64, N> {
+    let mut qdd = SVector::zeros();
+    model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
+    qdd
+}
+
 fn matrices<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> Box<Matrices<N>> {
     let mut m = Box::new(Matrices::zeros());
     model.matrices(s.t, &s.q, &s.qd, &mut m);
@@ -85,8 +91,7 @@ pub fn acceleration_solves<const N: usize, M: Model<N>>(
     s: &State<N>,
     tolerance: f64,
 ) -> Result<(), String> {
-    let mut qdd = SVector::zeros();
-    model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
+    let qdd = accelerations(model, s);
     let r = residual(model, s.t, &s.q, &s.qd, &qdd);
     let solved = State { qdd, ..s.clone() };
     let largest = row_scales(&matrices(model, &solved), &solved).max();
@@ -208,8 +213,7 @@ pub fn energy_is_conserved<const N: usize, M: Model<N>>(
     s: &State<N>,
     tolerance: f64,
 ) -> Result<(), String> {
-    let mut qdd = SVector::zeros();
-    model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
+    let qdd = accelerations(model, s);
     // Central differences, Richardson-extrapolated. The step must be large against the round-off
     // of E, which holds the kinetic energy of the whole shaft, and small against the variation of
     // the position functions (smooth over it: the conservative test models use Fourier cams).

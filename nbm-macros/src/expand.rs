@@ -573,6 +573,7 @@ impl Emitter<'_> {
     }
 
     fn matrices(&self) -> TokenStream {
+        let n = index(self.ir.dof());
         let mut entries: BTreeMap<(u8, usize, usize), Vec<(bool, TokenStream)>> = BTreeMap::new();
         for row in &self.ir.rows {
             for t in self.ir.row_terms(row) {
@@ -603,14 +604,14 @@ impl Emitter<'_> {
         quote! {
             #cams
             let drive = self.drive.torque(t, q[0], qd[0]);
-            out.mj.fill(0.0);
-            out.mb.fill(0.0);
-            out.mc.fill(0.0);
-            out.feq.fill(0.0);
             let mj = &mut out.mj.data.0;
             let mb = &mut out.mb.data.0;
             let mc = &mut out.mc.data.0;
             let [feq] = &mut out.feq.data.0;
+            *mj = [[0.0; #n]; #n];
+            *mb = [[0.0; #n]; #n];
+            *mc = [[0.0; #n]; #n];
+            *feq = [0.0; #n];
             #(#writes)*
         }
     }
@@ -618,6 +619,7 @@ impl Emitter<'_> {
     /// Analytic partials of every term: through its variable, and through its kinematic factor
     /// (Π → Π′ → Π″ → Π‴ along the cam angle, Π″ φ̇ along the cam speed, the drive's partials).
     fn jacobians(&self) -> TokenStream {
+        let n = index(self.ir.dof());
         let mut entries: BTreeMap<(Partial, usize, usize), Vec<(bool, TokenStream)>> =
             BTreeMap::new();
         let mut add = |partial, col, row, negative, value| {
@@ -687,12 +689,12 @@ impl Emitter<'_> {
         quote! {
             #cams
             let drive = self.drive.torque(t, q[0], qd[0]);
-            out.dr_dq.fill(0.0);
-            out.dr_dqd.fill(0.0);
-            out.dr_dqdd.fill(0.0);
             let dq = &mut out.dr_dq.data.0;
             let dqd = &mut out.dr_dqd.data.0;
             let dqdd = &mut out.dr_dqdd.data.0;
+            *dq = [[0.0; #n]; #n];
+            *dqd = [[0.0; #n]; #n];
+            *dqdd = [[0.0; #n]; #n];
             #(#writes)*
         }
     }
