@@ -8,7 +8,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nbm::baseline::DenseModel;
 use nbm::models::Camshaft16;
-use nbm_runtime::nalgebra::{DVector, SVector};
+use nbm_runtime::nalgebra::SVector;
 use nbm_runtime::{Jacobians, Matrices, Model};
 use rand::SeedableRng;
 
@@ -17,64 +17,48 @@ fn camshaft16(c: &mut Criterion) {
     let dense = DenseModel::from_yaml(include_str!("../examples/models/camshaft16.yaml"))
         .expect("valid descriptor");
     let mut rng = rand::rngs::StdRng::seed_from_u64(16);
-    let s = nbm::random::state(&mut rng, &Camshaft16::COORDINATES);
-    let (q, qd, qdd) = (
-        DVector::from_column_slice(s.q.as_slice()),
-        DVector::from_column_slice(s.qd.as_slice()),
-        DVector::from_column_slice(s.qdd.as_slice()),
-    );
+    let state = nbm::random::state(&mut rng, &Camshaft16::COORDINATES);
+    let (q, qd, qdd) = (state.q.clone(), state.qd.clone(), state.qdd.clone());
+    let (fq, fqd, fqdd) = state.fixed::<65>();
+    let t = state.t;
     let mut out = SVector::<f64, 65>::zeros();
     let mut matrices = Box::new(Matrices::<65>::zeros());
     let mut jacobians = Box::new(Jacobians::<65>::zeros());
 
     let mut group = c.benchmark_group("camshaft16");
     group.bench_function("acceleration/generated", |b| {
-        b.iter(|| model.acceleration(black_box(s.t), black_box(&s.q), black_box(&s.qd), &mut out))
+        b.iter(|| model.acceleration(black_box(t), black_box(&fq), black_box(&fqd), &mut out))
     });
     group.bench_function("acceleration/dense_lu", |b| {
-        b.iter(|| dense.acceleration(black_box(s.t), black_box(&q), black_box(&qd)))
+        b.iter(|| dense.acceleration(black_box(t), black_box(&q), black_box(&qd)))
     });
     group.bench_function("residual/generated", |b| {
         b.iter(|| {
             model.residual(
-                black_box(s.t),
-                black_box(&s.q),
-                black_box(&s.qd),
-                black_box(&s.qdd),
+                black_box(t),
+                black_box(&fq),
+                black_box(&fqd),
+                black_box(&fqdd),
                 &mut out,
             )
         })
     });
     group.bench_function("residual/dense", |b| {
-        b.iter(|| {
-            dense.residual(
-                black_box(s.t),
-                black_box(&q),
-                black_box(&qd),
-                black_box(&qdd),
-            )
-        })
+        b.iter(|| dense.residual(black_box(t), black_box(&q), black_box(&qd), black_box(&qdd)))
     });
     group.bench_function("matrices/generated", |b| {
-        b.iter(|| {
-            model.matrices(
-                black_box(s.t),
-                black_box(&s.q),
-                black_box(&s.qd),
-                &mut matrices,
-            )
-        })
+        b.iter(|| model.matrices(black_box(t), black_box(&fq), black_box(&fqd), &mut matrices))
     });
     group.bench_function("matrices/dense", |b| {
-        b.iter(|| dense.matrices(black_box(s.t), black_box(&q), black_box(&qd)))
+        b.iter(|| dense.matrices(black_box(t), black_box(&q), black_box(&qd)))
     });
     group.bench_function("jacobians/generated", |b| {
         b.iter(|| {
             model.jacobians(
-                black_box(s.t),
-                black_box(&s.q),
-                black_box(&s.qd),
-                black_box(&s.qdd),
+                black_box(t),
+                black_box(&fq),
+                black_box(&fqd),
+                black_box(&fqdd),
                 &mut jacobians,
             )
         })

@@ -4,6 +4,7 @@
 //! benchmarks compare against.
 
 pub mod baseline;
+pub mod descriptors;
 pub mod models;
 pub mod oracle;
 pub mod random;

@@ -1,78 +1,146 @@
 //! Checks of a model against independent truth. Each returns the worst violation found, so that
 //! a failing test says which entry, by how much and against what scale.
+//!
+//! The checks run on [`Evaluate`], which generated models (through [`Generated`]) and
+//! `DynamicModel` both implement, so one set of oracles keeps both honest.
 
-use nbm_runtime::nalgebra::{SMatrix, SVector};
-use nbm_runtime::{Jacobians, Matrices, Model};
+use nbm_runtime::nalgebra::{DMatrix, DVector, SVector};
+use nbm_runtime::{DynamicJacobians, DynamicMatrices, DynamicModel, Jacobians, Matrices, Model};
 
 /// A state `(t, q, q̇, q̈)`.
 #[derive(Clone, Debug)]
-pub struct State<const N: usize> {
+pub struct State {
     pub t: f64,
-    pub q: SVector<f64, N>,
-    pub qd: SVector<f64, N>,
-    pub qdd: SVector<f64, N>,
+    pub q: DVector<f64>,
+    pub qd: DVector<f64>,
+    pub qdd: DVector<f64>,
 }
 
-fn residual<const N: usize, M: Model<N>>(
-    model: &M,
-    t: f64,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    qdd: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    let mut r = SVector::zeros();
-    model.residual(t, q, qd, qdd, &mut r);
-    r
+impl State {
+    /// The state as fixed-size vectors `(q, q̇, q̈)` for a generated model.
+    pub fn fixed<const N: usize>(&self) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
+        (fixed(&self.q), fixed(&self.qd), fixed(&self.qdd))
+    }
+}
+
+/// A model's methods on dynamic vectors.
+pub trait Evaluate {
+    fn names(&self) -> Vec<String>;
+    fn residual(&self, s: &State) -> DVector<f64>;
+    fn acceleration(&self, s: &State) -> DVector<f64>;
+    fn matrices(&self, s: &State) -> DynamicMatrices;
+    fn jacobians(&self, s: &State) -> DynamicJacobians;
+    fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64;
+}
+
+/// A generated model seen through [`Evaluate`].
+pub struct Generated<'a, M, const N: usize>(pub &'a M);
+
+fn fixed<const N: usize>(v: &DVector<f64>) -> SVector<f64, N> {
+    SVector::from_column_slice(v.as_slice())
+}
+
+fn dynamic<const R: usize, const C: usize>(
+    m: &nbm_runtime::nalgebra::SMatrix<f64, R, C>,
+) -> DMatrix<f64> {
+    DMatrix::from_column_slice(R, C, m.as_slice())
+}
+
+impl<const N: usize, M: Model<N>> Evaluate for Generated<'_, M, N> {
+    fn names(&self) -> Vec<String> {
+        self.0.coordinates().iter().map(|s| s.to_string()).collect()
+    }
+
+    fn residual(&self, s: &State) -> DVector<f64> {
+        let mut r = SVector::<f64, N>::zeros();
+        self.0
+            .residual(s.t, &fixed(&s.q), &fixed(&s.qd), &fixed(&s.qdd), &mut r);
+        DVector::from_column_slice(r.as_slice())
+    }
+
+    fn acceleration(&self, s: &State) -> DVector<f64> {
+        let mut qdd = SVector::<f64, N>::zeros();
+        self.0
+            .acceleration(s.t, &fixed(&s.q), &fixed(&s.qd), &mut qdd);
+        DVector::from_column_slice(qdd.as_slice())
+    }
+
+    fn matrices(&self, s: &State) -> DynamicMatrices {
+        let mut m = Box::new(Matrices::<N>::zeros());
+        self.0.matrices(s.t, &fixed(&s.q), &fixed(&s.qd), &mut m);
+        DynamicMatrices {
+            mj: dynamic(&m.mj),
+            mb: dynamic(&m.mb),
+            mc: dynamic(&m.mc),
+            feq: DVector::from_column_slice(m.feq.as_slice()),
+        }
+    }
+
+    fn jacobians(&self, s: &State) -> DynamicJacobians {
+        let mut j = Box::new(Jacobians::<N>::zeros());
+        self.0
+            .jacobians(s.t, &fixed(&s.q), &fixed(&s.qd), &fixed(&s.qdd), &mut j);
+        DynamicJacobians {
+            dr_dq: dynamic(&j.dr_dq),
+            dr_dqd: dynamic(&j.dr_dqd),
+            dr_dqdd: dynamic(&j.dr_dqdd),
+        }
+    }
+
+    fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        self.0.energy(&fixed(q), &fixed(qd))
+    }
+}
+
+impl Evaluate for DynamicModel {
+    fn names(&self) -> Vec<String> {
+        self.coordinates().to_vec()
+    }
+
+    fn residual(&self, s: &State) -> DVector<f64> {
+        let mut r = DVector::zeros(self.dof());
+        DynamicModel::residual(self, s.t, &s.q, &s.qd, &s.qdd, &mut r);
+        r
+    }
+
+    fn acceleration(&self, s: &State) -> DVector<f64> {
+        let mut qdd = DVector::zeros(self.dof());
+        DynamicModel::acceleration(self, s.t, &s.q, &s.qd, &mut qdd);
+        qdd
+    }
+
+    fn matrices(&self, s: &State) -> DynamicMatrices {
+        let mut m = DynamicMatrices::zeros(self.dof());
+        DynamicModel::matrices(self, s.t, &s.q, &s.qd, &mut m);
+        m
+    }
+
+    fn jacobians(&self, s: &State) -> DynamicJacobians {
+        let mut j = DynamicJacobians::zeros(self.dof());
+        DynamicModel::jacobians(self, s.t, &s.q, &s.qd, &s.qdd, &mut j);
+        j
+    }
+
+    fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        DynamicModel::energy(self, q, qd)
+    }
 }
 
 /// The size of the terms of each row of the matrix form, `|Mj||q̈| + |Mb||q̇| + |Mc||q| + |Feq|`:
 /// the scale against which round-off in that row is judged.
-pub fn row_scales<const N: usize>(m: &Matrices<N>, s: &State<N>) -> SVector<f64, N> {
+pub fn row_scales(m: &DynamicMatrices, s: &State) -> DVector<f64> {
     m.mj.abs() * s.qdd.abs() + m.mb.abs() * s.qd.abs() + m.mc.abs() * s.q.abs() + m.feq.abs()
 }
 
-fn accelerations<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> SVector<f64, N> {
-    let mut qdd = SVector::zeros();
-    model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
-    qdd
-}
-
-fn matrices<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> Box<Matrices<N>> {
-    let mut m = Box::new(Matrices::zeros());
-    model.matrices(s.t, &s.q, &s.qd, &mut m);
-    m
-}
-
-/// `Mj q̈ + Mb q̇ + Mc q − Feq = r`, to `tolerance` relative to each row's scale.
-pub fn matrix_form<const N: usize, M: Model<N>>(
-    model: &M,
-    s: &State<N>,
-    tolerance: f64,
-) -> Result<(), String> {
-    let m = matrices(model, s);
-    let r = residual(model, s.t, &s.q, &s.qd, &s.qdd);
-    let form = m.mj * s.qdd + m.mb * s.qd + m.mc * s.q - m.feq;
-    let scale = row_scales(&m, s);
-    compare_rows(
-        model,
-        &r,
-        &form,
-        &scale,
-        tolerance,
-        "residual vs matrix form",
-    )
-}
-
-fn compare_rows<const N: usize, M: Model<N>>(
-    model: &M,
-    a: &SVector<f64, N>,
-    b: &SVector<f64, N>,
-    scale: &SVector<f64, N>,
+fn compare_rows(
+    names: &[String],
+    a: &DVector<f64>,
+    b: &DVector<f64>,
+    scale: &DVector<f64>,
     tolerance: f64,
     what: &str,
 ) -> Result<(), String> {
-    let names = model.coordinates();
-    for i in 0..N {
+    for i in 0..a.len() {
         let error = (a[i] - b[i]).abs();
         if error.is_nan() || error > tolerance * scale[i].max(f64::MIN_POSITIVE) {
             return Err(format!(
@@ -84,19 +152,33 @@ fn compare_rows<const N: usize, M: Model<N>>(
     Ok(())
 }
 
+/// `Mj q̈ + Mb q̇ + Mc q − Feq = r`, to `tolerance` relative to each row's scale.
+pub fn matrix_form(model: &impl Evaluate, s: &State, tolerance: f64) -> Result<(), String> {
+    let m = model.matrices(s);
+    let r = model.residual(s);
+    let form = &m.mj * &s.qdd + &m.mb * &s.qd + &m.mc * &s.q - &m.feq;
+    let scale = row_scales(&m, s);
+    compare_rows(
+        &model.names(),
+        &r,
+        &form,
+        &scale,
+        tolerance,
+        "residual vs matrix form",
+    )
+}
+
 /// The accelerations from `acceleration` make the residual vanish, to `tolerance` relative to
 /// the largest force of the model at that state.
-pub fn acceleration_solves<const N: usize, M: Model<N>>(
-    model: &M,
-    s: &State<N>,
-    tolerance: f64,
-) -> Result<(), String> {
-    let qdd = accelerations(model, s);
-    let r = residual(model, s.t, &s.q, &s.qd, &qdd);
-    let solved = State { qdd, ..s.clone() };
-    let largest = row_scales(&matrices(model, &solved), &solved).max();
+pub fn acceleration_solves(model: &impl Evaluate, s: &State, tolerance: f64) -> Result<(), String> {
+    let solved = State {
+        qdd: model.acceleration(s),
+        ..s.clone()
+    };
+    let r = model.residual(&solved);
+    let largest = row_scales(&model.matrices(&solved), &solved).max();
     let worst = r.amax();
-    if worst <= tolerance * largest && qdd.iter().all(|x| x.is_finite()) {
+    if worst <= tolerance * largest && solved.qdd.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
         Err(format!(
@@ -105,20 +187,11 @@ pub fn acceleration_solves<const N: usize, M: Model<N>>(
     }
 }
 
-fn jacobians<const N: usize, M: Model<N>>(model: &M, s: &State<N>) -> Box<Jacobians<N>> {
-    let mut j = Box::new(Jacobians::zeros());
-    model.jacobians(s.t, &s.q, &s.qd, &s.qdd, &mut j);
-    j
-}
-
 /// `Mj` equals `∂r/∂q̈` of the Jacobians.
-pub fn mass_matrix_is_jacobian<const N: usize, M: Model<N>>(
-    model: &M,
-    s: &State<N>,
-) -> Result<(), String> {
-    let m = matrices(model, s);
-    let j = jacobians(model, s);
-    let difference = (m.mj - j.dr_dqdd).amax();
+pub fn mass_matrix_is_jacobian(model: &impl Evaluate, s: &State) -> Result<(), String> {
+    let m = model.matrices(s);
+    let j = model.jacobians(s);
+    let difference = (&m.mj - &j.dr_dqdd).amax();
     let scale = m.mj.amax();
     if difference <= 1e-14 * scale {
         Ok(())
@@ -137,7 +210,7 @@ enum Argument {
     Qdd,
 }
 
-fn component<const N: usize>(s: &mut State<N>, argument: Argument, k: usize) -> &mut f64 {
+fn component(s: &mut State, argument: Argument, k: usize) -> &mut f64 {
     match argument {
         Argument::Q => &mut s.q[k],
         Argument::Qd => &mut s.qd[k],
@@ -146,13 +219,10 @@ fn component<const N: usize>(s: &mut State<N>, argument: Argument, k: usize) -> 
 }
 
 /// Central finite differences of the residual along each coordinate of one argument.
-fn finite_difference<const N: usize, M: Model<N>>(
-    model: &M,
-    s: &State<N>,
-    argument: Argument,
-) -> SMatrix<f64, N, N> {
-    let mut fd = SMatrix::<f64, N, N>::zeros();
-    for k in 0..N {
+fn finite_difference(model: &impl Evaluate, s: &State, argument: Argument) -> DMatrix<f64> {
+    let n = s.q.len();
+    let mut fd = DMatrix::zeros(n, n);
+    for k in 0..n {
         let mut plus = s.clone();
         let mut minus = s.clone();
         // The residual is linear in q̈, quadratic in q̇ (so central differences are exact there and
@@ -164,31 +234,32 @@ fn finite_difference<const N: usize, M: Model<N>>(
         } * component(&mut plus, argument, k).abs().max(1.0);
         *component(&mut plus, argument, k) += h;
         *component(&mut minus, argument, k) -= h;
-        let rp = residual(model, s.t, &plus.q, &plus.qd, &plus.qdd);
-        let rm = residual(model, s.t, &minus.q, &minus.qd, &minus.qdd);
-        fd.set_column(k, &((rp - rm) / (2.0 * h)));
+        fd.set_column(
+            k,
+            &((model.residual(&plus) - model.residual(&minus)) / (2.0 * h)),
+        );
     }
     fd
 }
 
 /// Every analytic Jacobian matches central finite differences of the residual: each entry to
 /// `tolerance` relative to the largest entry of its row.
-pub fn jacobians_match_finite_differences<const N: usize, M: Model<N>>(
-    model: &M,
-    s: &State<N>,
+pub fn jacobians_match_finite_differences(
+    model: &impl Evaluate,
+    s: &State,
     tolerance: f64,
 ) -> Result<(), String> {
-    let j = jacobians(model, s);
-    let names = model.coordinates();
+    let j = model.jacobians(s);
+    let names = model.names();
     for (argument, analytic, label) in [
         (Argument::Q, &j.dr_dq, "dr/dq"),
         (Argument::Qd, &j.dr_dqd, "dr/dq'"),
         (Argument::Qdd, &j.dr_dqdd, "dr/dq''"),
     ] {
         let fd = finite_difference(model, s, argument);
-        for i in 0..N {
+        for i in 0..fd.nrows() {
             let scale = analytic.row(i).amax().max(fd.row(i).amax());
-            for k in 0..N {
+            for k in 0..fd.ncols() {
                 let error = (analytic[(i, k)] - fd[(i, k)]).abs();
                 if error.is_nan() || error > tolerance * scale {
                     return Err(format!(
@@ -208,25 +279,21 @@ pub fn jacobians_match_finite_differences<const N: usize, M: Model<N>>(
 /// Along the motion `(q̇, q̈)` with q̈ from `acceleration`, `dE/dt` vanishes (the model must be
 /// undamped and undriven): `∂E/∂q · q̇` and `∂E/∂q̇ · q̈` cancel to `tolerance` relative to the
 /// larger of the two.
-pub fn energy_is_conserved<const N: usize, M: Model<N>>(
-    model: &M,
-    s: &State<N>,
-    tolerance: f64,
-) -> Result<(), String> {
-    let qdd = accelerations(model, s);
+pub fn energy_is_conserved(model: &impl Evaluate, s: &State, tolerance: f64) -> Result<(), String> {
+    let qdd = model.acceleration(s);
     // Central differences, Richardson-extrapolated. The step must be large against the round-off
     // of E, which holds the kinetic energy of the whole shaft, and small against the variation of
     // the position functions (smooth over it: the conservative test models use Fourier cams).
     let h = 1e-4;
-    let along = |dq: &SVector<f64, N>, dqd: &SVector<f64, N>| {
+    let along = |dq: &DVector<f64>, dqd: &DVector<f64>| {
         let central = |h: f64| {
-            (model.energy(&(s.q + dq * h), &(s.qd + dqd * h))
-                - model.energy(&(s.q - dq * h), &(s.qd - dqd * h)))
+            (model.energy(&(&s.q + dq * h), &(&s.qd + dqd * h))
+                - model.energy(&(&s.q - dq * h), &(&s.qd - dqd * h)))
                 / (2.0 * h)
         };
         (4.0 * central(h / 2.0) - central(h)) / 3.0
     };
-    let zero = SVector::zeros();
+    let zero = DVector::zeros(s.q.len());
     let position_part = along(&s.qd, &zero);
     let velocity_part = along(&zero, &qdd);
     let scale = position_part.abs().max(velocity_part.abs());
@@ -238,4 +305,59 @@ pub fn energy_is_conserved<const N: usize, M: Model<N>>(
             "dE/dt = {rate:e}: dE/dq q' = {position_part:e}, dE/dq' q'' = {velocity_part:e}"
         ))
     }
+}
+
+/// Every oracle of a forced (damped, driven) model at one state.
+pub fn check_forced(model: &impl Evaluate, s: &State) -> Result<(), String> {
+    matrix_form(model, s, 1e-12)?;
+    acceleration_solves(model, s, 1e-10)?;
+    mass_matrix_is_jacobian(model, s)?;
+    jacobians_match_finite_differences(model, s, 1e-6)
+}
+
+/// Two models give the same residual, accelerations, matrices, Jacobians and energy at a state,
+/// each to `tolerance` relative to its own scale.
+pub fn agree(
+    a: &impl Evaluate,
+    b: &impl Evaluate,
+    s: &State,
+    tolerance: f64,
+) -> Result<(), String> {
+    let close = |x: &[f64], y: &[f64], what: &str| -> Result<(), String> {
+        let scale = x.iter().chain(y).fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (i, (u, v)) in x.iter().zip(y).enumerate() {
+            if (u - v).abs() > tolerance * scale || u.is_nan() != v.is_nan() {
+                return Err(format!("{what}[{i}]: {u:e} vs {v:e} (scale {scale:e})"));
+            }
+        }
+        Ok(())
+    };
+    let names = a.names();
+    if names != b.names() {
+        return Err(format!("coordinates differ: {names:?} vs {:?}", b.names()));
+    }
+    let scale = row_scales(&a.matrices(s), s);
+    compare_rows(
+        &names,
+        &a.residual(s),
+        &b.residual(s),
+        &scale,
+        tolerance,
+        "residual",
+    )?;
+    close(
+        a.acceleration(s).as_slice(),
+        b.acceleration(s).as_slice(),
+        "acceleration",
+    )?;
+    let (ma, mb) = (a.matrices(s), b.matrices(s));
+    close(ma.mj.as_slice(), mb.mj.as_slice(), "Mj")?;
+    close(ma.mb.as_slice(), mb.mb.as_slice(), "Mb")?;
+    close(ma.mc.as_slice(), mb.mc.as_slice(), "Mc")?;
+    close(ma.feq.as_slice(), mb.feq.as_slice(), "Feq")?;
+    let (ja, jb) = (a.jacobians(s), b.jacobians(s));
+    close(ja.dr_dq.as_slice(), jb.dr_dq.as_slice(), "dr/dq")?;
+    close(ja.dr_dqd.as_slice(), jb.dr_dqd.as_slice(), "dr/dq'")?;
+    close(ja.dr_dqdd.as_slice(), jb.dr_dqdd.as_slice(), "dr/dq''")?;
+    close(&[a.energy(&s.q, &s.qd)], &[b.energy(&s.q, &s.qd)], "energy")
 }

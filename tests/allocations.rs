@@ -40,7 +40,10 @@ fn evaluating_the_16bm_allocates_nothing() {
     let model = Camshaft16::new(Default::default()).expect("the example's parameters are valid");
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     let states: Vec<_> = (0..50)
-        .map(|_| nbm::random::state(&mut rng, &Camshaft16::COORDINATES))
+        .map(|_| {
+            let s = nbm::random::state(&mut rng, &Camshaft16::COORDINATES);
+            (s.t, s.fixed::<65>())
+        })
         .collect();
     let mut r = SVector::zeros();
     let mut qdd = SVector::zeros();
@@ -51,12 +54,12 @@ fn evaluating_the_16bm_allocates_nothing() {
     assert_eq!(allocations_during(|| drop(Box::new(1.0))), 1);
 
     let counted = allocations_during(|| {
-        for s in &states {
-            model.residual(s.t, &s.q, &s.qd, &s.qdd, &mut r);
-            model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
-            model.matrices(s.t, &s.q, &s.qd, &mut matrices);
-            model.jacobians(s.t, &s.q, &s.qd, &s.qdd, &mut jacobians);
-            energy += model.energy(&s.q, &s.qd);
+        for (t, (q, qd, qdd_in)) in &states {
+            model.residual(*t, q, qd, qdd_in, &mut r);
+            model.acceleration(*t, q, qd, &mut qdd);
+            model.matrices(*t, q, qd, &mut matrices);
+            model.jacobians(*t, q, qd, qdd_in, &mut jacobians);
+            energy += model.energy(q, qd);
         }
     });
     assert_eq!(counted, 0);

@@ -27,9 +27,10 @@ fn residuals_agree<const N: usize, M: Model<N>>(a: &M, b: &M) {
     let mut rng = rand::rngs::StdRng::seed_from_u64(9);
     for _ in 0..20 {
         let s = nbm::random::state(&mut rng, &a.coordinates());
+        let (q, qd, qdd) = s.fixed::<N>();
         let (mut ra, mut rb) = (SVector::zeros(), SVector::zeros());
-        a.residual(s.t, &s.q, &s.qd, &s.qdd, &mut ra);
-        b.residual(s.t, &s.q, &s.qd, &s.qdd, &mut rb);
+        a.residual(s.t, &q, &qd, &qdd, &mut ra);
+        b.residual(s.t, &q, &qd, &qdd, &mut rb);
         assert_eq!(ra, rb);
     }
 }

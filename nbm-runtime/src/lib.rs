@@ -11,6 +11,8 @@ extern crate std;
 pub mod beam;
 pub mod drive;
 #[cfg(feature = "std")]
+mod dynamic;
+#[cfg(feature = "std")]
 mod load;
 pub mod model;
 pub mod params;
@@ -21,6 +23,8 @@ pub mod __private;
 
 pub use beam::{Beam, BeamError, Support, SupportKind};
 pub use drive::{Drive, DriveLaw, Torque};
+#[cfg(feature = "std")]
+pub use dynamic::{DynamicJacobians, DynamicMatrices, DynamicModel};
 #[cfg(feature = "std")]
 pub use load::LoadError;
 pub use model::{Jacobians, Matrices, Model};

@@ -1,0 +1,541 @@
+//! `DynamicModel`: a descriptor known only at run time, evaluated by interpreting the same IR the
+//! macro compiles. It is the fallback for tools that load models, the baseline that shows what the
+//! compiler buys, and the oracle that keeps the generated code honest.
+//!
+//! Every method follows the generated code's arithmetic term for term (the same force and row
+//! sums, in the same order), so the two agree to rounding.
+
+use std::format;
+use std::string::{String, ToString};
+use std::vec;
+use std::vec::Vec;
+
+use nalgebra::{DMatrix, DVector};
+use nbm_core::ir::{Factor, Force, Inertial, Ir, Param, Term, Var};
+use nbm_core::values::ResolvedParams;
+use nbm_core::yaml::{self, ParamsState};
+use nbm_core::Layout;
+
+use crate::drive::{Drive, Torque};
+use crate::load::LoadError;
+use crate::params::{
+    self, AdditionalParams, BendingStation, CamParams, MainParams, MotorParams, ParamError, Shaft,
+    StationParams,
+};
+use crate::position::{Cam, Lift};
+
+/// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicMatrices {
+    pub mj: DMatrix<f64>,
+    pub mb: DMatrix<f64>,
+    pub mc: DMatrix<f64>,
+    pub feq: DVector<f64>,
+}
+
+impl DynamicMatrices {
+    pub fn zeros(n: usize) -> Self {
+        DynamicMatrices {
+            mj: DMatrix::zeros(n, n),
+            mb: DMatrix::zeros(n, n),
+            mc: DMatrix::zeros(n, n),
+            feq: DVector::zeros(n),
+        }
+    }
+}
+
+/// `∂r/∂q`, `∂r/∂q̇`, `∂r/∂q̈` at one state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicJacobians {
+    pub dr_dq: DMatrix<f64>,
+    pub dr_dqd: DMatrix<f64>,
+    pub dr_dqdd: DMatrix<f64>,
+}
+
+impl DynamicJacobians {
+    pub fn zeros(n: usize) -> Self {
+        DynamicJacobians {
+            dr_dq: DMatrix::zeros(n, n),
+            dr_dqd: DMatrix::zeros(n, n),
+            dr_dqdd: DMatrix::zeros(n, n),
+        }
+    }
+}
+
+/// One force of a row: sign, index into the model's forces, and the cam it acts through.
+#[derive(Clone, Copy, Debug)]
+struct RowForce {
+    negative: bool,
+    force: usize,
+    through_cam: Option<usize>,
+}
+
+/// An n-BM built at run time from a YAML descriptor.
+#[derive(Clone, Debug)]
+pub struct DynamicModel {
+    ir: Ir,
+    inertia: Vec<f64>,
+    inv_inertia: Vec<f64>,
+    shaft: Vec<(f64, f64)>,
+    chain: Vec<(f64, f64)>,
+    closing: Vec<(f64, f64, f64)>,
+    additional: Vec<(f64, f64)>,
+    bending_stiffness: DMatrix<f64>,
+    bending_damping: DMatrix<f64>,
+    cams: Vec<Cam>,
+    drive: Drive,
+    forces: Vec<Force>,
+    force_terms: Vec<Vec<Term>>,
+    row_forces: Vec<Vec<RowForce>>,
+    row_terms: Vec<Vec<Term>>,
+}
+
+/// What every evaluation needs first: each cam's lift at its station, and the drive torque.
+struct Kinematics {
+    lifts: Vec<Lift>,
+    drive: Torque,
+}
+
+impl DynamicModel {
+    /// A model from a whole descriptor whose `params` give every value. Errors are those of the
+    /// macro, as values: line and column in the YAML and the rule broken, or the element whose
+    /// parameter cannot be used.
+    pub fn from_yaml(source: &str) -> Result<DynamicModel, LoadError> {
+        let loaded = yaml::load(source).map_err(LoadError::Source)?;
+        match loaded.params {
+            ParamsState::Complete(values) => Self::new(loaded.layout, &values),
+            ParamsState::Incomplete(missing) => Err(LoadError::Source(missing)),
+            ParamsState::Absent => Err(LoadError::Structure(
+                "the descriptor has no `params`: a DynamicModel needs every parameter (or use \
+                 DynamicModel::with_params)"
+                    .to_string(),
+            )),
+        }
+    }
+
+    /// A model from a descriptor (its structure; any `params` in it are ignored) and parameters
+    /// given apart, as a bare `params` mapping or a whole descriptor.
+    pub fn with_params(descriptor: &str, params: &str) -> Result<DynamicModel, LoadError> {
+        let layout = yaml::load(descriptor).map_err(LoadError::Source)?.layout;
+        let values = yaml::load_params(params, &layout).map_err(LoadError::Source)?;
+        Self::new(layout, &values)
+    }
+
+    /// Validates the parameters (naming the element, as the generated `new` does) and prepares
+    /// the evaluation.
+    pub fn new(layout: Layout, values: &ResolvedParams) -> Result<DynamicModel, LoadError> {
+        let ir = Ir::new(layout);
+        let l = &ir.layout;
+        let name = |coord: usize| l.coordinates[coord].as_str();
+        let count_error = |what: &str, expected: usize, found: usize| {
+            LoadError::Structure(format!(
+                "the parameters have {found} {what} for a model with {expected}"
+            ))
+        };
+        for (what, expected, found) in [
+            ("shaft stations", l.stations.len(), values.stations.len()),
+            ("cams", l.cams.len(), values.cams.len()),
+            ("main masses", l.mains.len(), values.mains.len()),
+            (
+                "additional masses",
+                l.additionals.len(),
+                values.additionals.len(),
+            ),
+        ] {
+            if expected != found {
+                return Err(count_error(what, expected, found));
+            }
+        }
+
+        let motor = MotorParams::from(&values.motor);
+        motor.drive.validate("phi0")?;
+        let mut inertia = vec![params::positive(motor.inertia, "phi0", "inertia")?];
+        for (station, v) in l.stations.iter().zip(&values.stations) {
+            inertia.push(params::positive(v.inertia, name(station.coord), "inertia")?);
+        }
+        for (main, v) in l.mains.iter().zip(&values.mains) {
+            inertia.push(params::positive(v.mass, name(main.coord), "mass")?);
+        }
+        for (additional, v) in l.additionals.iter().zip(&values.additionals) {
+            inertia.push(params::positive(v.mass, name(additional.coord), "mass")?);
+        }
+        let (mut bending_stiffness, mut bending_damping) =
+            (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0));
+        if !l.bendings.is_empty() {
+            let bending = values.bending.as_ref().ok_or_else(|| {
+                LoadError::Structure(
+                    "the model bends but the parameters have no `bending`".to_string(),
+                )
+            })?;
+            if bending.stations.len() != l.bendings.len() {
+                return Err(count_error(
+                    "bending stations",
+                    l.bendings.len(),
+                    bending.stations.len(),
+                ));
+            }
+            let stations: Vec<BendingStation> =
+                bending.stations.iter().map(BendingStation::from).collect();
+            let shaft = Shaft::try_from(&bending.shaft)?;
+            let names: Vec<&str> = l.bendings.iter().map(|w| name(w.coord)).collect();
+            let matrices = params::bending_matrices(&stations, &shaft, bending.zeta, &names)?;
+            inertia.extend(&matrices.masses);
+            bending_stiffness = matrices.stiffness;
+            bending_damping = matrices.damping;
+        }
+
+        let spring = |stiffness: f64,
+                      damping,
+                      coord: usize,
+                      labels: (&'static str, &'static str)|
+         -> Result<(f64, f64), ParamError> {
+            let k = params::non_negative(stiffness, name(coord), labels.0)?;
+            let b = params::damping_coefficient(damping, k, inertia[coord], name(coord), labels.1)?;
+            Ok((k, b))
+        };
+        let plain = ("stiffness", "damping");
+        let mut shaft = Vec::new();
+        for (station, v) in l.stations.iter().zip(&values.stations) {
+            let p = StationParams::from(v);
+            shaft.push(spring(p.stiffness, p.damping, station.coord, plain)?);
+        }
+        let (mut chain, mut closing) = (Vec::new(), Vec::new());
+        for (main, v) in l.mains.iter().zip(&values.mains) {
+            let p = MainParams::from(v);
+            chain.push(spring(p.stiffness, p.damping, main.coord, plain)?);
+            let labels = ("closing.stiffness", "closing.damping");
+            let (c, b) = spring(p.closing.stiffness, p.closing.damping, main.coord, labels)?;
+            let g = params::finite(p.closing.force, name(main.coord), "closing.force")?;
+            closing.push((c, b, g));
+        }
+        let mut additional = Vec::new();
+        for (a, v) in l.additionals.iter().zip(&values.additionals) {
+            let p = AdditionalParams::from(v);
+            additional.push(spring(p.stiffness, p.damping, a.coord, plain)?);
+        }
+        let mut cams = Vec::new();
+        for (cam, v) in l.cams.iter().zip(&values.cams) {
+            cams.push(params::cam(
+                &CamParams::from(v),
+                &format!("cam{}", cam.branch),
+            )?);
+        }
+
+        let forces = ir.forces();
+        let force_terms = forces.iter().map(|&f| ir.force_terms(f)).collect();
+        let row_forces = ir
+            .rows
+            .iter()
+            .map(|row| {
+                row.forces
+                    .iter()
+                    .map(|usage| RowForce {
+                        negative: usage.negative,
+                        force: forces.iter().position(|&f| f == usage.force).unwrap_or(0),
+                        through_cam: usage.through_cam,
+                    })
+                    .collect()
+            })
+            .collect();
+        let row_terms = ir.rows.iter().map(|row| ir.row_terms(row)).collect();
+        Ok(DynamicModel {
+            inv_inertia: inertia.iter().map(|i| 1.0 / i).collect(),
+            inertia,
+            shaft,
+            chain,
+            closing,
+            additional,
+            bending_stiffness,
+            bending_damping,
+            cams,
+            drive: motor.drive,
+            forces,
+            force_terms,
+            row_forces,
+            row_terms,
+            ir,
+        })
+    }
+
+    /// Degrees of freedom, N.
+    pub fn dof(&self) -> usize {
+        self.ir.dof()
+    }
+
+    /// Coordinate names in order (SPEC §2.3).
+    pub fn coordinates(&self) -> &[String] {
+        &self.ir.layout.coordinates
+    }
+
+    /// The structure the model was built from.
+    pub fn layout(&self) -> &Layout {
+        &self.ir.layout
+    }
+
+    /// The position function of each cam, in branch order.
+    pub fn cams(&self) -> &[Cam] {
+        &self.cams
+    }
+
+    fn param(&self, param: Param) -> f64 {
+        match param {
+            Param::Inertia(k) => self.inertia[k],
+            Param::ShaftStiffness(s) => self.shaft[s].0,
+            Param::ShaftDamping(s) => self.shaft[s].1,
+            Param::ChainStiffness(i) => self.chain[i].0,
+            Param::ChainDamping(i) => self.chain[i].1,
+            Param::ClosingStiffness(i) => self.closing[i].0,
+            Param::ClosingDamping(i) => self.closing[i].1,
+            Param::ClosingForce(i) => self.closing[i].2,
+            Param::AdditionalStiffness(a) => self.additional[a].0,
+            Param::AdditionalDamping(a) => self.additional[a].1,
+            Param::BendingStiffness(a, b) => self.bending_stiffness[(a, b)],
+            Param::BendingDamping(a, b) => self.bending_damping[(a, b)],
+        }
+    }
+
+    fn kinematics(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>) -> Kinematics {
+        Kinematics {
+            lifts: self
+                .ir
+                .layout
+                .cams
+                .iter()
+                .zip(&self.cams)
+                .map(|(site, cam)| cam.eval(q[site.station]))
+                .collect(),
+            drive: self.drive.torque(t, q[0], qd[0]),
+        }
+    }
+
+    fn factor(&self, k: &Kinematics, qd: &DVector<f64>, factor: Factor) -> f64 {
+        match factor {
+            Factor::One => 1.0,
+            Factor::Lift(c) => k.lifts[c].value,
+            Factor::Slope(c) => k.lifts[c].d1,
+            Factor::CurvatureRate(c) => k.lifts[c].d2 * qd[self.ir.cam_coord(c)],
+            Factor::Drive => k.drive.value,
+        }
+    }
+
+    /// A term's coefficient: everything but its variable, with its sign.
+    fn coefficient(&self, k: &Kinematics, qd: &DVector<f64>, term: &Term) -> f64 {
+        let value = term.param.map_or(1.0, |p| self.param(p)) * self.factor(k, qd, term.factor);
+        if term.negative {
+            -value
+        } else {
+            value
+        }
+    }
+
+    fn variable(var: Var, q: &DVector<f64>, qd: &DVector<f64>, qdd: &DVector<f64>) -> f64 {
+        match var {
+            Var::Acc(i) => qdd[i],
+            Var::Vel(i) => qd[i],
+            Var::Pos(i) => q[i],
+            Var::One => 1.0,
+        }
+    }
+
+    /// Every element force, in the order of `self.forces`.
+    fn force_values(&self, k: &Kinematics, q: &DVector<f64>, qd: &DVector<f64>) -> Vec<f64> {
+        let none = DVector::zeros(0);
+        self.forces
+            .iter()
+            .zip(&self.force_terms)
+            .map(|(force, terms)| match force {
+                Force::Drive => k.drive.value,
+                _ => terms
+                    .iter()
+                    .map(|t| self.coefficient(k, qd, t) * Self::variable(t.var, q, qd, &none))
+                    .sum(),
+            })
+            .collect()
+    }
+
+    /// `Σ ± force` of a row: the residual without its inertial part.
+    fn row_force_sum(&self, k: &Kinematics, forces: &[f64], row: usize) -> f64 {
+        self.row_forces[row]
+            .iter()
+            .map(|u| {
+                let value = forces[u.force] * u.through_cam.map_or(1.0, |c| k.lifts[c].d1);
+                if u.negative {
+                    -value
+                } else {
+                    value
+                }
+            })
+            .sum()
+    }
+
+    fn lift_acceleration(
+        &self,
+        k: &Kinematics,
+        cam: usize,
+        qd: &DVector<f64>,
+        qdd: &DVector<f64>,
+    ) -> f64 {
+        let phi = self.ir.cam_coord(cam);
+        k.lifts[cam].d1 * qdd[phi] + k.lifts[cam].d2 * qd[phi] * qd[phi]
+    }
+
+    /// The residual: each equation of motion as left side minus right side.
+    pub fn residual(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qdd: &DVector<f64>,
+        r: &mut DVector<f64>,
+    ) {
+        let k = self.kinematics(t, q, qd);
+        let forces = self.force_values(&k, q, qd);
+        for (i, row) in self.ir.rows.iter().enumerate() {
+            let acceleration = match row.inertial {
+                Inertial::Plain => qdd[i],
+                Inertial::Follower { cam } => self.lift_acceleration(&k, cam, qd, qdd) + qdd[i],
+            };
+            r[i] = self.inertia[i] * acceleration + self.row_force_sum(&k, &forces, i);
+        }
+    }
+
+    /// The accelerations that make the residual vanish, by forward substitution on the
+    /// lower-triangular Mj (shaft and bending rows first, then the followers).
+    pub fn acceleration(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qdd: &mut DVector<f64>,
+    ) {
+        let k = self.kinematics(t, q, qd);
+        let forces = self.force_values(&k, q, qd);
+        for pass in [false, true] {
+            for (i, row) in self.ir.rows.iter().enumerate() {
+                let rhs = -self.row_force_sum(&k, &forces, i) * self.inv_inertia[i];
+                match (pass, row.inertial) {
+                    (false, Inertial::Plain) => qdd[i] = rhs,
+                    (true, Inertial::Follower { cam }) => {
+                        qdd[i] = rhs - self.lift_acceleration(&k, cam, qd, qdd)
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    /// `Mj`, `Mb`, `Mc` and `Feq` at a state; every entry of `out` is written.
+    pub fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut DynamicMatrices) {
+        let k = self.kinematics(t, q, qd);
+        out.mj.fill(0.0);
+        out.mb.fill(0.0);
+        out.mc.fill(0.0);
+        out.feq.fill(0.0);
+        for (i, terms) in self.row_terms.iter().enumerate() {
+            for term in terms {
+                let c = self.coefficient(&k, qd, term);
+                match term.var {
+                    Var::Acc(j) => out.mj[(i, j)] += c,
+                    Var::Vel(j) => out.mb[(i, j)] += c,
+                    Var::Pos(j) => out.mc[(i, j)] += c,
+                    Var::One => out.feq[i] -= c,
+                }
+            }
+        }
+    }
+
+    /// `∂r/∂q`, `∂r/∂q̇`, `∂r/∂q̈` at a state, analytic: through each term's variable and through
+    /// its kinematic factor (Π → Π′ → Π″ → Π‴ along the cam angle, Π″ φ̇ along the cam speed,
+    /// the drive's partials).
+    pub fn jacobians(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qdd: &DVector<f64>,
+        out: &mut DynamicJacobians,
+    ) {
+        let k = self.kinematics(t, q, qd);
+        out.dr_dq.fill(0.0);
+        out.dr_dqd.fill(0.0);
+        out.dr_dqdd.fill(0.0);
+        for (i, terms) in self.row_terms.iter().enumerate() {
+            for term in terms {
+                let c = self.coefficient(&k, qd, term);
+                match term.var {
+                    Var::Acc(j) => out.dr_dqdd[(i, j)] += c,
+                    Var::Vel(j) => out.dr_dqd[(i, j)] += c,
+                    Var::Pos(j) => out.dr_dq[(i, j)] += c,
+                    Var::One => {}
+                }
+                let sign = if term.negative { -1.0 } else { 1.0 };
+                let scale = sign
+                    * term.param.map_or(1.0, |p| self.param(p))
+                    * Self::variable(term.var, q, qd, qdd);
+                match term.factor {
+                    Factor::One => {}
+                    Factor::Lift(cam) => {
+                        out.dr_dq[(i, self.ir.cam_coord(cam))] += scale * k.lifts[cam].d1
+                    }
+                    Factor::Slope(cam) => {
+                        out.dr_dq[(i, self.ir.cam_coord(cam))] += scale * k.lifts[cam].d2
+                    }
+                    Factor::CurvatureRate(cam) => {
+                        let phi = self.ir.cam_coord(cam);
+                        out.dr_dq[(i, phi)] += scale * k.lifts[cam].d3 * qd[phi];
+                        out.dr_dqd[(i, phi)] += scale * k.lifts[cam].d2;
+                    }
+                    Factor::Drive => {
+                        out.dr_dq[(i, 0)] += scale * k.drive.d_angle;
+                        out.dr_dqd[(i, 0)] += scale * k.drive.d_speed;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Total mechanical energy (kinetic plus potential, SPEC §4).
+    pub fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        let k = self.kinematics(0.0, q, qd);
+        let l = &self.ir.layout;
+        let mut energy = 0.0;
+        for (i, row) in self.ir.rows.iter().enumerate() {
+            let v = match row.inertial {
+                Inertial::Plain => qd[i],
+                Inertial::Follower { cam } => k.lifts[cam].d1 * qd[self.ir.cam_coord(cam)] + qd[i],
+            };
+            energy += 0.5 * self.inertia[i] * v * v;
+        }
+        for &force in &self.forces {
+            match force {
+                Force::Drive => {}
+                Force::Shaft(_) | Force::Chain(_) | Force::Additional(_) => {
+                    let (Some((stiffness, _)), Some(ends)) =
+                        (self.ir.spring(force), self.ir.ends(force))
+                    else {
+                        continue;
+                    };
+                    let d = ends.from.map_or(0.0, |from| q[from]) - q[ends.to];
+                    energy += 0.5 * self.param(stiffness) * d * d;
+                }
+                Force::Closing(i) => {
+                    let main = &l.mains[i];
+                    let x = k.lifts[main.cam].value + q[main.coord];
+                    let (c, _, g) = self.closing[i];
+                    energy += (0.5 * c * x + g) * x;
+                }
+                Force::Bending(b) => {
+                    let wb = l.bendings[b].coord;
+                    let kw: f64 = l
+                        .bendings
+                        .iter()
+                        .enumerate()
+                        .map(|(m, other)| self.bending_stiffness[(b, m)] * q[other.coord])
+                        .sum();
+                    energy += 0.5 * q[wb] * kw;
+                }
+            }
+        }
+        energy
+    }
+}
