@@ -1,6 +1,11 @@
 //! The symbolic model as text: element forces, the residual in Newton–Euler form, and the matrix
-//! form `Mj q̈ + Mb q̇ + Mc q = Feq` entry by entry. Plain text and LaTeX share one walk over the IR
-//! and differ only in notation.
+//! form `Mj q̈ + Mb q̇ + Mc q = Feq` entry by entry. Plain text, LaTeX and Mathematica input share
+//! one walk over the IR and differ only in notation.
+//!
+//! The Mathematica form is executable: it assigns the forces, the residual `r` and the matrices
+//! `Mj`, `Mb`, `Mc`, `Feq` as functions of the coordinates `phi[0][t]`, … and the cam functions
+//! `cam[j][φ]`, so that results of the original Mathematica tool can be compared with ours
+//! (`Simplify[Mj . D[q, {t, 2}] + Mb . D[q, t] + Mc . q - Feq - r]` is zero).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -12,6 +17,7 @@ use crate::ir::{Block, Factor, Force, Inertial, Ir, Param, Term, Var};
 pub enum Format {
     Text,
     Latex,
+    Mathematica,
 }
 
 /// Prints the whole symbolic model of `ir`.
@@ -31,33 +37,29 @@ struct Notation<'a> {
 }
 
 impl Notation<'_> {
-    fn latex(&self) -> bool {
-        self.format == Format::Latex
-    }
-
     /// The index part of a coordinate name: "1.2" for `y1.2`, "0" for `phi0`.
     fn suffix(&self, coord: usize) -> &str {
         let name = &self.ir.layout.coordinates[coord];
         name.trim_start_matches(|c: char| c.is_ascii_alphabetic())
     }
 
+    /// A symbol with an index: `m1.2`, `m_{1.2}`, `m[1, 2]`.
     fn symbol(&self, base: &str, index: &str) -> String {
-        if self.latex() {
-            format!("{base}_{{{index}}}")
-        } else {
-            format!("{base}{index}")
+        match self.format {
+            Format::Text => format!("{base}{index}"),
+            Format::Latex => format!("{base}_{{{index}}}"),
+            Format::Mathematica => format!("{base}[{}]", index.replace('.', ", ")),
         }
     }
 
-    /// The coordinate's name split into its letter and its index, in the output's notation.
-    fn coordinate_parts(&self, coord: usize) -> (&str, &str) {
+    /// The coordinate's letter in the output's notation.
+    fn coordinate_base(&self, coord: usize) -> &str {
         let name = &self.ir.layout.coordinates[coord];
         let base = name.trim_end_matches(|c: char| c.is_ascii_digit() || c == '.');
-        let base = match (self.latex(), base) {
-            (true, "phi") => "\\varphi",
+        match (self.format, base) {
+            (Format::Latex, "phi") => "\\varphi",
             _ => base,
-        };
-        (base, self.suffix(coord))
+        }
     }
 
     fn coordinate(&self, coord: usize) -> String {
@@ -65,21 +67,26 @@ impl Notation<'_> {
     }
 
     fn derivative(&self, coord: usize, order: usize) -> String {
-        let (base, index) = self.coordinate_parts(coord);
-        match (self.latex(), order) {
-            (_, 0) => self.symbol(base, index),
-            (true, 1) => self.symbol(&format!("\\dot{{{base}}}"), index),
-            (true, _) => self.symbol(&format!("\\ddot{{{base}}}"), index),
-            (false, 1) => format!("{}'", self.symbol(base, index)),
-            (false, _) => format!("{}''", self.symbol(base, index)),
+        let (base, index) = (self.coordinate_base(coord), self.suffix(coord));
+        let primes = "'".repeat(order);
+        match (self.format, order) {
+            (Format::Text, _) => format!("{}{primes}", self.symbol(base, index)),
+            (Format::Latex, 0) => self.symbol(base, index),
+            (Format::Latex, 1) => self.symbol(&format!("\\dot{{{base}}}"), index),
+            (Format::Latex, _) => self.symbol(&format!("\\ddot{{{base}}}"), index),
+            (Format::Mathematica, _) => format!("{}{primes}[t]", self.symbol(base, index)),
         }
     }
 
     fn param(&self, param: Param) -> String {
         let l = &self.ir.layout;
+        let closing = |base: &str| match self.format {
+            Format::Mathematica => format!("{base}p"),
+            _ => format!("{base}'"),
+        };
         match param {
             Param::Inertia(k) => {
-                let base = if k == 0 || k <= l.stations.len() {
+                let base = if k <= l.stations.len() {
                     "J"
                 } else if l.mains.iter().any(|m| m.coord == k) {
                     "m"
@@ -94,8 +101,8 @@ impl Notation<'_> {
             Param::ShaftDamping(s) => self.symbol("bk", self.suffix(l.stations[s].coord)),
             Param::ChainStiffness(i) => self.symbol("c", self.suffix(l.mains[i].coord)),
             Param::ChainDamping(i) => self.symbol("b", self.suffix(l.mains[i].coord)),
-            Param::ClosingStiffness(i) => self.symbol("c'", self.suffix(l.mains[i].coord)),
-            Param::ClosingDamping(i) => self.symbol("b'", self.suffix(l.mains[i].coord)),
+            Param::ClosingStiffness(i) => self.symbol(&closing("c"), self.suffix(l.mains[i].coord)),
+            Param::ClosingDamping(i) => self.symbol(&closing("b"), self.suffix(l.mains[i].coord)),
             Param::ClosingForce(i) => self.symbol("g", self.suffix(l.mains[i].coord)),
             Param::AdditionalStiffness(a) => self.symbol("ca", self.suffix(l.additionals[a].coord)),
             Param::AdditionalDamping(a) => self.symbol("ba", self.suffix(l.additionals[a].coord)),
@@ -106,21 +113,37 @@ impl Notation<'_> {
 
     fn matrix_symbol(&self, base: &str, a: usize, b: usize) -> String {
         let l = &self.ir.layout;
-        let index = format!("{},{}", l.bendings[a].branch, l.bendings[b].branch);
-        if self.latex() {
-            format!("{base}_{{{index}}}")
-        } else {
-            format!("{base}[{index}]")
+        let (a, b) = (l.bendings[a].branch, l.bendings[b].branch);
+        match self.format {
+            Format::Text => format!("{base}[{a},{b}]"),
+            Format::Latex => format!("{base}_{{{a},{b}}}"),
+            Format::Mathematica => format!("{base}[{a}, {b}]"),
         }
     }
 
+    /// The cam's position function or one of its derivatives along the angle.
     fn cam(&self, cam: usize, order: usize) -> String {
-        let branch = self.ir.layout.cams[cam].branch.to_string();
+        let branch = self.ir.layout.cams[cam].branch;
         let primes = "'".repeat(order);
-        if self.latex() {
-            format!("\\Pi{primes}_{{{branch}}}")
-        } else {
-            format!("P{primes}{branch}")
+        match self.format {
+            Format::Text => format!("P{primes}{branch}"),
+            Format::Latex => format!("\\Pi{primes}_{{{branch}}}"),
+            Format::Mathematica => {
+                let angle = self.coordinate(self.ir.cam_coord(cam));
+                format!("cam[{branch}]{primes}[{angle}]")
+            }
+        }
+    }
+
+    fn drive(&self) -> String {
+        match self.format {
+            Format::Text => "M0".to_string(),
+            Format::Latex => "M_{0}".to_string(),
+            Format::Mathematica => format!(
+                "M0[t, {}, {}]",
+                self.derivative(0, 0),
+                self.derivative(0, 1)
+            ),
         }
     }
 
@@ -135,26 +158,21 @@ impl Notation<'_> {
                 self.times(),
                 self.derivative(self.ir.cam_coord(c), 1)
             )),
-            Factor::Drive => Some(if self.latex() {
-                "M_{0}".to_string()
-            } else {
-                "M0".to_string()
-            }),
+            Factor::Drive => Some(self.drive()),
         }
     }
 
     fn times(&self) -> &'static str {
-        if self.latex() {
-            " "
-        } else {
-            "*"
+        match self.format {
+            Format::Latex => " ",
+            Format::Text | Format::Mathematica => "*",
         }
     }
 
     fn force_name(&self, force: Force) -> String {
         let l = &self.ir.layout;
         match force {
-            Force::Drive => self.factor(Factor::Drive).unwrap_or_default(),
+            Force::Drive => self.drive(),
             Force::Shaft(s) => self.symbol("T", self.suffix(l.stations[s].coord)),
             Force::Chain(i) => self.symbol("F", self.suffix(l.mains[i].coord)),
             Force::Closing(i) => self.symbol("H", self.suffix(l.mains[i].coord)),
@@ -209,48 +227,63 @@ impl Notation<'_> {
     }
 
     fn line(&self, out: &mut String, lhs: &str, rhs: &str) {
-        if self.latex() {
-            let _ = writeln!(out, "{lhs} &= {rhs} \\\\");
-        } else {
-            let _ = writeln!(out, "{lhs} = {rhs}");
-        }
+        let _ = match self.format {
+            Format::Text => writeln!(out, "{lhs} = {rhs}"),
+            Format::Latex => writeln!(out, "{lhs} &= {rhs} \\\\"),
+            Format::Mathematica => writeln!(out, "{lhs} = {rhs};"),
+        };
     }
 
     fn section(&self, out: &mut String, title: &str) {
-        if self.latex() {
-            let _ = writeln!(out, "% {title}\n\\begin{{aligned}}");
-        } else {
-            let _ = writeln!(out, "\n## {title}");
-        }
+        let _ = match self.format {
+            Format::Text => writeln!(out, "\n## {title}"),
+            Format::Latex => writeln!(out, "% {title}\n\\begin{{aligned}}"),
+            Format::Mathematica => writeln!(out, "\n(* {title} *)"),
+        };
     }
 
     fn end_section(&self, out: &mut String) {
-        if self.latex() {
+        if self.format == Format::Latex {
             let _ = writeln!(out, "\\end{{aligned}}");
         }
     }
 
+    fn comment(&self, out: &mut String, text: &str) {
+        let _ = match self.format {
+            Format::Text => writeln!(out, "# {text}"),
+            Format::Latex => writeln!(out, "% {text}"),
+            Format::Mathematica => writeln!(out, "(* {text} *)"),
+        };
+    }
+
     fn header(&self, out: &mut String) {
         let l = &self.ir.layout;
-        let comment = if self.latex() { "%" } else { "#" };
-        let _ = writeln!(
+        self.comment(
             out,
-            "{comment} nbm symbolic model: n = {} branches, N = {} degrees of freedom",
-            l.branch_count(),
-            l.dof()
+            &format!(
+                "nbm symbolic model: n = {} branches, N = {} degrees of freedom",
+                l.branch_count(),
+                l.dof()
+            ),
         );
-        let _ = writeln!(out, "{comment} q = [{}]", l.coordinates.join(", "));
+        self.comment(out, &format!("q = [{}]", l.coordinates.join(", ")));
         for (c, cam) in l.cams.iter().enumerate() {
-            let _ = writeln!(
+            let station = &l.coordinates[cam.station];
+            self.comment(
                 out,
-                "{comment} cam of branch {} on {}: {} = Pi_{}({} - phase_{})",
-                cam.branch,
-                l.coordinates[cam.station],
-                self.cam(c, 0),
-                cam.branch,
-                l.coordinates[cam.station],
-                cam.branch
+                &format!(
+                    "cam of branch {} on {station}: {} is the position function of branch {} at \
+                     {station} - phase{}",
+                    cam.branch,
+                    self.cam(c, 0),
+                    cam.branch,
+                    cam.branch
+                ),
             );
+        }
+        if self.format == Format::Mathematica {
+            let q: Vec<String> = (0..l.dof()).map(|k| self.coordinate(k)).collect();
+            let _ = writeln!(out, "q = {{{}}};", q.join(", "));
         }
     }
 
@@ -271,8 +304,41 @@ impl Notation<'_> {
         self.end_section(out);
     }
 
+    /// The left side of row `row` of a vector or entry `(row, col)` of a matrix.
+    fn entry(&self, name: &str, row: usize, col: Option<usize>) -> String {
+        let names = &self.ir.layout.coordinates;
+        match (self.format, col) {
+            (Format::Text, None) => format!("{name}[{}]", names[row]),
+            (Format::Text, Some(col)) => format!("{name}[{}, {}]", names[row], names[col]),
+            (Format::Latex, None) => format!("{name}_{{{}}}", self.coordinate(row)),
+            (Format::Latex, Some(col)) => {
+                format!(
+                    "{name}_{{{}, {}}}",
+                    self.coordinate(row),
+                    self.coordinate(col)
+                )
+            }
+            (Format::Mathematica, None) => format!("{name}[[{}]]", row + 1),
+            (Format::Mathematica, Some(col)) => format!("{name}[[{}, {}]]", row + 1, col + 1),
+        }
+    }
+
+    /// `name = 0` of the right size, where entries are then assigned one by one.
+    fn declare(&self, out: &mut String, name: &str, square: bool) {
+        if self.format == Format::Mathematica {
+            let n = self.ir.dof();
+            let shape = if square {
+                format!("{{{n}, {n}}}")
+            } else {
+                n.to_string()
+            };
+            let _ = writeln!(out, "{name} = ConstantArray[0, {shape}];");
+        }
+    }
+
     fn residual(&self, out: &mut String) {
         self.section(out, "residual (Newton-Euler, left side minus right side)");
+        self.declare(out, "r", false);
         for row in &self.ir.rows {
             let inertia = self.param(Param::Inertia(row.coord));
             let acc = self.derivative(row.coord, 2);
@@ -283,8 +349,7 @@ impl Notation<'_> {
                     Inertial::Follower { cam } => {
                         // P̈ = Π′ φ̈ + Π″ φ̇², written out so that no prime means two things.
                         let phi = self.ir.cam_coord(cam);
-                        let rate = self.derivative(phi, 1);
-                        let square = format!("{rate}^2");
+                        let square = format!("{}^2", self.derivative(phi, 1));
                         let x = self.times();
                         format!(
                             "{inertia}{x}({}{x}{} + {}{x}{square} + {acc})",
@@ -302,12 +367,7 @@ impl Notation<'_> {
                     self.product([Some(self.force_name(usage.force)), through]),
                 ));
             }
-            let lhs = if self.latex() {
-                format!("r_{{{}}}", self.coordinate(row.coord))
-            } else {
-                format!("r[{}]", self.ir.layout.coordinates[row.coord])
-            };
-            self.line(out, &lhs, &self.sum(&items));
+            self.line(out, &self.entry("r", row.coord, None), &self.sum(&items));
         }
         self.end_section(out);
     }
@@ -327,31 +387,29 @@ impl Notation<'_> {
                     .push((negative, coefficient));
             }
         }
-        let names = &self.ir.layout.coordinates;
         for (block, title) in [
             (Block::Mj, "Mj = dr/dq''"),
             (Block::Mb, "Mb (terms that vanish with q')"),
             (Block::Mc, "Mc (terms linear in q)"),
             (Block::Feq, "Feq"),
         ] {
+            let name = match (self.format, block) {
+                (Format::Latex, Block::Mj) => "M^{j}",
+                (Format::Latex, Block::Mb) => "M^{b}",
+                (Format::Latex, Block::Mc) => "M^{c}",
+                (Format::Latex, Block::Feq) => "F^{eq}",
+                (_, Block::Mj) => "Mj",
+                (_, Block::Mb) => "Mb",
+                (_, Block::Mc) => "Mc",
+                (_, Block::Feq) => "Feq",
+            };
             self.section(out, title);
+            self.declare(out, name, block != Block::Feq);
             for ((_, row, col), items) in
                 entries.range((block, 0, 0)..=(block, usize::MAX, usize::MAX))
             {
-                let label = format!("{block:?}");
-                let lhs = match (self.latex(), block) {
-                    (false, Block::Feq) => format!("Feq[{}]", names[*row]),
-                    (false, _) => format!("{label}[{}, {}]", names[*row], names[*col]),
-                    (true, Block::Feq) => format!("F^{{eq}}_{{{}}}", self.coordinate(*row)),
-                    (true, _) => format!(
-                        "{}^{{{}}}_{{{}, {}}}",
-                        &label[..1],
-                        &label[1..],
-                        self.coordinate(*row),
-                        self.coordinate(*col)
-                    ),
-                };
-                self.line(out, &lhs, &self.sum(items));
+                let col = (block != Block::Feq).then_some(*col);
+                self.line(out, &self.entry(name, *row, col), &self.sum(items));
             }
             self.end_section(out);
         }

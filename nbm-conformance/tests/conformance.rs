@@ -1,0 +1,53 @@
+//! Every method of every generated model of `build.rs`'s random descriptors agrees with
+//! `DynamicModel` loaded from the same text, at random states, to 1e-12 relative.
+
+use nbm::oracle::{self, Generated};
+use nbm_runtime::{DynamicModel, LoadError, Model};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+
+const STATES: usize = 20;
+
+/// Compares one generated model with `DynamicModel`, or says where they differ.
+type Comparison = fn() -> Result<(), String>;
+
+/// One entry of `MODELS`: the model compiled from `file` (in OUT_DIR), checked by `compare`.
+macro_rules! conform {
+    ($model:ident, $seed:expr, $file:expr) => {
+        ($seed, || {
+            compare::<{ $model::DOF }, $model>(
+                $model::from_yaml,
+                include_str!(concat!(env!("OUT_DIR"), "/", $file)),
+                $seed,
+            )
+        })
+    };
+}
+
+include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
+fn compare<const N: usize, M: Model<N>>(
+    from_yaml: fn(&str) -> Result<M, LoadError>,
+    descriptor: &str,
+    seed: u64,
+) -> Result<(), String> {
+    let generated = from_yaml(descriptor).map_err(|e| format!("generated: {e}"))?;
+    let dynamic = DynamicModel::from_yaml(descriptor).map_err(|e| format!("dynamic: {e}"))?;
+    let mut rng = StdRng::seed_from_u64(seed);
+    for _ in 0..STATES {
+        let s = nbm::random::state(&mut rng, dynamic.coordinates());
+        oracle::agree(&Generated(&generated), &dynamic, &s, 1e-12)
+            .map_err(|e| format!("{e}\nat {s:?}"))?;
+    }
+    Ok(())
+}
+
+#[test]
+fn generated_models_agree_with_dynamic_model() {
+    assert!(MODELS.len() >= 20, "only {} models", MODELS.len());
+    let failures: Vec<String> = MODELS
+        .iter()
+        .filter_map(|(seed, compare)| compare().err().map(|e| format!("seed {seed}: {e}")))
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}

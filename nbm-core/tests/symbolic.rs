@@ -1,0 +1,46 @@
+//! The symbolic model in Mathematica input form, for comparison with the original tool.
+
+use nbm_core::ir::Ir;
+use nbm_core::symbolic::{render, Format};
+
+fn ir(descriptor: &str) -> Ir {
+    Ir::new(
+        nbm_core::yaml::load(descriptor)
+            .expect("valid descriptor")
+            .layout,
+    )
+}
+
+/// Table 1 (e) with bending under branch 1: two main masses, an additional mass, a bending
+/// station. Checked by hand against SPEC §4.
+#[test]
+fn mathematica_form_of_a_branched_model() {
+    let model = ir("de: [[1, 1, 1], [0, 2, 1], [0, 0, 1], [0, 1, 0]]\n");
+    assert_eq!(
+        render(&model, Format::Mathematica),
+        include_str!("snapshots/table1_e_bending.m")
+    );
+}
+
+/// Every form has one residual row and one diagonal Mj entry per coordinate.
+#[test]
+fn every_form_writes_every_equation() {
+    let model = ir(include_str!("../../examples/models/camshaft16.yaml"));
+    for (format, residual_prefix, diagonal) in [
+        (Format::Text, "r[", "Mj[phi3, phi3] = J3"),
+        (
+            Format::Latex,
+            "r_{",
+            "M^{j}_{\\varphi_{3}, \\varphi_{3}} &= J_{3}",
+        ),
+        (Format::Mathematica, "r[[", "Mj[[4, 4]] = J[3];"),
+    ] {
+        let text = render(&model, format);
+        let rows = text
+            .lines()
+            .filter(|l| l.starts_with(residual_prefix))
+            .count();
+        assert_eq!(rows, 65, "{format:?}");
+        assert!(text.contains(diagonal), "{format:?}");
+    }
+}
