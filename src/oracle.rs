@@ -281,17 +281,20 @@ pub fn jacobians_match_finite_differences(
 /// larger of the two.
 pub fn energy_is_conserved(model: &impl Evaluate, s: &State, tolerance: f64) -> Result<(), String> {
     let qdd = model.acceleration(s);
-    // Central differences, Richardson-extrapolated. The step must be large against the round-off
-    // of E, which holds the kinetic energy of the whole shaft, and small against the variation of
-    // the position functions (smooth over it: the conservative test models use Fourier cams).
-    let h = 1e-4;
+    // Central differences with two levels of Richardson extrapolation (error O(h⁶)): the step must
+    // be large against the round-off of E, which holds the kinetic energy of the whole shaft and
+    // the closing springs' preload, and the position functions smooth over it (the conservative
+    // test models use Fourier cams).
+    let h = 1e-3;
     let along = |dq: &DVector<f64>, dqd: &DVector<f64>| {
         let central = |h: f64| {
             (model.energy(&(&s.q + dq * h), &(&s.qd + dqd * h))
                 - model.energy(&(&s.q - dq * h), &(&s.qd - dqd * h)))
                 / (2.0 * h)
         };
-        (4.0 * central(h / 2.0) - central(h)) / 3.0
+        let (d1, d2, d4) = (central(h), central(h / 2.0), central(h / 4.0));
+        let (e1, e2) = ((4.0 * d2 - d1) / 3.0, (4.0 * d4 - d2) / 3.0);
+        (16.0 * e2 - e1) / 15.0
     };
     let zero = DVector::zeros(s.q.len());
     let position_part = along(&s.qd, &zero);

@@ -8,14 +8,23 @@ use nbm::descriptors::{random_descriptor, random_params, Regime, Structure};
 use nbm::oracle;
 use nbm_runtime::DynamicModel;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 const MAX_BRANCHES: usize = 8;
 
+/// A fixed seed keeps CI reproducible; `PROPTEST_RNG_SEED=<n>` explores other cases. A failing
+/// case prints its seed, which reproduces it.
 fn config(cases: u32) -> ProptestConfig {
+    let seed = std::env::var("PROPTEST_RNG_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2026);
     ProptestConfig {
         cases,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
         ..ProptestConfig::default()
     }
 }
@@ -59,7 +68,7 @@ enum Breakage {
     MvePastChain,
     TooFewRows,
     UnknownKey,
-    NegativeMass,
+    NegativeInertia,
     NonClosingProfile,
 }
 
@@ -73,7 +82,7 @@ const BREAKAGES: [Breakage; 11] = [
     Breakage::MvePastChain,
     Breakage::TooFewRows,
     Breakage::UnknownKey,
-    Breakage::NegativeMass,
+    Breakage::NegativeInertia,
     Breakage::NonClosingProfile,
 ];
 
@@ -151,7 +160,7 @@ impl Breakage {
             }
             Breakage::TooFewRows => rows.truncate(rng.gen_range(1..3)),
             Breakage::UnknownKey => *params = params.replacen("  motor:", "  motors:", 1),
-            Breakage::NegativeMass => *params = params.replacen("mass: ", "mass: -", 1),
+            Breakage::NegativeInertia => *params = params.replacen("inertia: ", "inertia: -", 1),
             Breakage::NonClosingProfile => {
                 // Only profiles have angles to add up: make every cam a profile short by 10°.
                 structure.de = rows
