@@ -12,6 +12,7 @@ pub mod beam;
 pub mod drive;
 #[cfg(feature = "std")]
 mod dynamic;
+pub mod integrate;
 #[cfg(feature = "std")]
 mod load;
 pub mod model;

@@ -1,0 +1,380 @@
+//! Time integrators for second-order models `r(t, q, q̇, q̈) = 0` (issue 4, the integrator core).
+//!
+//! Every integrator advances a [`State`] by one accepted step per call to [`Integrator::step`],
+//! never past the `t_end` it is given (the last step is clamped onto it), keeps its stage storage
+//! inside itself (no heap allocation in a step, `no_std`), counts its work in [`Stats`] and
+//! interpolates the last step with [`Integrator::dense`].
+//!
+//! - [`Rk4`]: fixed-step classic Runge–Kutta on `x = (q, q̇)`, for real-time loops.
+//! - [`Dopri5`]: Dormand–Prince 5(4) as in Hairer's DOPRI5 (error norm, PI step control, initial
+//!   step estimate, continuous extension), adaptive or at a fixed step.
+//! - [`GeneralizedAlpha`]: implicit Chung–Hulbert generalized-α (Newmark's average acceleration
+//!   and HHT-α as special cases), Newton on the model's analytic Jacobians, fixed or adaptive.
+//!
+//! The integrators remember the state they left behind: when the next call gets that same state
+//! they reuse what they know about it (DOPRI5's first stage, the end accelerations of RK4 and
+//! generalized-α); a state changed by the caller in between (an event, a restart) is taken as a
+//! new start.
+
+mod dopri5;
+mod generalized_alpha;
+mod lu;
+mod rk4;
+
+use core::fmt;
+
+use nalgebra::SVector;
+
+use crate::model::Model;
+
+pub use dopri5::{Dopri5, Dopri5Options};
+pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha, GeneralizedAlphaOptions};
+pub use rk4::Rk4;
+
+/// What went wrong in a step, and when. `coordinate` indexes `Model::coordinates()`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IntegrationError {
+    /// A non-finite state component or model output appeared.
+    NonFinite { t: f64, coordinate: usize },
+    /// The adaptive step cannot shrink further; `coordinate` had the largest estimated error.
+    StepTooSmall {
+        t: f64,
+        step: f64,
+        coordinate: usize,
+    },
+    /// Newton's iteration did not converge; `coordinate` had the largest scaled residual.
+    NewtonDiverged {
+        t: f64,
+        iterations: usize,
+        coordinate: usize,
+    },
+    /// The step budget (`max_steps` in the options) is spent.
+    TooManySteps { t: f64, steps: usize },
+    /// An option or argument is out of range; the text says which and why.
+    InvalidOptions(&'static str),
+}
+
+impl fmt::Display for IntegrationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            IntegrationError::NonFinite { t, coordinate } => {
+                write!(
+                    f,
+                    "non-finite value of coordinate {coordinate} at t = {t} s"
+                )
+            }
+            IntegrationError::StepTooSmall {
+                t,
+                step,
+                coordinate,
+            } => write!(
+                f,
+                "step size {step} s too small at t = {t} s \
+                 (largest error in coordinate {coordinate})"
+            ),
+            IntegrationError::NewtonDiverged {
+                t,
+                iterations,
+                coordinate,
+            } => write!(
+                f,
+                "Newton iteration did not converge in {iterations} iterations at t = {t} s \
+                 (largest residual in coordinate {coordinate})"
+            ),
+            IntegrationError::TooManySteps { t, steps } => {
+                write!(f, "all {steps} allowed steps taken at t = {t} s")
+            }
+            IntegrationError::InvalidOptions(why) => write!(f, "invalid options: {why}"),
+        }
+    }
+}
+
+impl core::error::Error for IntegrationError {}
+
+/// Work counters since the integrator was built.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Steps attempted: `accepted + rejected`, plus one that failed with an error.
+    pub steps: usize,
+    pub accepted: usize,
+    /// Steps rejected and retried smaller, after the error test or a failed stage or Newton
+    /// iteration.
+    pub rejected: usize,
+    /// Model evaluations: calls of `acceleration` or `residual`.
+    pub evaluations: usize,
+    /// Calls of `jacobians`.
+    pub jacobians: usize,
+    /// LU factorizations of the Newton iteration matrix.
+    pub factorizations: usize,
+}
+
+/// The state of a second-order system.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State<const N: usize> {
+    pub t: f64,
+    pub q: SVector<f64, N>,
+    pub qd: SVector<f64, N>,
+}
+
+/// Why a call of [`Integrator::step`] returned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// One step was taken and `t_end` lies ahead.
+    Advanced,
+    /// The state is at `t_end` (reached by this step, or already there).
+    ReachedEnd,
+}
+
+/// How the step size is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stepping {
+    /// Error-controlled steps; `initial: None` estimates the first one (Hairer's `hinit`).
+    Adaptive { initial: Option<f64> },
+    /// Every step of this size (the last one clamped to `t_end`), without error control.
+    Fixed(f64),
+}
+
+impl Default for Stepping {
+    fn default() -> Self {
+        Stepping::Adaptive { initial: None }
+    }
+}
+
+impl Stepping {
+    fn validate(self) -> Result<(), IntegrationError> {
+        match self {
+            Stepping::Adaptive { initial: None } => Ok(()),
+            Stepping::Adaptive { initial: Some(h) } => {
+                positive(h, "the initial step must be positive and finite").map(drop)
+            }
+            Stepping::Fixed(h) => {
+                positive(h, "the fixed step must be positive and finite").map(drop)
+            }
+        }
+    }
+}
+
+/// A time integrator of second-order models.
+pub trait Integrator<const N: usize> {
+    /// Advances `state` by one accepted step towards `t_end`, never beyond it. On error the
+    /// state is left as it was.
+    fn step<M: Model<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        state: &mut State<N>,
+        t_end: f64,
+    ) -> Result<StepOutcome, IntegrationError>;
+
+    /// `(q, q̇)` at `t` within the last accepted step `[t_prev, t_now]`; `None` outside it, before
+    /// the first step and after a failed one.
+    fn dense(&self, t: f64) -> Option<(SVector<f64, N>, SVector<f64, N>)>;
+
+    /// Work done so far.
+    fn stats(&self) -> Stats;
+}
+
+/// How far beyond its size a fixed step may stretch to land on `t_end`: enough to absorb the
+/// rounding of `t` accumulated over many steps, so that no sliver of a step is left over.
+const FIXED_STRETCH: f64 = 1.0 + 1e-9;
+/// Hairer's stretch for adaptive steps: a last step up to 1 % longer rather than a tiny one after.
+const ADAPTIVE_STRETCH: f64 = 1.01;
+
+fn positive(x: f64, why: &'static str) -> Result<f64, IntegrationError> {
+    if x > 0.0 && x.is_finite() {
+        Ok(x)
+    } else {
+        Err(IntegrationError::InvalidOptions(why))
+    }
+}
+
+/// A positive step bound: finite or `f64::INFINITY`.
+fn step_bound(x: f64, why: &'static str) -> Result<(), IntegrationError> {
+    if x > 0.0 {
+        Ok(())
+    } else {
+        Err(IntegrationError::InvalidOptions(why))
+    }
+}
+
+fn tolerances(rtol: f64, atol: f64) -> Result<(), IntegrationError> {
+    if !(rtol >= 0.0 && rtol.is_finite()) {
+        return Err(IntegrationError::InvalidOptions(
+            "rtol must be non-negative and finite",
+        ));
+    }
+    positive(atol, "atol must be positive and finite").map(drop)
+}
+
+fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
+    v.iter().position(|x| !x.is_finite())
+}
+
+/// Checks the times; `Ok(false)` when the state is already at `t_end` and nothing is to be done.
+fn begin<const N: usize>(state: &State<N>, t_end: f64) -> Result<bool, IntegrationError> {
+    if t_end.is_nan() {
+        return Err(IntegrationError::InvalidOptions("t_end must not be NaN"));
+    }
+    if !state.t.is_finite() {
+        return Err(IntegrationError::InvalidOptions(
+            "the state's time must be finite",
+        ));
+    }
+    Ok(state.t < t_end)
+}
+
+/// Checks the values of a state the integrator has not produced itself.
+fn check_state<const N: usize>(state: &State<N>) -> Result<(), IntegrationError> {
+    match first_non_finite(&state.q).or_else(|| first_non_finite(&state.qd)) {
+        Some(coordinate) => Err(IntegrationError::NonFinite {
+            t: state.t,
+            coordinate,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// One counted call of `acceleration`; `Err` names the first non-finite component.
+fn accelerate<M: Model<N> + ?Sized, const N: usize>(
+    model: &M,
+    stats: &mut Stats,
+    t: f64,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    qdd: &mut SVector<f64, N>,
+) -> Result<(), usize> {
+    stats.evaluations += 1;
+    model.acceleration(t, q, qd, qdd);
+    first_non_finite(qdd).map_or(Ok(()), Err)
+}
+
+/// The acceleration at the start of an integration, from a state already checked.
+fn start_acceleration<M: Model<N> + ?Sized, const N: usize>(
+    model: &M,
+    stats: &mut Stats,
+    state: &State<N>,
+) -> Result<SVector<f64, N>, IntegrationError> {
+    let mut a = SVector::zeros();
+    accelerate(model, stats, state.t, &state.q, &state.qd, &mut a).map_err(|coordinate| {
+        IntegrationError::NonFinite {
+            t: state.t,
+            coordinate,
+        }
+    })?;
+    Ok(a)
+}
+
+/// The step to take from `t` with proposal `h` and whether it lands on `t_end`.
+fn clamp(t: f64, h: f64, t_end: f64, stretch: f64) -> (f64, bool) {
+    if t + stretch * h >= t_end {
+        (t_end - t, true)
+    } else {
+        (h, false)
+    }
+}
+
+/// Whether an adaptive step `h` has shrunk to rounding level at `t` (Hairer's test, plus a floor
+/// for `t = 0`).
+fn too_small(t: f64, h: f64) -> bool {
+    0.1 * h <= f64::EPSILON * libm::fabs(t) || h < f64::MIN_POSITIVE
+}
+
+/// Hairer's `hinit` (DOPRI5): a first step from the size of the solution, its derivative and an
+/// estimate of its second derivative, for a method of the given order, on the first-order system
+/// `(q, q̇)' = (q̇, q̈)`. Costs one evaluation.
+#[allow(clippy::too_many_arguments)] // the first-order system's pieces, kept apart on purpose
+fn initial_step<M: Model<N> + ?Sized, const N: usize>(
+    model: &M,
+    stats: &mut Stats,
+    state: &State<N>,
+    a0: &SVector<f64, N>,
+    order: f64,
+    rtol: f64,
+    atol: f64,
+    hmax: f64,
+) -> f64 {
+    let sk = |y: f64| atol + rtol * libm::fabs(y);
+    // y = (q, q̇) and f0 = (q̇, q̈), in that order as Hairer sums them.
+    let y = state.q.iter().chain(state.qd.iter());
+    let f0 = state.qd.iter().chain(a0.iter());
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for (&y, &f) in y.zip(f0) {
+        let s = sk(y);
+        dnf += (f / s) * (f / s);
+        dny += (y / s) * (y / s);
+    }
+    let h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        libm::sqrt(dny / dnf) * 0.01
+    }
+    .min(hmax);
+    // An explicit Euler step to estimate the second derivative.
+    let q1 = state.q + state.qd * h;
+    let qd1 = state.qd + a0 * h;
+    let mut a1 = SVector::zeros();
+    if accelerate(model, stats, state.t + h, &q1, &qd1, &mut a1).is_err() {
+        // The probe says nothing about the second derivative; keep the first guess and let step
+        // rejection shrink it.
+        return h;
+    }
+    let mut der2 = 0.0;
+    for i in 0..N {
+        let d = (qd1[i] - state.qd[i]) / sk(state.q[i]);
+        der2 += d * d;
+    }
+    for i in 0..N {
+        let d = (a1[i] - a0[i]) / sk(state.qd[i]);
+        der2 += d * d;
+    }
+    let der12 = (libm::sqrt(der2) / h).max(libm::sqrt(dnf));
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        libm::pow(0.01 / der12, 1.0 / order)
+    };
+    (100.0 * h).min(h1).min(hmax)
+}
+
+/// Whether `t` lies in the step `[t0, t1]`, give or take the rounding of a time computed as
+/// `t0 + θ (t1 − t0)`.
+fn within_step(t: f64, t0: f64, t1: f64) -> bool {
+    let slack = 4.0 * f64::EPSILON * libm::fabs(t0).max(libm::fabs(t1));
+    t0 - slack <= t && t <= t1 + slack
+}
+
+/// The ends of one step with their accelerations: cubic Hermite dense output (q with q̇, q̇ with
+/// q̈), and the end acceleration the next step starts from.
+#[derive(Clone, Copy, Debug)]
+struct StepEnds<const N: usize> {
+    t0: f64,
+    q0: SVector<f64, N>,
+    v0: SVector<f64, N>,
+    a0: SVector<f64, N>,
+    t1: f64,
+    q1: SVector<f64, N>,
+    v1: SVector<f64, N>,
+    a1: SVector<f64, N>,
+}
+
+impl<const N: usize> StepEnds<N> {
+    /// Whether `state` is exactly where this step ended (so `a1` is its acceleration).
+    fn ends_at(&self, state: &State<N>) -> bool {
+        state.t == self.t1 && state.q == self.q1 && state.qd == self.v1
+    }
+
+    fn hermite(&self, t: f64) -> Option<(SVector<f64, N>, SVector<f64, N>)> {
+        if !within_step(t, self.t0, self.t1) {
+            return None;
+        }
+        let h = self.t1 - self.t0;
+        let s = (t - self.t0) / h;
+        let (h00, h10) = (
+            (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s),
+            s * (1.0 - s) * (1.0 - s),
+        );
+        let (h01, h11) = (s * s * (3.0 - 2.0 * s), s * s * (s - 1.0));
+        let q = self.q0 * h00 + self.v0 * (h10 * h) + self.q1 * h01 + self.v1 * (h11 * h);
+        let v = self.v0 * h00 + self.a0 * (h10 * h) + self.v1 * h01 + self.a1 * (h11 * h);
+        Some((q, v))
+    }
+}
