@@ -278,7 +278,8 @@ pub fn jacobians_match_finite_differences(
 
 /// Along the motion `(q̇, q̈)` with q̈ from `acceleration`, `dE/dt` vanishes (the model must be
 /// undamped and undriven): `∂E/∂q · q̇` and `∂E/∂q̇ · q̈` cancel to `tolerance` relative to the
-/// larger of the two.
+/// larger of the two, or to the resolution of the difference quotients (the round-off of E over
+/// the step), whichever is larger.
 pub fn energy_is_conserved(model: &impl Evaluate, s: &State, tolerance: f64) -> Result<(), String> {
     let qdd = model.acceleration(s);
     // Central differences with two levels of Richardson extrapolation (error O(h⁶)): the step must
@@ -300,12 +301,16 @@ pub fn energy_is_conserved(model: &impl Evaluate, s: &State, tolerance: f64) -> 
     let position_part = along(&s.qd, &zero);
     let velocity_part = along(&zero, &qdd);
     let scale = position_part.abs().max(velocity_part.abs());
+    // Below the round-off of E over the smallest step, no difference quotient can tell.
+    let energy = model.energy(&s.q, &s.qd).abs();
+    let resolution = 64.0 * f64::EPSILON * energy / (h / 4.0);
     let rate = position_part + velocity_part;
-    if rate.abs() <= tolerance * scale && scale > 0.0 {
+    if rate.abs() <= tolerance * scale + resolution && scale > 0.0 {
         Ok(())
     } else {
         Err(format!(
-            "dE/dt = {rate:e}: dE/dq q' = {position_part:e}, dE/dq' q'' = {velocity_part:e}"
+            "dE/dt = {rate:e}: dE/dq q' = {position_part:e}, dE/dq' q'' = {velocity_part:e} \
+             (E = {energy:e}, resolution {resolution:e})"
         ))
     }
 }
