@@ -2,7 +2,8 @@
 //! mass (a valve), on a shaft that twists and bends between two bearings: 65 degrees of freedom.
 //!
 //! The model is compiled from `examples/models/camshaft16.yaml` (edit it and rebuild). The example
-//! writes the symbolic model to `out/camshaft16/` as the paper's tool did, and evaluates the
+//! writes the symbolic model to `out/camshaft16/` as the paper's tool did (plain text, LaTeX and
+//! Mathematica input), and evaluates the
 //! accelerations at the rigid rotation at the nominal speed.
 //!
 //! `cargo run --release --example camshaft16`
@@ -26,6 +27,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     for (file, text) in [
         ("equations.txt", Camshaft16::EQUATIONS_TEXT),
         ("equations.tex", Camshaft16::EQUATIONS_LATEX),
+        ("equations.m", Camshaft16::EQUATIONS_MATHEMATICA),
     ] {
         let path = out.join(file);
         fs::write(&path, text)?;

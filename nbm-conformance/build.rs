@@ -17,7 +17,15 @@ use rand::SeedableRng;
 
 use descriptors::{random_params, Regime, Structure};
 
-const MAX_BRANCHES: usize = 8;
+/// Most models are small; every eighth is large enough (17 to 24 branches) that the emitter
+/// splits its methods into parts.
+fn branches(k: u64) -> std::ops::RangeInclusive<usize> {
+    if k % 8 == 7 {
+        17..=24
+    } else {
+        1..=8
+    }
+}
 
 fn main() {
     println!("cargo:rerun-if-changed=../src/descriptors.rs");
@@ -39,7 +47,7 @@ fn main() {
     for k in 0..models {
         let seed = first_seed + k;
         let mut rng = StdRng::seed_from_u64(seed);
-        let structure = Structure::random(&mut rng, MAX_BRANCHES);
+        let structure = Structure::random(&mut rng, branches(k));
         let regime = if k % 4 == 3 {
             Regime::Conservative
         } else {

@@ -30,11 +30,11 @@ impl Structure {
         Structure { de, mve: None }
     }
 
-    /// A random valid structure: 1 to `max_branches` branches, 0 to 3 elements of S1, S2 and S3
+    /// A random valid structure: a number of branches drawn from `branches`, 0 to 3 elements of S1, S2 and S3
     /// per branch (never an empty branch, S3 only under a main mass), bending on or off, and an
     /// MVE whenever a branch hangs its additional chain on a main mass other than the last.
-    pub fn random<R: Rng>(rng: &mut R, max_branches: usize) -> Structure {
-        let n = rng.gen_range(1..=max_branches);
+    pub fn random<R: Rng>(rng: &mut R, branches: std::ops::RangeInclusive<usize>) -> Structure {
+        let n = rng.gen_range(branches);
         let bending = rng.gen_bool(0.5);
         let mut de = vec![vec![1], vec![0], vec![0]];
         if bending {
@@ -327,8 +327,12 @@ fn bending<R: Rng>(rng: &mut R, stations: usize, damped: bool, layout: &[(f64, &
 }
 
 /// A random valid descriptor: structure and parameters.
-pub fn random_descriptor<R: Rng>(rng: &mut R, max_branches: usize, regime: Regime) -> String {
-    let structure = Structure::random(rng, max_branches);
+pub fn random_descriptor<R: Rng>(
+    rng: &mut R,
+    branches: std::ops::RangeInclusive<usize>,
+    regime: Regime,
+) -> String {
+    let structure = Structure::random(rng, branches);
     let params = random_params(rng, &structure, regime);
     format!("{}{params}", structure.yaml())
 }

@@ -12,7 +12,7 @@ use proptest::test_runner::RngSeed;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
-const MAX_BRANCHES: usize = 8;
+const BRANCHES: std::ops::RangeInclusive<usize> = 1..=8;
 
 /// A fixed seed keeps CI reproducible; `PROPTEST_RNG_SEED=<n>` explores other cases. A failing
 /// case prints its seed, which reproduces it.
@@ -35,7 +35,7 @@ proptest! {
     #[test]
     fn random_valid_descriptors_pass_the_oracles(seed in any::<u64>()) {
         let mut rng = StdRng::seed_from_u64(seed);
-        let text = random_descriptor(&mut rng, MAX_BRANCHES, Regime::Forced);
+        let text = random_descriptor(&mut rng, BRANCHES, Regime::Forced);
         let model = DynamicModel::from_yaml(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         for _ in 0..3 {
             let s = nbm::random::state(&mut rng, model.coordinates());
@@ -46,7 +46,7 @@ proptest! {
     #[test]
     fn random_undamped_descriptors_conserve_energy(seed in any::<u64>()) {
         let mut rng = StdRng::seed_from_u64(seed);
-        let text = random_descriptor(&mut rng, MAX_BRANCHES, Regime::Conservative);
+        let text = random_descriptor(&mut rng, BRANCHES, Regime::Conservative);
         let model = DynamicModel::from_yaml(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         for _ in 0..3 {
             let s = nbm::random::state_at_speed(&mut rng, model.coordinates(), 2.0..10.0);
@@ -89,7 +89,7 @@ const BREAKAGES: [Breakage; 11] = [
 /// A random descriptor, broken in one way or (`None`) left valid. The structure is written from
 /// its rows as text, so that any shape can be written.
 fn descriptor(rng: &mut StdRng, breakage: Option<Breakage>) -> String {
-    let mut structure = Structure::random(rng, MAX_BRANCHES);
+    let mut structure = Structure::random(rng, BRANCHES);
     // Parameters for the valid structure: they are irrelevant to structural breakages, which the
     // loader reports before looking at parameters.
     let mut params = random_params(rng, &structure, Regime::Forced);

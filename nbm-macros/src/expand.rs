@@ -45,6 +45,7 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
     let coordinates = &l.coordinates;
     let text = symbolic::render(ir, Format::Text);
     let latex = symbolic::render(ir, Format::Latex);
+    let mathematica = symbolic::render(ir, Format::Mathematica);
     let descriptor = descriptor_yaml(ir);
     let track = track_file(model.file.as_deref());
     let bending_field = (!l.bendings.is_empty()).then(|| {
@@ -111,6 +112,8 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
             pub const EQUATIONS_TEXT: &'static str = #text;
             /// The symbolic model as LaTeX.
             pub const EQUATIONS_LATEX: &'static str = #latex;
+            /// The symbolic model as Mathematica input, to compare with the original tool.
+            pub const EQUATIONS_MATHEMATICA: &'static str = #mathematica;
             /// The structure (DE and MVE) this model was compiled from, as YAML.
             pub const DESCRIPTOR: &'static str = #descriptor;
 
