@@ -5,6 +5,7 @@
 
 pub mod baseline;
 pub mod descriptors;
+pub mod handwritten;
 pub mod models;
 pub mod oracle;
 pub mod random;

@@ -1,0 +1,20 @@
+//! What the benchmarks share: the state every model is timed at.
+
+use nbm::oracle::State;
+use rand::SeedableRng;
+
+/// A random state seeded by the size (the same for every contender of a model, and every run),
+/// with the shaft turned to 40°: mid-rise of branch 1's cam, so that the 1-BM does not time a
+/// dwell (cheaper: no sine), while larger models have their cams spread over the revolution by
+/// their phases, 3/8 to 1/2 of them in a rise or return.
+pub fn state(coordinates: &[impl AsRef<str>]) -> State {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(coordinates.len() as u64);
+    let mut state = nbm::random::state(&mut rng, coordinates);
+    let turn = 40f64.to_radians() - state.q[0];
+    for (i, name) in coordinates.iter().enumerate() {
+        if name.as_ref().starts_with("phi") {
+            state.q[i] += turn;
+        }
+    }
+    state
+}

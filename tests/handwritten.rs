@@ -1,0 +1,81 @@
+//! The hand-written 16-BM (`nbm::handwritten`), derived on paper without the IR, against the
+//! generated study case: both must be the same model, or the benchmarks would compare different
+//! work (and a disagreement would point at one of the two derivations).
+
+use nbm::handwritten::Handwritten16;
+use nbm::models::{Camshaft16, Camshaft16Params};
+use nbm::oracle::{self, Evaluate, Generated, State};
+use nbm_runtime::nalgebra::DMatrix;
+use rand::SeedableRng;
+
+fn states(seed: u64, count: usize) -> Vec<State> {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    (0..count)
+        .map(|_| nbm::random::state(&mut rng, &Camshaft16::COORDINATES))
+        .collect()
+}
+
+fn models() -> (Camshaft16, Handwritten16) {
+    let generated = Camshaft16::new(Camshaft16Params::default()).expect("valid parameters");
+    let hand = Handwritten16::new(&Camshaft16Params::default()).expect("valid parameters");
+    (generated, hand)
+}
+
+/// Every entry of `a` equals `b` to `tolerance` of the largest entry of its row in either.
+fn rows_agree(a: &DMatrix<f64>, b: &DMatrix<f64>, tolerance: f64, what: &str) {
+    for i in 0..a.nrows() {
+        let scale = a.row(i).amax().max(b.row(i).amax());
+        for k in 0..a.ncols() {
+            let error = (a[(i, k)] - b[(i, k)]).abs();
+            assert!(
+                error <= tolerance * scale,
+                "{what}[{}, {}]: generated {:e}, hand-written {:e} (row scale {scale:e})",
+                Camshaft16::COORDINATES[i],
+                Camshaft16::COORDINATES[k],
+                a[(i, k)],
+                b[(i, k)]
+            );
+        }
+    }
+}
+
+/// Residual (to each row's scale), accelerations, matrices, Jacobians and energy agree at 50
+/// random states; the Jacobians also row by row, which is stricter than `agree`'s per-matrix
+/// scale for the light rows (stations, bending) beside the stiff ones.
+#[test]
+fn handwritten_agrees_with_generated() {
+    let (generated, hand) = models();
+    let (g, h) = (Generated(&generated), Generated(&hand));
+    for (k, s) in states(65, 50).iter().enumerate() {
+        oracle::agree(&g, &h, s, 1e-12).unwrap_or_else(|e| panic!("state {k}: {e}"));
+        let (jg, jh) = (g.jacobians(s), h.jacobians(s));
+        rows_agree(&jg.dr_dq, &jh.dr_dq, 1e-12, "dr/dq");
+        rows_agree(&jg.dr_dqd, &jh.dr_dqd, 1e-12, "dr/dq'");
+        rows_agree(&jg.dr_dqdd, &jh.dr_dqdd, 1e-12, "dr/dq''");
+    }
+}
+
+/// The hand-written model on its own passes the forced oracles (matrix form, acceleration,
+/// Jacobians against finite differences), so that agreement above is not two shared mistakes.
+#[test]
+fn handwritten_passes_the_oracles() {
+    let (_, hand) = models();
+    for (k, s) in states(16, 10).iter().enumerate() {
+        oracle::check_forced(&Generated(&hand), s).unwrap_or_else(|e| panic!("state {k}: {e}"));
+    }
+}
+
+/// The benchmarks build the hand-written model from `benches/models/typical_16_bending.yaml`
+/// and compare it with the generated model of that file: it must be the study case itself.
+#[test]
+fn bench_model_is_the_study_case() {
+    let (generated, _) = models();
+    let params =
+        Camshaft16Params::from_yaml(include_str!("../benches/models/typical_16_bending.yaml"))
+            .expect("the bench's 16-BM has the study case's structure");
+    let hand = Handwritten16::new(&params).expect("valid parameters");
+    let (g, h) = (Generated(&generated), Generated(&hand));
+    for (k, s) in states(1, 5).iter().enumerate() {
+        oracle::agree(&g, &h, s, 1e-12).unwrap_or_else(|e| panic!("state {k}: {e}"));
+    }
+}
