@@ -49,35 +49,8 @@ pub fn structure_of(descriptor: &str) -> Structure {
     let layout: Layout = nbm_core::yaml::load(descriptor)
         .expect("a compiled model's descriptor is valid")
         .layout;
-    let rows = if layout.four_rows { 4 } else { 3 };
-    let de = (0..rows)
-        .map(|k| {
-            let mut row = vec![u32::from(k == 0)];
-            row.extend(layout.branches.iter().map(|b| match k {
-                0 => b.stations as u32,
-                1 => b.mains as u32,
-                2 => b.additionals as u32,
-                _ => u32::from(b.bending),
-            }));
-            row
-        })
-        .collect();
-    let anchors: Vec<u32> = std::iter::once(0)
-        .chain(layout.branches.iter().map(|b| {
-            if b.additionals > 0 && b.anchor != b.mains {
-                b.anchor as u32
-            } else {
-                0
-            }
-        }))
-        .collect();
-    let mve = anchors.iter().any(|&a| a > 0).then(|| {
-        let zeros = vec![0; anchors.len()];
-        let mut mve = vec![zeros.clone(), zeros.clone(), anchors.clone()];
-        if rows == 4 {
-            mve.push(zeros);
-        }
-        mve
-    });
-    Structure { de, mve }
+    Structure {
+        de: layout.de(),
+        mve: layout.mve(),
+    }
 }

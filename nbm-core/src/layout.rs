@@ -192,6 +192,53 @@ impl Layout {
         self.branches.len()
     }
 
+    /// The DE matrix of this structure (3 rows, or 4 with bending).
+    pub fn de(&self) -> Vec<Vec<u32>> {
+        let rows = if self.four_rows { 4 } else { 3 };
+        (0..rows)
+            .map(|k| {
+                let mut row = vec![u32::from(k == 0)];
+                row.extend(self.branches.iter().map(|b| match k {
+                    0 => b.stations as u32,
+                    1 => b.mains as u32,
+                    2 => b.additionals as u32,
+                    _ => u32::from(b.bending),
+                }));
+                row
+            })
+            .collect()
+    }
+
+    /// The MVE matrix, where some additional chain hangs on a main mass other than the last.
+    pub fn mve(&self) -> Option<Vec<Vec<u32>>> {
+        let anchors: Vec<u32> = std::iter::once(0)
+            .chain(self.branches.iter().map(|b| {
+                if b.additionals > 0 && b.anchor != b.mains {
+                    b.anchor as u32
+                } else {
+                    0
+                }
+            }))
+            .collect();
+        anchors.iter().any(|&a| a > 0).then(|| {
+            let zeros = vec![0; anchors.len()];
+            let mut mve = vec![zeros.clone(), zeros.clone(), anchors];
+            if self.four_rows {
+                mve.push(zeros);
+            }
+            mve
+        })
+    }
+
+    /// The structure as a descriptor's `de:` (and `mve:`) lines, which load back to this layout.
+    pub fn descriptor_yaml(&self) -> String {
+        let mut yaml = format!("de: {:?}\n", self.de());
+        if let Some(mve) = self.mve() {
+            yaml.push_str(&format!("mve: {mve:?}\n"));
+        }
+        yaml
+    }
+
     /// The main masses of a cam's branch, from the cam outwards (indices into `mains`).
     pub fn chain_of(&self, cam: usize) -> impl Iterator<Item = usize> + '_ {
         (0..self.mains.len()).filter(move |&m| self.mains[m].cam == cam)
@@ -215,6 +262,25 @@ mod tests {
             bending,
             anchor: mains.max(1),
         }
+    }
+
+    #[test]
+    fn the_structure_writes_back_as_the_descriptor_it_came_from() {
+        let mut long = typical(3, 2, true);
+        long.anchor = 2;
+        let layout = Layout::new(vec![long, typical(1, 0, true)], true);
+        assert_eq!(layout.de(), [[1, 1, 1], [0, 3, 1], [0, 2, 0], [0, 1, 1]]);
+        assert_eq!(
+            layout.mve(),
+            Some(vec![
+                vec![0, 0, 0],
+                vec![0, 0, 0],
+                vec![0, 2, 0],
+                vec![0, 0, 0]
+            ])
+        );
+        let reloaded = crate::yaml::load(&layout.descriptor_yaml()).unwrap().layout;
+        assert_eq!(reloaded, layout);
     }
 
     #[test]

@@ -46,7 +46,7 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
     let text = symbolic::render(ir, Format::Text);
     let latex = symbolic::render(ir, Format::Latex);
     let mathematica = symbolic::render(ir, Format::Mathematica);
-    let descriptor = descriptor_yaml(ir);
+    let descriptor = l.descriptor_yaml();
     let track = track_file(model.file.as_deref());
     let bending_field = (!l.bendings.is_empty()).then(|| {
         quote! { pub bending: ::nbm_runtime::params::BendingParams<#b>, }
@@ -129,42 +129,6 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
         #default
         #model_impl
     }
-}
-
-/// The descriptor's structure as YAML, for loading parameters at run time against it.
-fn descriptor_yaml(ir: &Ir) -> String {
-    let l = &ir.layout;
-    let rows = if l.four_rows { 4 } else { 3 };
-    let row = |k: usize| {
-        let mut entries = vec![usize::from(k == 0)];
-        entries.extend(l.branches.iter().map(|b| match k {
-            0 => b.stations,
-            1 => b.mains,
-            2 => b.additionals,
-            _ => usize::from(b.bending),
-        }));
-        format!("{entries:?}")
-    };
-    let de: Vec<String> = (0..rows).map(row).collect();
-    let mut yaml = format!("de: [{}]\n", de.join(", "));
-    if l.branches
-        .iter()
-        .any(|b| b.additionals > 0 && b.anchor != b.mains)
-    {
-        let zeros = format!("{:?}", vec![0; l.branches.len() + 1]);
-        let mut anchors = vec![0];
-        anchors.extend(
-            l.branches
-                .iter()
-                .map(|b| if b.additionals > 0 { b.anchor } else { 0 }),
-        );
-        let mut mve = vec![zeros.clone(), zeros.clone(), format!("{anchors:?}")];
-        if l.four_rows {
-            mve.push(zeros);
-        }
-        yaml.push_str(&format!("mve: [{}]\n", mve.join(", ")));
-    }
-    yaml
 }
 
 /// The first coordinate of a block of elements, whose coordinates are consecutive (SPEC §2.3).
