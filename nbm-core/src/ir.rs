@@ -219,6 +219,15 @@ impl Ir {
         self.layout.cams[cam].station
     }
 
+    /// The contact force of cam c: the chain element of its first main mass.
+    pub fn contact(&self, cam: usize) -> Option<Force> {
+        self.layout
+            .mains
+            .iter()
+            .position(|main| main.cam == cam && main.index == 1)
+            .map(Force::Chain)
+    }
+
     /// The endpoints of an elastic force element (not of `Drive`, `Closing` or `Bending`).
     pub fn ends(&self, force: Force) -> Option<Ends> {
         let l = &self.layout;

@@ -10,7 +10,7 @@ use std::string::{String, ToString};
 use std::vec;
 use std::vec::Vec;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Dyn};
 use nbm_core::ir::{Factor, Force, Inertial, Ir, Param, Term, Var};
 use nbm_core::values::ResolvedParams;
 use nbm_core::yaml::{self, ParamsState};
@@ -18,49 +18,12 @@ use nbm_core::Layout;
 
 use crate::drive::{Drive, Torque};
 use crate::load::LoadError;
+use crate::model::{DynamicJacobians, DynamicMatrices, System};
 use crate::params::{
     self, AdditionalParams, BendingStation, CamParams, MainParams, MotorParams, ParamError, Shaft,
     StationParams,
 };
 use crate::position::{Cam, Lift};
-
-/// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DynamicMatrices {
-    pub mj: DMatrix<f64>,
-    pub mb: DMatrix<f64>,
-    pub mc: DMatrix<f64>,
-    pub feq: DVector<f64>,
-}
-
-impl DynamicMatrices {
-    pub fn zeros(n: usize) -> Self {
-        DynamicMatrices {
-            mj: DMatrix::zeros(n, n),
-            mb: DMatrix::zeros(n, n),
-            mc: DMatrix::zeros(n, n),
-            feq: DVector::zeros(n),
-        }
-    }
-}
-
-/// `∂r/∂q`, `∂r/∂q̇`, `∂r/∂q̈` at one state.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DynamicJacobians {
-    pub dr_dq: DMatrix<f64>,
-    pub dr_dqd: DMatrix<f64>,
-    pub dr_dqdd: DMatrix<f64>,
-}
-
-impl DynamicJacobians {
-    pub fn zeros(n: usize) -> Self {
-        DynamicJacobians {
-            dr_dq: DMatrix::zeros(n, n),
-            dr_dqd: DMatrix::zeros(n, n),
-            dr_dqdd: DMatrix::zeros(n, n),
-        }
-    }
-}
 
 /// One force of a row: sign, index into the model's forces, and the cam it acts through.
 #[derive(Clone, Copy, Debug)]
@@ -83,6 +46,9 @@ pub struct DynamicModel {
     bending_stiffness: DMatrix<f64>,
     bending_damping: DMatrix<f64>,
     cams: Vec<Cam>,
+    cam_branches: Vec<usize>,
+    /// Per cam, the index in `forces` of its contact force.
+    contacts: Vec<usize>,
     drive: Drive,
     forces: Vec<Force>,
     force_terms: Vec<Vec<Term>>,
@@ -238,6 +204,14 @@ impl DynamicModel {
             })
             .collect();
         let row_terms = ir.rows.iter().map(|row| ir.row_terms(row)).collect();
+        let contacts = (0..l.cams.len())
+            .map(|cam| {
+                ir.contact(cam)
+                    .and_then(|contact| forces.iter().position(|&f| f == contact))
+                    .unwrap_or(0)
+            })
+            .collect();
+        let cam_branches = l.cams.iter().map(|cam| cam.branch).collect();
         Ok(DynamicModel {
             inv_inertia: inertia.iter().map(|i| 1.0 / i).collect(),
             inertia,
@@ -248,6 +222,8 @@ impl DynamicModel {
             bending_stiffness,
             bending_damping,
             cams,
+            cam_branches,
+            contacts,
             drive: motor.drive,
             forces,
             force_terms,
@@ -275,6 +251,34 @@ impl DynamicModel {
     /// The position function of each cam, in branch order.
     pub fn cams(&self) -> &[Cam] {
         &self.cams
+    }
+
+    /// The branch (1-based) of each cam, in the order of [`DynamicModel::cams`].
+    pub fn cam_branches(&self) -> &[usize] {
+        &self.cam_branches
+    }
+
+    /// The contact force `F_{j,1}` between cam `cam` and its follower (N, positive while the
+    /// follower presses on the cam); NaN for an index out of range.
+    pub fn contact_force(&self, cam: usize, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        let Some(&force) = self.contacts.get(cam) else {
+            return f64::NAN;
+        };
+        // A chain element's terms carry no kinematic factor: stiffness or damping times a
+        // displacement or a rate.
+        let none = DVector::zeros(0);
+        self.force_terms[force]
+            .iter()
+            .map(|t| {
+                let value =
+                    t.param.map_or(1.0, |p| self.param(p)) * Self::variable(t.var, q, qd, &none);
+                if t.negative {
+                    -value
+                } else {
+                    value
+                }
+            })
+            .sum()
     }
 
     fn param(&self, param: Param) -> f64 {
@@ -537,5 +541,52 @@ impl DynamicModel {
             }
         }
         energy
+    }
+}
+
+impl System<Dyn> for DynamicModel {
+    fn dim(&self) -> Dyn {
+        Dyn(self.dof())
+    }
+    fn coordinate(&self, i: usize) -> &str {
+        self.coordinates().get(i).map_or("", String::as_str)
+    }
+    fn residual(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qdd: &DVector<f64>,
+        r: &mut DVector<f64>,
+    ) {
+        DynamicModel::residual(self, t, q, qd, qdd, r)
+    }
+    fn acceleration(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, qdd: &mut DVector<f64>) {
+        DynamicModel::acceleration(self, t, q, qd, qdd)
+    }
+    fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut DynamicMatrices) {
+        DynamicModel::matrices(self, t, q, qd, out)
+    }
+    fn jacobians(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qdd: &DVector<f64>,
+        out: &mut DynamicJacobians,
+    ) {
+        DynamicModel::jacobians(self, t, q, qd, qdd, out)
+    }
+    fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        DynamicModel::energy(self, q, qd)
+    }
+    fn cams(&self) -> &[Cam] {
+        DynamicModel::cams(self)
+    }
+    fn cam_branches(&self) -> &[usize] {
+        DynamicModel::cam_branches(self)
+    }
+    fn contact_force(&self, cam: usize, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        DynamicModel::contact_force(self, cam, q, qd)
     }
 }

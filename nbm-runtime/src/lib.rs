@@ -25,10 +25,12 @@ pub mod __private;
 pub use beam::{Beam, BeamError, Support, SupportKind};
 pub use drive::{Drive, DriveLaw, Torque};
 #[cfg(feature = "std")]
-pub use dynamic::{DynamicJacobians, DynamicMatrices, DynamicModel};
+pub use dynamic::DynamicModel;
 #[cfg(feature = "std")]
 pub use load::LoadError;
-pub use model::{Jacobians, Matrices, Model};
+pub use model::{
+    DynamicJacobians, DynamicMatrices, Jacobians, JacobiansOf, Matrices, MatricesOf, Model, System,
+};
 pub use nalgebra;
 pub use nbm_macros::nbm_model;
 pub use params::ParamError;

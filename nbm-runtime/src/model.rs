@@ -1,24 +1,57 @@
 //! The interface every model, generated or loaded at run time, implements.
+//!
+//! [`Model<N>`] is what `nbm_model!` generates: fixed size, on the stack. [`System<D>`] is the same
+//! interface over a dimension `D` (`Const<N>` or `Dyn`); integrators, the simulation driver and the
+//! analyses are written against it once, and run every `Model<N>` (through a blanket impl) as well
+//! as `DynamicModel`.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SVector, U1};
 
-/// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state (SPEC §4, canonical split).
+use crate::position::Cam;
+
+/// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state (SPEC §4, canonical split), in
+/// dimension `D`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Matrices<const N: usize> {
-    pub mj: SMatrix<f64, N, N>,
-    pub mb: SMatrix<f64, N, N>,
-    pub mc: SMatrix<f64, N, N>,
-    pub feq: SVector<f64, N>,
+pub struct MatricesOf<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    pub mj: OMatrix<f64, D, D>,
+    pub mb: OMatrix<f64, D, D>,
+    pub mc: OMatrix<f64, D, D>,
+    pub feq: OVector<f64, D>,
+}
+
+/// The matrix form of a generated model.
+pub type Matrices<const N: usize> = MatricesOf<Const<N>>;
+/// The matrix form of a `DynamicModel`.
+pub type DynamicMatrices = MatricesOf<Dyn>;
+
+impl<D: Dim> MatricesOf<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// Zero matrices of dimension `dim`.
+    pub fn zeros_in(dim: D) -> Self {
+        MatricesOf {
+            mj: OMatrix::zeros_generic(dim, dim),
+            mb: OMatrix::zeros_generic(dim, dim),
+            mc: OMatrix::zeros_generic(dim, dim),
+            feq: OVector::zeros_generic(dim, U1),
+        }
+    }
 }
 
 impl<const N: usize> Matrices<N> {
     pub fn zeros() -> Self {
-        Matrices {
-            mj: SMatrix::zeros(),
-            mb: SMatrix::zeros(),
-            mc: SMatrix::zeros(),
-            feq: SVector::zeros(),
-        }
+        Self::zeros_in(Const)
+    }
+}
+
+impl DynamicMatrices {
+    pub fn zeros(n: usize) -> Self {
+        Self::zeros_in(Dyn(n))
     }
 }
 
@@ -28,21 +61,45 @@ impl<const N: usize> Default for Matrices<N> {
     }
 }
 
-/// The partial derivatives of the residual `r(t, q, q̇, q̈)`.
+/// The partial derivatives of the residual `r(t, q, q̇, q̈)`, in dimension `D`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Jacobians<const N: usize> {
-    pub dr_dq: SMatrix<f64, N, N>,
-    pub dr_dqd: SMatrix<f64, N, N>,
-    pub dr_dqdd: SMatrix<f64, N, N>,
+pub struct JacobiansOf<D: Dim>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    pub dr_dq: OMatrix<f64, D, D>,
+    pub dr_dqd: OMatrix<f64, D, D>,
+    pub dr_dqdd: OMatrix<f64, D, D>,
+}
+
+/// The Jacobians of a generated model.
+pub type Jacobians<const N: usize> = JacobiansOf<Const<N>>;
+/// The Jacobians of a `DynamicModel`.
+pub type DynamicJacobians = JacobiansOf<Dyn>;
+
+impl<D: Dim> JacobiansOf<D>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    /// Zero matrices of dimension `dim`.
+    pub fn zeros_in(dim: D) -> Self {
+        JacobiansOf {
+            dr_dq: OMatrix::zeros_generic(dim, dim),
+            dr_dqd: OMatrix::zeros_generic(dim, dim),
+            dr_dqdd: OMatrix::zeros_generic(dim, dim),
+        }
+    }
 }
 
 impl<const N: usize> Jacobians<N> {
     pub fn zeros() -> Self {
-        Jacobians {
-            dr_dq: SMatrix::zeros(),
-            dr_dqd: SMatrix::zeros(),
-            dr_dqdd: SMatrix::zeros(),
-        }
+        Self::zeros_in(Const)
+    }
+}
+
+impl DynamicJacobians {
+    pub fn zeros(n: usize) -> Self {
+        Self::zeros_in(Dyn(n))
     }
 }
 
@@ -54,7 +111,9 @@ impl<const N: usize> Default for Jacobians<N> {
 
 /// An n-BM with N degrees of freedom, `r(t, q, q̇, q̈) = 0`.
 ///
-/// Implementations allocate nothing and never panic on finite input.
+/// Implementations allocate nothing and never panic on finite input. The cam methods default to
+/// a system without cams, so that any second-order system can be integrated; generated models
+/// always provide them.
 pub trait Model<const N: usize> {
     /// Coordinate names in order (SPEC §2.3).
     fn coordinates(&self) -> [&'static str; N];
@@ -88,4 +147,113 @@ pub trait Model<const N: usize> {
     );
     /// Total mechanical energy (kinetic plus potential, SPEC §4).
     fn energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64;
+
+    /// The position function of each cam, in branch order.
+    fn cams(&self) -> &[Cam] {
+        &[]
+    }
+    /// The branch (1-based) of each cam, in the order of [`Model::cams`].
+    fn cam_branches(&self) -> &[usize] {
+        &[]
+    }
+    /// The contact force `F_{j,1} = c₁ (w − y₁) + b₁ (ẇ − ẏ₁)` between cam `cam` (an index into
+    /// [`Model::cams`]) and its follower, N, positive while the follower presses on the cam; NaN
+    /// for an index out of range.
+    fn contact_force(&self, cam: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
+        let _ = (cam, q, qd);
+        f64::NAN
+    }
+}
+
+/// A model in dimension `D`: what integrators, the simulation driver and the analyses use.
+/// Implemented for every [`Model<N>`] (`D = Const<N>`) and for `DynamicModel` (`D = Dyn`).
+pub trait System<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// The number of degrees of freedom, as a dimension.
+    fn dim(&self) -> D;
+    /// The name of coordinate `i` (SPEC §2.3).
+    fn coordinate(&self, i: usize) -> &str;
+    fn residual(
+        &self,
+        t: f64,
+        q: &OVector<f64, D>,
+        qd: &OVector<f64, D>,
+        qdd: &OVector<f64, D>,
+        r: &mut OVector<f64, D>,
+    );
+    fn acceleration(
+        &self,
+        t: f64,
+        q: &OVector<f64, D>,
+        qd: &OVector<f64, D>,
+        qdd: &mut OVector<f64, D>,
+    );
+    fn matrices(&self, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>, out: &mut MatricesOf<D>);
+    fn jacobians(
+        &self,
+        t: f64,
+        q: &OVector<f64, D>,
+        qd: &OVector<f64, D>,
+        qdd: &OVector<f64, D>,
+        out: &mut JacobiansOf<D>,
+    );
+    fn energy(&self, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64;
+    fn cams(&self) -> &[Cam];
+    fn cam_branches(&self) -> &[usize];
+    fn contact_force(&self, cam: usize, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64;
+}
+
+impl<M: Model<N> + ?Sized, const N: usize> System<Const<N>> for M {
+    fn dim(&self) -> Const<N> {
+        Const
+    }
+    fn coordinate(&self, i: usize) -> &str {
+        self.coordinates().get(i).copied().unwrap_or("")
+    }
+    fn residual(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        r: &mut SVector<f64, N>,
+    ) {
+        Model::residual(self, t, q, qd, qdd, r)
+    }
+    fn acceleration(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &mut SVector<f64, N>,
+    ) {
+        Model::acceleration(self, t, q, qd, qdd)
+    }
+    fn matrices(&self, t: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>, out: &mut Matrices<N>) {
+        Model::matrices(self, t, q, qd, out)
+    }
+    fn jacobians(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        out: &mut Jacobians<N>,
+    ) {
+        Model::jacobians(self, t, q, qd, qdd, out)
+    }
+    fn energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
+        Model::energy(self, q, qd)
+    }
+    fn cams(&self) -> &[Cam] {
+        Model::cams(self)
+    }
+    fn cam_branches(&self) -> &[usize] {
+        Model::cam_branches(self)
+    }
+    fn contact_force(&self, cam: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
+        Model::contact_force(self, cam, q, qd)
+    }
 }
