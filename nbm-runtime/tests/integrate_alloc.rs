@@ -4,6 +4,7 @@
 
 mod integrate_support;
 
+use nbm_runtime::nalgebra::Const;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -43,7 +44,10 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 
 /// Steps `integrator` 2000 times (restarting from the start whenever it reaches t = 3), with
 /// dense output in every step, and counts the allocations.
-fn allocations_stepping<I: Integrator<4>>(mut integrator: I, chain: &Chain<4>) -> (usize, Stats) {
+fn allocations_stepping<I: Integrator<Const<4>>>(
+    mut integrator: I,
+    chain: &Chain<4>,
+) -> (usize, Stats) {
     let (_, start) = test_chain();
     let mut state = start;
     let mut checksum = 0.0;
@@ -71,6 +75,7 @@ fn no_integrator_allocates_while_stepping() {
     let (chain, _) = test_chain();
     let alpha = |stepping| {
         GeneralizedAlpha::new(
+            Const,
             AlphaCoefficients::chung_hulbert(0.8).expect("valid rho_inf"),
             GeneralizedAlphaOptions {
                 stepping,
@@ -82,22 +87,25 @@ fn no_integrator_allocates_while_stepping() {
     let counts = [
         (
             "RK4",
-            allocations_stepping(Rk4::new(0.01).expect("valid step"), &chain),
+            allocations_stepping(Rk4::new(Const, 0.01).expect("valid step"), &chain),
         ),
         (
             "DOPRI5",
             allocations_stepping(
-                Dopri5::new(Dopri5Options::default()).expect("valid options"),
+                Dopri5::new(Const, Dopri5Options::default()).expect("valid options"),
                 &chain,
             ),
         ),
         (
             "DOPRI5 fixed",
             allocations_stepping(
-                Dopri5::new(Dopri5Options {
-                    stepping: Stepping::Fixed(0.01),
-                    ..Default::default()
-                })
+                Dopri5::new(
+                    Const,
+                    Dopri5Options {
+                        stepping: Stepping::Fixed(0.01),
+                        ..Default::default()
+                    },
+                )
                 .expect("valid options"),
                 &chain,
             ),

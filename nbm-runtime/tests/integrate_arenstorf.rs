@@ -5,6 +5,7 @@ mod integrate_support;
 
 use integrate_support::{arenstorf_start, run, Arenstorf, ARENSTORF_PERIOD};
 use nbm_runtime::integrate::{Dopri5, Dopri5Options, Integrator, Stats, Stepping};
+use nbm_runtime::nalgebra::Const;
 use nbm_runtime::Model;
 
 /// Hairer's dopri5.f (as driven by its own example, dr_dopri5.f: Arenstorf, RTOL = ATOL = 1e-7,
@@ -19,14 +20,17 @@ const DOPRI5_F_END: [f64; 4] = [
 
 #[test]
 fn reproduces_hairers_dopri5_at_1e_7() {
-    let mut dopri = Dopri5::new(Dopri5Options {
-        stepping: Stepping::Adaptive {
-            initial: Some(1e-4),
+    let mut dopri = Dopri5::new(
+        Const,
+        Dopri5Options {
+            stepping: Stepping::Adaptive {
+                initial: Some(1e-4),
+            },
+            rtol: 1e-7,
+            atol: 1e-7,
+            ..Default::default()
         },
-        rtol: 1e-7,
-        atol: 1e-7,
-        ..Default::default()
-    })
+    )
     .expect("valid options");
     let mut state = arenstorf_start();
     run(&mut dopri, &Arenstorf, &mut state, ARENSTORF_PERIOD).expect("integrates");
@@ -54,11 +58,14 @@ fn reproduces_hairers_dopri5_at_1e_7() {
 
 fn one_period(tol: f64) -> (f64, f64, Stats) {
     let start = arenstorf_start();
-    let mut dopri = Dopri5::new(Dopri5Options {
-        rtol: tol,
-        atol: tol,
-        ..Default::default()
-    })
+    let mut dopri = Dopri5::new(
+        Const,
+        Dopri5Options {
+            rtol: tol,
+            atol: tol,
+            ..Default::default()
+        },
+    )
     .expect("valid options");
     let mut state = start;
     run(&mut dopri, &Arenstorf, &mut state, ARENSTORF_PERIOD).expect("integrates");

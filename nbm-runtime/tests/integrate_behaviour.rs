@@ -9,18 +9,23 @@ use nbm_runtime::integrate::{
     AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
     Integrator, Rk4, State, Stats, StepOutcome, Stepping,
 };
+use nbm_runtime::nalgebra::Const;
 
-fn dopri(rtol: f64) -> Dopri5<4> {
-    Dopri5::new(Dopri5Options {
-        rtol,
-        atol: rtol,
-        ..Default::default()
-    })
+fn dopri(rtol: f64) -> Dopri5<Const<4>> {
+    Dopri5::new(
+        Const,
+        Dopri5Options {
+            rtol,
+            atol: rtol,
+            ..Default::default()
+        },
+    )
     .expect("valid options")
 }
 
-fn alpha(stepping: Stepping, rtol: f64) -> GeneralizedAlpha<4> {
+fn alpha(stepping: Stepping, rtol: f64) -> GeneralizedAlpha<Const<4>> {
     GeneralizedAlpha::new(
+        Const,
         AlphaCoefficients::chung_hulbert(0.8).expect("valid rho_inf"),
         GeneralizedAlphaOptions {
             stepping,
@@ -35,7 +40,7 @@ fn alpha(stepping: Stepping, rtol: f64) -> GeneralizedAlpha<4> {
 /// Runs to `t_end` checking the dense output of every step against the exact solution at eleven
 /// points, its ends against the step's ends, and `None` outside; returns the largest dense and
 /// end-of-step errors.
-fn dense_errors<I: Integrator<4>>(mut integrator: I, t_end: f64) -> (f64, f64) {
+fn dense_errors<I: Integrator<Const<4>>>(mut integrator: I, t_end: f64) -> (f64, f64) {
     let (chain, start) = test_chain();
     assert_eq!(integrator.dense(0.0), None, "no step yet");
     let mut state = start;
@@ -72,7 +77,7 @@ fn dense_output_is_as_accurate_as_the_steps() {
         ("DOPRI5 1e-8", dense_errors(dopri(1e-8), 10.0)),
         (
             "RK4 0.01",
-            dense_errors(Rk4::new(0.01).expect("valid"), 10.0),
+            dense_errors(Rk4::new(Const, 0.01).expect("valid"), 10.0),
         ),
         (
             "generalized-α 0.01",
@@ -93,7 +98,7 @@ fn dense_output_is_as_accurate_as_the_steps() {
 #[test]
 fn the_last_step_lands_on_t_end_and_the_next_goes_on_at_full_length() {
     let (chain, mut state) = test_chain();
-    let mut rk4 = Rk4::new(0.3).expect("valid step");
+    let mut rk4 = Rk4::new(Const, 0.3).expect("valid step");
     let outcomes: Vec<StepOutcome> = (0..4)
         .map(|_| rk4.step(&chain, &mut state, 1.0).expect("steps"))
         .collect();
@@ -131,7 +136,7 @@ fn the_last_step_lands_on_t_end_and_the_next_goes_on_at_full_length() {
 #[test]
 fn a_state_changed_between_steps_is_a_new_start() {
     let (chain, start) = test_chain();
-    let mut rk4 = Rk4::new(0.01).expect("valid step");
+    let mut rk4 = Rk4::new(Const, 0.01).expect("valid step");
     let mut state = start;
     run(&mut rk4, &chain, &mut state, 0.5).expect("integrates");
     // One evaluation at the start, then four a step: the end acceleration is the next first stage.
@@ -141,7 +146,7 @@ fn a_state_changed_between_steps_is_a_new_start() {
     let kicked = state;
     run(&mut rk4, &chain, &mut state, 1.0).expect("integrates");
     assert_eq!(rk4.stats().evaluations, 2 + 4 * 100);
-    let mut fresh = Rk4::new(0.01).expect("valid step");
+    let mut fresh = Rk4::new(Const, 0.01).expect("valid step");
     let mut again = kicked;
     run(&mut fresh, &chain, &mut again, 1.0).expect("integrates");
     assert_eq!(
@@ -172,7 +177,7 @@ fn a_state_changed_between_steps_is_a_new_start() {
     run(&mut dopri, &chain, &mut state, 1.0).expect("integrates");
     let mut kicked_at_half = start;
     run(
-        &mut Rk4::new(1e-3).expect("valid"),
+        &mut Rk4::new(Const, 1e-3).expect("valid"),
         &chain,
         &mut kicked_at_half,
         0.5,
@@ -181,7 +186,7 @@ fn a_state_changed_between_steps_is_a_new_start() {
     kicked_at_half.qd[1] += 0.5;
     let mut reference = kicked_at_half;
     run(
-        &mut Rk4::new(1e-3).expect("valid"),
+        &mut Rk4::new(Const, 1e-3).expect("valid"),
         &chain,
         &mut reference,
         1.0,
@@ -218,7 +223,7 @@ fn row_exchanges_in_the_factorization_change_nothing() {
     let (chain, start) = test_chain();
     let mut reversed: Chain<4> = chain.clone();
     reversed.reversed = true;
-    let ends: Vec<State<4>> = [&chain, &reversed]
+    let ends: Vec<State<Const<4>>> = [&chain, &reversed]
         .into_iter()
         .map(|model| {
             let mut state = start;
@@ -237,7 +242,7 @@ fn row_exchanges_in_the_factorization_change_nothing() {
 #[test]
 fn statistics_are_deterministic() {
     let (chain, start) = test_chain();
-    let lock = |run_once: &dyn Fn() -> (State<4>, Stats), expected: Stats| {
+    let lock = |run_once: &dyn Fn() -> (State<Const<4>>, Stats), expected: Stats| {
         let (first, stats) = run_once();
         let (second, again) = run_once();
         assert_eq!((first, stats), (second, again), "bit-identical runs");

@@ -8,11 +8,12 @@ use nbm_runtime::integrate::{
     AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
     Integrator, Rk4, Stepping,
 };
+use nbm_runtime::nalgebra::Const;
 
 const T_END: f64 = 2.0;
 
 /// The error at `T_END` for each number of steps, as `(h, error)` pairs.
-fn errors<I: Integrator<4>>(steps: &[usize], build: impl Fn(f64) -> I) -> Vec<(f64, f64)> {
+fn errors<I: Integrator<Const<4>>>(steps: &[usize], build: impl Fn(f64) -> I) -> Vec<(f64, f64)> {
     let (chain, start) = test_chain();
     let (q_exact, v_exact) = chain.exact(&start.q, &start.qd, T_END);
     steps
@@ -40,17 +41,22 @@ fn assert_order(name: &str, points: &[(f64, f64)], order: f64) {
 
 #[test]
 fn rk4_is_fourth_order() {
-    let points = errors(&[20, 40, 80, 160], |h| Rk4::new(h).expect("valid step"));
+    let points = errors(&[20, 40, 80, 160], |h| {
+        Rk4::new(Const, h).expect("valid step")
+    });
     assert_order("RK4", &points, 4.0);
 }
 
 #[test]
 fn dormand_prince_is_fifth_order() {
     let points = errors(&[64, 128, 256, 512], |h| {
-        Dopri5::new(Dopri5Options {
-            stepping: Stepping::Fixed(h),
-            ..Default::default()
-        })
+        Dopri5::new(
+            Const,
+            Dopri5Options {
+                stepping: Stepping::Fixed(h),
+                ..Default::default()
+            },
+        )
         .expect("valid options")
     });
     assert_order("DOPRI5", &points, 5.0);
@@ -65,7 +71,7 @@ fn generalized_alpha(coefficients: AlphaCoefficients) -> Vec<(f64, f64)> {
             atol: 1e-14,
             ..Default::default()
         };
-        GeneralizedAlpha::new(coefficients, options).expect("valid options")
+        GeneralizedAlpha::new(Const, coefficients, options).expect("valid options")
     })
 }
 

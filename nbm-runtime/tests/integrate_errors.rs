@@ -9,6 +9,7 @@ use nbm_runtime::integrate::{
     AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
     IntegrationError, Integrator, Rk4, State, StepOutcome, Stepping,
 };
+use nbm_runtime::nalgebra::Const;
 use nbm_runtime::{Jacobians, Matrices, Model};
 
 /// The test chain, except that one acceleration (and residual row) turns NaN after `after`.
@@ -70,7 +71,7 @@ impl Model<4> for NanAfter {
     }
 }
 
-fn nan_after(after: f64, coordinate: usize) -> (NanAfter, State<4>) {
+fn nan_after(after: f64, coordinate: usize) -> (NanAfter, State<Const<4>>) {
     let (chain, start) = test_chain();
     let model = NanAfter {
         chain,
@@ -134,7 +135,7 @@ impl Model<1> for Blowup {
     }
 }
 
-fn blowup_start() -> State<1> {
+fn blowup_start() -> State<Const<1>> {
     State {
         t: 0.0,
         q: SVector::zeros(),
@@ -195,18 +196,22 @@ impl Model<4> for WrongJacobians {
     }
 }
 
-fn adaptive_dopri(rtol: f64) -> Dopri5<4> {
-    Dopri5::new(Dopri5Options {
-        rtol,
-        atol: rtol,
-        ..Default::default()
-    })
+fn adaptive_dopri(rtol: f64) -> Dopri5<Const<4>> {
+    Dopri5::new(
+        Const,
+        Dopri5Options {
+            rtol,
+            atol: rtol,
+            ..Default::default()
+        },
+    )
     .expect("valid options")
 }
 
-fn alpha(stepping: Stepping) -> GeneralizedAlpha<4> {
+fn alpha(stepping: Stepping) -> GeneralizedAlpha<Const<4>> {
     let coefficients = AlphaCoefficients::chung_hulbert(0.8).expect("valid rho_inf");
     GeneralizedAlpha::new(
+        Const,
         coefficients,
         GeneralizedAlphaOptions {
             stepping,
@@ -218,7 +223,7 @@ fn alpha(stepping: Stepping) -> GeneralizedAlpha<4> {
 
 /// Runs to t = 1 and expects a NaN in coordinate 2 within `within` after t = 0.3; returns the
 /// time reported and the state left behind.
-fn nan_reported<I: Integrator<4>>(mut integrator: I, within: f64) -> (f64, State<4>) {
+fn nan_reported<I: Integrator<Const<4>>>(mut integrator: I, within: f64) -> (f64, State<Const<4>>) {
     let (model, mut state) = nan_after(0.3, 2);
     match run(&mut integrator, &model, &mut state, 1.0) {
         Err(IntegrationError::NonFinite { t, coordinate }) => {
@@ -233,7 +238,7 @@ fn nan_reported<I: Integrator<4>>(mut integrator: I, within: f64) -> (f64, State
 
 #[test]
 fn rk4_names_the_coordinate_that_turns_nan() {
-    let (_, state) = nan_reported(Rk4::new(0.01).expect("valid step"), 0.01);
+    let (_, state) = nan_reported(Rk4::new(Const, 0.01).expect("valid step"), 0.01);
     assert!(state.t > 0.29 && state.t <= 0.3);
 }
 
@@ -243,10 +248,13 @@ fn dopri5_names_the_coordinate_that_turns_nan() {
     let (t, state) = nan_reported(adaptive_dopri(1e-8), 1e-12);
     assert!(state.t <= 0.3 && t - state.t < 1e-12, "{t} {}", state.t);
     // Fixed: reported by the first step that meets it.
-    let fixed = Dopri5::new(Dopri5Options {
-        stepping: Stepping::Fixed(0.01),
-        ..Default::default()
-    })
+    let fixed = Dopri5::new(
+        Const,
+        Dopri5Options {
+            stepping: Stepping::Fixed(0.01),
+            ..Default::default()
+        },
+    )
     .expect("valid options");
     nan_reported(fixed, 0.01);
 }
@@ -269,7 +277,7 @@ fn a_non_finite_start_is_reported() {
         t: 0.0,
         coordinate: 1,
     });
-    let mut rk4 = Rk4::new(0.01).expect("valid step");
+    let mut rk4 = Rk4::new(Const, 0.01).expect("valid step");
     assert_eq!(rk4.step(&chain, &mut start.clone(), 1.0), expected);
     assert_eq!(
         adaptive_dopri(1e-6).step(&chain, &mut start.clone(), 1.0),
@@ -288,7 +296,7 @@ fn a_non_finite_start_is_reported() {
 
 #[test]
 fn a_pole_makes_the_step_too_small() {
-    let mut dopri = Dopri5::new(Dopri5Options::default()).expect("valid options");
+    let mut dopri = Dopri5::new(Const, Dopri5Options::default()).expect("valid options");
     let mut state = blowup_start();
     let result = run(&mut dopri, &Blowup, &mut state, 2.0);
     println!("DOPRI5: {result:?} at {state:?} after {:?}", dopri.stats());
@@ -306,6 +314,7 @@ fn a_pole_makes_the_step_too_small() {
     }
 
     let mut gen_alpha = GeneralizedAlpha::new(
+        Const,
         AlphaCoefficients::chung_hulbert(0.8).expect("valid rho_inf"),
         GeneralizedAlphaOptions::default(),
     )
@@ -346,10 +355,13 @@ fn wrong_jacobians_make_newton_diverge() {
 #[test]
 fn the_step_budget_is_enforced() {
     let (chain, mut state) = test_chain();
-    let mut dopri = Dopri5::new(Dopri5Options {
-        max_steps: 5,
-        ..Default::default()
-    })
+    let mut dopri = Dopri5::new(
+        Const,
+        Dopri5Options {
+            max_steps: 5,
+            ..Default::default()
+        },
+    )
     .expect("valid options");
     let result = run(&mut dopri, &chain, &mut state, 100.0);
     assert!(matches!(
@@ -367,11 +379,11 @@ fn invalid_options_are_rejected() {
     };
     for step in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         invalid(
-            Rk4::<4>::new(step).map(drop),
+            Rk4::new(Const::<4>, step).map(drop),
             "the RK4 step must be positive and finite",
         );
     }
-    let dopri = |options: Dopri5Options| Dopri5::<4>::new(options).map(drop);
+    let dopri = |options: Dopri5Options| Dopri5::new(Const::<4>, options).map(drop);
     let d = Dopri5Options::default();
     invalid(
         dopri(Dopri5Options { rtol: -1e-6, ..d }),
@@ -442,7 +454,7 @@ fn invalid_options_are_rejected() {
         "the HHT alpha must lie in [0, 1/3]",
     );
     let newmark = AlphaCoefficients::newmark_average_acceleration();
-    let alpha = |options| GeneralizedAlpha::<4>::new(newmark, options).map(drop);
+    let alpha = |options| GeneralizedAlpha::new(Const::<4>, newmark, options).map(drop);
     let g = GeneralizedAlphaOptions::default();
     invalid(
         alpha(GeneralizedAlphaOptions {
@@ -468,7 +480,7 @@ fn invalid_options_are_rejected() {
     );
 
     let (chain, mut state) = test_chain();
-    let mut rk4 = Rk4::new(0.1).expect("valid step");
+    let mut rk4 = Rk4::new(Const, 0.1).expect("valid step");
     invalid(
         rk4.step(&chain, &mut state, f64::NAN).map(drop),
         "t_end must not be NaN",
@@ -540,25 +552,32 @@ fn extreme_inputs_give_results_not_panics() {
         for h in steps {
             for t_end in ends {
                 let mut integrators: (
-                    Rk4<4>,
-                    Dopri5<4>,
-                    Dopri5<4>,
-                    GeneralizedAlpha<4>,
-                    GeneralizedAlpha<4>,
+                    Rk4<Const<4>>,
+                    Dopri5<Const<4>>,
+                    Dopri5<Const<4>>,
+                    GeneralizedAlpha<Const<4>>,
+                    GeneralizedAlpha<Const<4>>,
                 ) = (
-                    Rk4::new(h).expect("valid step"),
-                    Dopri5::new(Dopri5Options {
-                        stepping: Stepping::Adaptive { initial: Some(h) },
-                        max_steps: 200,
-                        ..Default::default()
-                    })
+                    Rk4::new(Const, h).expect("valid step"),
+                    Dopri5::new(
+                        Const,
+                        Dopri5Options {
+                            stepping: Stepping::Adaptive { initial: Some(h) },
+                            max_steps: 200,
+                            ..Default::default()
+                        },
+                    )
                     .expect("valid options"),
-                    Dopri5::new(Dopri5Options {
-                        stepping: Stepping::Fixed(h),
-                        ..Default::default()
-                    })
+                    Dopri5::new(
+                        Const,
+                        Dopri5Options {
+                            stepping: Stepping::Fixed(h),
+                            ..Default::default()
+                        },
+                    )
                     .expect("valid options"),
                     GeneralizedAlpha::new(
+                        Const,
                         AlphaCoefficients::chung_hulbert(0.5).expect("valid"),
                         GeneralizedAlphaOptions {
                             stepping: Stepping::Adaptive { initial: Some(h) },
@@ -568,6 +587,7 @@ fn extreme_inputs_give_results_not_panics() {
                     )
                     .expect("valid options"),
                     GeneralizedAlpha::new(
+                        Const,
                         AlphaCoefficients::chung_hulbert(0.5).expect("valid"),
                         GeneralizedAlphaOptions {
                             stepping: Stepping::Fixed(h),
@@ -601,9 +621,9 @@ fn extreme_inputs_give_results_not_panics() {
         qd: SVector::zeros(),
     };
     let newmark = AlphaCoefficients::newmark_average_acceleration();
-    let mut gen_alpha = GeneralizedAlpha::new(newmark, Default::default()).expect("valid");
-    let mut dopri = Dopri5::new(Default::default()).expect("valid");
-    let mut rk4 = Rk4::new(0.1).expect("valid step");
+    let mut gen_alpha = GeneralizedAlpha::new(Const, newmark, Default::default()).expect("valid");
+    let mut dopri = Dopri5::new(Const, Default::default()).expect("valid");
+    let mut rk4 = Rk4::new(Const, 0.1).expect("valid step");
     for _ in 0..3 {
         assert!(run(&mut rk4, &empty, &mut nothing.clone(), 1.0).is_ok());
         assert!(run(&mut dopri, &empty, &mut nothing.clone(), 1.0).is_ok());
@@ -612,7 +632,7 @@ fn extreme_inputs_give_results_not_panics() {
 
     // Nothing to do when the end is behind.
     let mut state = start;
-    let mut rk4 = Rk4::new(0.1).expect("valid step");
+    let mut rk4 = Rk4::new(Const, 0.1).expect("valid step");
     assert_eq!(
         rk4.step(&chain, &mut state, -1.0),
         Ok(StepOutcome::ReachedEnd)

@@ -9,6 +9,7 @@ use nbm_runtime::integrate::{
     AlphaCoefficients, GeneralizedAlpha, GeneralizedAlphaOptions, IntegrationError, Integrator,
     Rk4, State, StepOutcome, Stepping,
 };
+use nbm_runtime::nalgebra::Const;
 use nbm_runtime::Model;
 
 /// RK4's stability interval on the imaginary axis: |h ω| ≤ 2√2.
@@ -17,7 +18,7 @@ const STEPS: usize = 500;
 
 /// Eight unit masses on unit springs, one of them a million times stiffer; undamped, so the
 /// energy is an invariant of the exact motion.
-fn stiff_chain() -> (Chain<8>, State<8>, f64) {
+fn stiff_chain() -> (Chain<8>, State<Const<8>>, f64) {
     let chain = Chain::new(
         [1.0; 8],
         [1.0, 1.0, 1.0, 1e6, 1.0, 1.0, 1.0, 1.0],
@@ -42,7 +43,7 @@ const TRANSIENT: usize = 20;
 
 /// Energies relative to the start's: the largest within the first `TRANSIENT` steps, the largest
 /// after them and the last, after `STEPS` steps.
-fn energies<I: Integrator<8>>(
+fn energies<I: Integrator<Const<8>>>(
     mut integrator: I,
     h: f64,
 ) -> Result<(f64, f64, f64), IntegrationError> {
@@ -65,8 +66,9 @@ fn energies<I: Integrator<8>>(
     Ok((early, late, chain.energy(&state.q, &state.qd) / e0))
 }
 
-fn fixed(coefficients: AlphaCoefficients, h: f64) -> GeneralizedAlpha<8> {
+fn fixed(coefficients: AlphaCoefficients, h: f64) -> GeneralizedAlpha<Const<8>> {
     GeneralizedAlpha::new(
+        Const,
         coefficients,
         GeneralizedAlphaOptions {
             stepping: Stepping::Fixed(h),
@@ -94,17 +96,26 @@ fn blew_up(run: Result<(f64, f64, f64), IntegrationError>) -> bool {
 #[test]
 fn rk4_blows_up_at_twenty_times_its_limit() {
     let (_, _, h) = stiff_chain();
-    assert!(blew_up(energies(Rk4::new(h).expect("valid step"), h)));
+    assert!(blew_up(energies(
+        Rk4::new(Const, h).expect("valid step"),
+        h
+    )));
 }
 
 #[test]
 fn rk4s_limit_is_where_the_theory_puts_it() {
     let (_, _, h) = stiff_chain();
     let limit = h / 20.0;
-    let (_, late, _) = energies(Rk4::new(0.95 * limit).expect("valid step"), 0.95 * limit)
-        .expect("stable below the limit");
+    let (_, late, _) = energies(
+        Rk4::new(Const, 0.95 * limit).expect("valid step"),
+        0.95 * limit,
+    )
+    .expect("stable below the limit");
     assert!(late < 1.01, "{late}");
-    let above = energies(Rk4::new(1.05 * limit).expect("valid step"), 1.05 * limit);
+    let above = energies(
+        Rk4::new(Const, 1.05 * limit).expect("valid step"),
+        1.05 * limit,
+    );
     assert!(blew_up(above));
 }
 

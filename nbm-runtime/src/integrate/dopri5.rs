@@ -1,13 +1,14 @@
 //! Dormand–Prince 5(4) as in Hairer's DOPRI5 (Hairer, Nørsett & Wanner, vol. I, §II.4–5).
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 use super::{
     accelerate, begin, check_state, clamp, first_non_finite, initial_step, start_acceleration,
     step_bound, tolerances, too_small, within_step, IntegrationError, Integrator, State, Stats,
     StepOutcome, Stepping, ADAPTIVE_STRETCH, FIXED_STRETCH,
 };
-use crate::model::Model;
+use crate::model::System;
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
 /// Row `s` holds the coefficients of stage `s`; row 6 is also the fifth-order solution (FSAL).
@@ -52,7 +53,7 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 /// Shampine's dense output coefficients (Hairer's `contd5`).
-const D: [f64; 7] = [
+const DENSE: [f64; 7] = [
     -12715105075.0 / 11282082432.0,
     0.0,
     87487479700.0 / 32700410799.0,
@@ -129,7 +130,10 @@ impl Dopri5Options {
 /// Dormand–Prince 5(4) with FSAL on `x = (q, q̇)`, `x′ = (q̇, q̈)`: Hairer's error norm, PI step
 /// control and initial step, and the fourth-order continuous extension; or at a fixed step.
 #[derive(Clone, Debug)]
-pub struct Dopri5<const N: usize> {
+pub struct Dopri5<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     options: Dopri5Options,
     stats: Stats,
     /// The next step to try; `None` until estimated.
@@ -141,27 +145,27 @@ pub struct Dopri5<const N: usize> {
     /// The coordinate with the largest error in the last estimate.
     worst: usize,
     /// Stage derivatives `k_s = (kq_s, kv_s)` of the last step; `kq_s` is the stage's q̇.
-    kq: [SVector<f64, N>; 7],
-    kv: [SVector<f64, N>; 7],
+    kq: [OVector<f64, D>; 7],
+    kv: [OVector<f64, D>; 7],
     /// The last accepted step `start → end` with size `h_last`, valid while `valid`.
-    start: State<N>,
-    end: State<N>,
+    start: State<D>,
+    end: State<D>,
     h_last: f64,
     valid: bool,
 }
 
-impl<const N: usize> Dopri5<N> {
-    pub fn new(options: Dopri5Options) -> Result<Self, IntegrationError> {
+impl<D: Dim> Dopri5<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// An integrator for models of dimension `dim` (a model's `dim()`).
+    pub fn new(dim: D, options: Dopri5Options) -> Result<Self, IntegrationError> {
         options.validate()?;
         let h = match options.stepping {
             Stepping::Fixed(h) => Some(h),
             Stepping::Adaptive { initial } => initial.map(|h| h.min(options.hmax)),
         };
-        let zero = State {
-            t: 0.0,
-            q: SVector::zeros(),
-            qd: SVector::zeros(),
-        };
+        let zero = || OVector::zeros_generic(dim, U1);
         Ok(Dopri5 {
             options,
             stats: Stats::default(),
@@ -169,10 +173,10 @@ impl<const N: usize> Dopri5<N> {
             facold: 1e-4,
             reject: false,
             worst: 0,
-            kq: [SVector::zeros(); 7],
-            kv: [SVector::zeros(); 7],
-            start: zero,
-            end: zero,
+            kq: core::array::from_fn(|_| zero()),
+            kv: core::array::from_fn(|_| zero()),
+            start: State::zeros(dim),
+            end: State::zeros(dim),
             h_last: 0.0,
             valid: false,
         })
@@ -189,16 +193,16 @@ impl<const N: usize> Dopri5<N> {
 
     /// Stages 2 to 7 from `kq[0], kv[0]` at `state`; returns the fifth-order solution, or the
     /// time and coordinate of the first non-finite value.
-    fn stages<M: Model<N> + ?Sized>(
+    fn stages<M: System<D> + ?Sized>(
         &mut self,
         model: &M,
-        state: &State<N>,
+        state: &State<D>,
         h: f64,
-    ) -> Result<(SVector<f64, N>, SVector<f64, N>), (f64, usize)> {
-        let (mut q, mut v) = (state.q, state.qd);
+    ) -> Result<(OVector<f64, D>, OVector<f64, D>), (f64, usize)> {
+        let (mut q, mut v) = (state.q.clone(), state.qd.clone());
         for s in 1..7 {
             // Sums in Hairer's order, so that the arithmetic matches dopri5.f.
-            for i in 0..N {
+            for i in 0..q.len() {
                 let (mut sq, mut sv) = (0.0, 0.0);
                 for ((a, kq), kv) in A[s][..s].iter().zip(&self.kq).zip(&self.kv) {
                     sq += a * kq[i];
@@ -215,7 +219,7 @@ impl<const N: usize> Dopri5<N> {
             if let Some(i) = first_non_finite(&q).or_else(|| first_non_finite(&v)) {
                 return Err((t, i));
             }
-            self.kq[s] = v;
+            self.kq[s].copy_from(&v);
             accelerate(model, &mut self.stats, t, &q, &v, &mut self.kv[s]).map_err(|i| (t, i))?;
         }
         Ok((q, v))
@@ -224,16 +228,17 @@ impl<const N: usize> Dopri5<N> {
     /// Hairer's error norm of the last stages, remembering the worst coordinate.
     fn error(
         &mut self,
-        state: &State<N>,
-        q1: &SVector<f64, N>,
-        v1: &SVector<f64, N>,
+        state: &State<D>,
+        q1: &OVector<f64, D>,
+        v1: &OVector<f64, D>,
         h: f64,
     ) -> f64 {
         let (rtol, atol) = (self.options.rtol, self.options.atol);
+        let n = state.q.len();
         let (mut sum, mut largest) = (0.0, -1.0);
         // q first, then q̇: Hairer's component order for (y1, y2, y1', y2', …).
         for (k, y0, y1) in [(&self.kq, &state.q, q1), (&self.kv, &state.qd, v1)] {
-            for i in 0..N {
+            for i in 0..n {
                 let mut e = 0.0;
                 for (s, ks) in k.iter().enumerate() {
                     e += E[s] * ks[i];
@@ -247,39 +252,42 @@ impl<const N: usize> Dopri5<N> {
                 }
             }
         }
-        if N == 0 {
+        if n == 0 {
             0.0
         } else {
-            libm::sqrt(sum / (2 * N) as f64)
+            libm::sqrt(sum / (2 * n) as f64)
         }
     }
 
     fn accept(
         &mut self,
-        state: &mut State<N>,
-        q1: SVector<f64, N>,
-        v1: SVector<f64, N>,
+        state: &mut State<D>,
+        q1: OVector<f64, D>,
+        v1: OVector<f64, D>,
         h: f64,
         t1: f64,
     ) {
         self.stats.accepted += 1;
-        self.start = *state;
+        self.start.clone_from(state);
         *state = State {
             t: t1,
             q: q1,
             qd: v1,
         };
-        self.end = *state;
+        self.end.clone_from(state);
         self.h_last = h;
         self.valid = true;
     }
 }
 
-impl<const N: usize> Integrator<N> for Dopri5<N> {
-    fn step<M: Model<N> + ?Sized>(
+impl<D: Dim> Integrator<D> for Dopri5<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    fn step<M: System<D> + ?Sized>(
         &mut self,
         model: &M,
-        state: &mut State<N>,
+        state: &mut State<D>,
         t_end: f64,
     ) -> Result<StepOutcome, IntegrationError> {
         if !begin(state, t_end)? {
@@ -301,11 +309,12 @@ impl<const N: usize> Integrator<N> for Dopri5<N> {
         self.valid = false;
         if fsal {
             // First same as last: the previous step's last stage is this one's first.
-            self.kq[0] = self.kq[6];
-            self.kv[0] = self.kv[6];
+            // (Swapped rather than copied: stage 7 is computed afresh.)
+            self.kq.swap(0, 6);
+            self.kv.swap(0, 6);
         } else {
             check_state(state)?;
-            self.kq[0] = state.qd;
+            self.kq[0].copy_from(&state.qd);
             self.kv[0] = start_acceleration(model, &mut self.stats, state)?;
             // A new start: the controller forgets the old history.
             self.facold = 1e-4;
@@ -407,22 +416,22 @@ impl<const N: usize> Integrator<N> for Dopri5<N> {
         }
     }
 
-    fn dense(&self, t: f64) -> Option<(SVector<f64, N>, SVector<f64, N>)> {
+    fn dense(&self, t: f64) -> Option<(OVector<f64, D>, OVector<f64, D>)> {
         if !(self.valid && within_step(t, self.start.t, self.end.t)) {
             return None;
         }
         let h = self.h_last;
         let theta = (t - self.start.t) / h;
         let theta1 = 1.0 - theta;
-        let part = |k: &[SVector<f64, N>; 7], y0: &SVector<f64, N>, y1: &SVector<f64, N>| {
-            let mut y = SVector::zeros();
-            for i in 0..N {
+        let part = |k: &[OVector<f64, D>; 7], y0: &OVector<f64, D>, y1: &OVector<f64, D>| {
+            let mut y = y0.clone();
+            for i in 0..y.len() {
                 let ydiff = y1[i] - y0[i];
                 let bspl = h * k[0][i] - ydiff;
                 let rcont4 = ydiff - h * k[6][i] - bspl;
                 let mut rcont5 = 0.0;
                 for (s, ks) in k.iter().enumerate() {
-                    rcont5 += D[s] * ks[i];
+                    rcont5 += DENSE[s] * ks[i];
                 }
                 y[i] = y0[i]
                     + theta * (ydiff + theta1 * (bspl + theta * (rcont4 + theta1 * h * rcont5)));

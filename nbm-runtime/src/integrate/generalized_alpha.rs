@@ -1,7 +1,8 @@
 //! The generalized-α method of Chung & Hulbert (1993), with Newmark's average acceleration and
 //! HHT-α as special cases, solved by Newton's method on the model's analytic Jacobians.
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 use super::lu::Lu;
 use super::{
@@ -9,7 +10,7 @@ use super::{
     step_bound, tolerances, too_small, IntegrationError, Integrator, State, Stats, StepEnds,
     StepOutcome, Stepping, ADAPTIVE_STRETCH, FIXED_STRETCH,
 };
-use crate::model::{Jacobians, Model};
+use crate::model::{JacobiansOf, System};
 
 /// A Newton contraction rate above this marks the Jacobians as outdated: the next step
 /// evaluates them afresh (and refactors) instead of reusing them.
@@ -177,7 +178,10 @@ impl GeneralizedAlphaOptions {
 /// overshoot in velocity during the first steps, by a factor growing with `h ω`, before they are
 /// damped out.
 #[derive(Clone, Debug)]
-pub struct GeneralizedAlpha<const N: usize> {
+pub struct GeneralizedAlpha<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     coefficients: AlphaCoefficients,
     options: GeneralizedAlphaOptions,
     stats: Stats,
@@ -185,51 +189,62 @@ pub struct GeneralizedAlpha<const N: usize> {
     h: Option<f64>,
     /// The coordinate with the largest error in the last estimate.
     worst: usize,
-    jacobians: Jacobians<N>,
+    jacobians: JacobiansOf<D>,
     /// Whether `jacobians` may be reused (false at a new start and after slow convergence).
     jacobians_current: bool,
     /// Whether `jacobians` were evaluated since the last accepted step (refreshing them again
     /// would not help a failing iteration).
     jacobians_fresh: bool,
-    lu: Lu<N>,
+    lu: Lu<D>,
     /// The step the factorization is for; `None` when there is none to reuse.
     lu_step: Option<f64>,
-    last: Option<StepEnds<N>>,
+    last: Option<StepEnds<D>>,
 }
 
 /// The pieces of one attempted step that do not change during Newton's iteration.
-struct Attempt<const N: usize> {
+struct Attempt<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     t1: f64,
     t_alpha: f64,
     h: f64,
     /// `q_{n+1}` and `q̇_{n+1}` for `a_{n+1} = 0`.
-    q_pred: SVector<f64, N>,
-    v_pred: SVector<f64, N>,
+    q_pred: OVector<f64, D>,
+    v_pred: OVector<f64, D>,
     /// `q_{n+1−αf}`, `q̇_{n+1−αf}` and the inertial argument for `a_{n+1} = 0`.
-    q_alpha: SVector<f64, N>,
-    v_alpha: SVector<f64, N>,
-    a_alpha: SVector<f64, N>,
+    q_alpha: OVector<f64, D>,
+    v_alpha: OVector<f64, D>,
+    a_alpha: OVector<f64, D>,
     /// Their derivatives with respect to `a_{n+1}`.
     dq_alpha: f64,
     dv_alpha: f64,
     da_alpha: f64,
 }
 
-impl<const N: usize> Attempt<N> {
+impl<D: Dim> Attempt<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     fn alpha_point(
         &self,
-        a1: &SVector<f64, N>,
-    ) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
+        a1: &OVector<f64, D>,
+    ) -> (OVector<f64, D>, OVector<f64, D>, OVector<f64, D>) {
         (
-            self.q_alpha + a1 * self.dq_alpha,
-            self.v_alpha + a1 * self.dv_alpha,
-            self.a_alpha + a1 * self.da_alpha,
+            &self.q_alpha + a1 * self.dq_alpha,
+            &self.v_alpha + a1 * self.dv_alpha,
+            &self.a_alpha + a1 * self.da_alpha,
         )
     }
 }
 
-impl<const N: usize> GeneralizedAlpha<N> {
+impl<D: Dim> GeneralizedAlpha<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// An integrator for models of dimension `dim` (a model's `dim()`).
     pub fn new(
+        dim: D,
         coefficients: AlphaCoefficients,
         options: GeneralizedAlphaOptions,
     ) -> Result<Self, IntegrationError> {
@@ -244,10 +259,10 @@ impl<const N: usize> GeneralizedAlpha<N> {
             stats: Stats::default(),
             h,
             worst: 0,
-            jacobians: Jacobians::zeros(),
+            jacobians: JacobiansOf::zeros_in(dim),
             jacobians_current: false,
             jacobians_fresh: false,
-            lu: Lu::new(),
+            lu: Lu::new(dim),
             lu_step: None,
             last: None,
         })
@@ -266,23 +281,23 @@ impl<const N: usize> GeneralizedAlpha<N> {
         self.h
     }
 
-    fn attempt(&self, state: &State<N>, a0: &SVector<f64, N>, h: f64, t1: f64) -> Attempt<N> {
+    fn attempt(&self, state: &State<D>, a0: &OVector<f64, D>, h: f64, t1: f64) -> Attempt<D> {
         let AlphaCoefficients {
             alpha_m,
             alpha_f,
             beta,
             gamma,
         } = self.coefficients;
-        let q_pred = state.q + state.qd * h + a0 * (h * h * (0.5 - beta));
-        let v_pred = state.qd + a0 * (h * (1.0 - gamma));
+        let q_pred = &state.q + &state.qd * h + a0 * (h * h * (0.5 - beta));
+        let v_pred = &state.qd + a0 * (h * (1.0 - gamma));
         Attempt {
             t1,
             t_alpha: state.t + (1.0 - alpha_f) * h,
             h,
+            q_alpha: &q_pred * (1.0 - alpha_f) + &state.q * alpha_f,
+            v_alpha: &v_pred * (1.0 - alpha_f) + &state.qd * alpha_f,
             q_pred,
             v_pred,
-            q_alpha: q_pred * (1.0 - alpha_f) + state.q * alpha_f,
-            v_alpha: v_pred * (1.0 - alpha_f) + state.qd * alpha_f,
             a_alpha: a0 * alpha_m,
             dq_alpha: (1.0 - alpha_f) * beta * h * h,
             dv_alpha: (1.0 - alpha_f) * gamma * h,
@@ -292,12 +307,12 @@ impl<const N: usize> GeneralizedAlpha<N> {
 
     /// Solves one step for `a_{n+1}`, refreshing the Jacobians once if the iteration fails with
     /// old ones.
-    fn solve<M: Model<N> + ?Sized>(
+    fn solve<M: System<D> + ?Sized>(
         &mut self,
         model: &M,
-        attempt: &Attempt<N>,
-        a0: &SVector<f64, N>,
-    ) -> Result<SVector<f64, N>, IntegrationError> {
+        attempt: &Attempt<D>,
+        a0: &OVector<f64, D>,
+    ) -> Result<OVector<f64, D>, IntegrationError> {
         loop {
             if !self.jacobians_current {
                 // At the predictor a_{n+1} = a_n, the best guess of where Newton will go.
@@ -325,7 +340,7 @@ impl<const N: usize> GeneralizedAlpha<N> {
     }
 
     /// Factors the iteration matrix for the attempt's step unless that is done already.
-    fn factor(&mut self, attempt: &Attempt<N>) -> Result<(), IntegrationError> {
+    fn factor(&mut self, attempt: &Attempt<D>) -> Result<(), IntegrationError> {
         // A fixed step's last one, clamped onto t_end, differs from the others by the rounding
         // of t only: the factorization serves it as well.
         if let Some(h) = self.lu_step {
@@ -333,7 +348,7 @@ impl<const N: usize> GeneralizedAlpha<N> {
                 return Ok(());
             }
         }
-        let Jacobians {
+        let JacobiansOf {
             dr_dq,
             dr_dqd,
             dr_dqdd,
@@ -363,12 +378,12 @@ impl<const N: usize> GeneralizedAlpha<N> {
 
     /// Newton's iteration from the predictor `a_{n+1} = a_n`, with the current factorization.
     /// Returns `a_{n+1}` and the largest contraction rate seen.
-    fn newton<M: Model<N> + ?Sized>(
+    fn newton<M: System<D> + ?Sized>(
         &mut self,
         model: &M,
-        attempt: &Attempt<N>,
-        a0: &SVector<f64, N>,
-    ) -> Result<(SVector<f64, N>, f64), IntegrationError> {
+        attempt: &Attempt<D>,
+        a0: &OVector<f64, D>,
+    ) -> Result<(OVector<f64, D>, f64), IntegrationError> {
         let GeneralizedAlphaOptions {
             rtol,
             atol,
@@ -378,8 +393,9 @@ impl<const N: usize> GeneralizedAlpha<N> {
         } = self.options;
         let (beta, gamma) = (self.coefficients.beta, self.coefficients.gamma);
         let (dq1, dv1) = (beta * attempt.h * attempt.h, gamma * attempt.h);
-        let mut a1 = *a0;
-        let mut r = SVector::zeros();
+        let n = a0.len();
+        let mut a1 = a0.clone();
+        let mut r = OVector::zeros_generic(a0.shape_generic().0, U1);
         let (mut previous, mut contraction, mut worst) = (0.0, 0.0_f64, 0);
         for iteration in 1..=max_newton_iterations {
             let (q, v, a) = attempt.alpha_point(&a1);
@@ -399,11 +415,11 @@ impl<const N: usize> GeneralizedAlpha<N> {
                     coordinate,
                 });
             }
-            a1 -= r;
+            a1 -= &r;
             // The update measured by what it does to q_{n+1} and q̇_{n+1}, in tolerance units.
-            let (q1, v1) = (attempt.q_pred + a1 * dq1, attempt.v_pred + a1 * dv1);
+            let (q1, v1) = (&attempt.q_pred + &a1 * dq1, &attempt.v_pred + &a1 * dv1);
             let (mut sum, mut largest) = (0.0, -1.0);
-            for i in 0..N {
+            for i in 0..n {
                 let eq = dq1 * r[i] / (atol + rtol * libm::fabs(q1[i]));
                 let ev = dv1 * r[i] / (atol + rtol * libm::fabs(v1[i]));
                 sum += eq * eq + ev * ev;
@@ -413,10 +429,10 @@ impl<const N: usize> GeneralizedAlpha<N> {
                     worst = i;
                 }
             }
-            let norm = if N == 0 {
+            let norm = if n == 0 {
                 0.0
             } else {
-                libm::sqrt(sum / (2 * N) as f64)
+                libm::sqrt(sum / (2 * n) as f64)
             };
             if iteration == 1 {
                 if norm <= newton_tolerance {
@@ -449,16 +465,17 @@ impl<const N: usize> GeneralizedAlpha<N> {
     /// The local error estimate on q, in tolerance units (RMS), remembering the worst coordinate.
     fn error(
         &mut self,
-        state: &State<N>,
-        q1: &SVector<f64, N>,
-        a0: &SVector<f64, N>,
-        a1: &SVector<f64, N>,
+        state: &State<D>,
+        q1: &OVector<f64, D>,
+        a0: &OVector<f64, D>,
+        a1: &OVector<f64, D>,
         h: f64,
     ) -> f64 {
         let (rtol, atol) = (self.options.rtol, self.options.atol);
         let c = (self.coefficients.beta - 1.0 / 6.0) * h * h;
+        let n = q1.len();
         let (mut sum, mut largest) = (0.0, -1.0);
-        for i in 0..N {
+        for i in 0..n {
             let sk = atol + rtol * libm::fabs(state.q[i]).max(libm::fabs(q1[i]));
             let r = c * (a1[i] - a0[i]) / sk;
             sum += r * r;
@@ -467,19 +484,22 @@ impl<const N: usize> GeneralizedAlpha<N> {
                 self.worst = i;
             }
         }
-        if N == 0 {
+        if n == 0 {
             0.0
         } else {
-            libm::sqrt(sum / N as f64)
+            libm::sqrt(sum / n as f64)
         }
     }
 }
 
-impl<const N: usize> Integrator<N> for GeneralizedAlpha<N> {
-    fn step<M: Model<N> + ?Sized>(
+impl<D: Dim> Integrator<D> for GeneralizedAlpha<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    fn step<M: System<D> + ?Sized>(
         &mut self,
         model: &M,
-        state: &mut State<N>,
+        state: &mut State<D>,
         t_end: f64,
     ) -> Result<StepOutcome, IntegrationError> {
         if !begin(state, t_end)? {
@@ -558,8 +578,8 @@ impl<const N: usize> Integrator<N> for GeneralizedAlpha<N> {
                     continue;
                 }
             };
-            let q1 = attempt.q_pred + a1 * (self.coefficients.beta * h_try * h_try);
-            let v1 = attempt.v_pred + a1 * (self.coefficients.gamma * h_try);
+            let q1 = &attempt.q_pred + &a1 * (self.coefficients.beta * h_try * h_try);
+            let v1 = &attempt.v_pred + &a1 * (self.coefficients.gamma * h_try);
             if let Some(coordinate) = first_non_finite(&q1).or_else(|| first_non_finite(&v1)) {
                 return Err(IntegrationError::NonFinite { t: t1, coordinate });
             }
@@ -586,21 +606,24 @@ impl<const N: usize> Integrator<N> for GeneralizedAlpha<N> {
             }
             self.stats.accepted += 1;
             self.jacobians_fresh = false;
+            let previous = core::mem::replace(
+                state,
+                State {
+                    t: t1,
+                    q: q1.clone(),
+                    qd: v1.clone(),
+                },
+            );
             self.last = Some(StepEnds {
                 t0,
-                q0: state.q,
-                v0: state.qd,
+                q0: previous.q,
+                v0: previous.qd,
                 a0,
                 t1,
                 q1,
                 v1,
                 a1,
             });
-            *state = State {
-                t: t1,
-                q: q1,
-                qd: v1,
-            };
             return Ok(if last {
                 StepOutcome::ReachedEnd
             } else {
@@ -609,7 +632,7 @@ impl<const N: usize> Integrator<N> for GeneralizedAlpha<N> {
         }
     }
 
-    fn dense(&self, t: f64) -> Option<(SVector<f64, N>, SVector<f64, N>)> {
+    fn dense(&self, t: f64) -> Option<(OVector<f64, D>, OVector<f64, D>)> {
         self.last.as_ref()?.hermite(t)
     }
 

@@ -1,29 +1,36 @@
-//! LU factorization with partial pivoting, in place and on the stack.
+//! LU factorization with partial pivoting, in place, in storage allocated once.
 //!
-//! nalgebra's static `SMatrix::lu()` needs `Const<N>: DimMin<Const<N>>`, which nalgebra provides
-//! only up to N = 127 and which every generic caller would have to repeat as a bound; this one
-//! works for any N.
+//! nalgebra's `lu()` needs `D: DimMin<D>`, which nalgebra provides for `Const<N>` only up to
+//! N = 127 and which every generic caller would have to repeat as a bound; this one works in any
+//! dimension, and factors without allocating.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Lu<const N: usize> {
+#[derive(Clone, Debug)]
+pub(crate) struct Lu<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     /// The matrix to factor, then L (unit lower, below the diagonal) and U over it.
-    lu: SMatrix<f64, N, N>,
+    lu: OMatrix<f64, D, D>,
     /// Row `k` was swapped with row `pivots[k]` at elimination step `k`.
-    pivots: [usize; N],
+    pivots: OVector<usize, D>,
 }
 
-impl<const N: usize> Lu<N> {
-    pub(crate) fn new() -> Self {
+impl<D: Dim> Lu<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    pub(crate) fn new(dim: D) -> Self {
         Lu {
-            lu: SMatrix::zeros(),
-            pivots: [0; N],
+            lu: OMatrix::zeros_generic(dim, dim),
+            pivots: OVector::zeros_generic(dim, U1),
         }
     }
 
     /// Where to write the matrix before [`Lu::factor`].
-    pub(crate) fn matrix_mut(&mut self) -> &mut SMatrix<f64, N, N> {
+    pub(crate) fn matrix_mut(&mut self) -> &mut OMatrix<f64, D, D> {
         &mut self.lu
     }
 
@@ -31,10 +38,11 @@ impl<const N: usize> Lu<N> {
     /// finite non-zero pivot (singular, or not finite).
     pub(crate) fn factor(&mut self) -> Result<(), usize> {
         let lu = &mut self.lu;
-        for k in 0..N {
+        let n = lu.nrows();
+        for k in 0..n {
             let mut pivot = k;
             let mut largest = libm::fabs(lu[(k, k)]);
-            for i in k + 1..N {
+            for i in k + 1..n {
                 let candidate = libm::fabs(lu[(i, k)]);
                 if candidate > largest {
                     largest = candidate;
@@ -49,14 +57,14 @@ impl<const N: usize> Lu<N> {
                 lu.swap_rows(k, pivot);
             }
             let diagonal = lu[(k, k)];
-            for i in k + 1..N {
+            for i in k + 1..n {
                 lu[(i, k)] /= diagonal;
             }
             // Column by column, the storage order.
-            for j in k + 1..N {
+            for j in k + 1..n {
                 let factor = lu[(k, j)];
                 if factor != 0.0 {
-                    for i in k + 1..N {
+                    for i in k + 1..n {
                         lu[(i, j)] -= lu[(i, k)] * factor;
                     }
                 }
@@ -66,20 +74,21 @@ impl<const N: usize> Lu<N> {
     }
 
     /// Overwrites `b` with the solution of `A x = b`, for the last successful factorization.
-    pub(crate) fn solve(&self, b: &mut SVector<f64, N>) {
+    pub(crate) fn solve(&self, b: &mut OVector<f64, D>) {
         let lu = &self.lu;
+        let n = lu.nrows();
         for (k, &pivot) in self.pivots.iter().enumerate() {
             b.swap_rows(k, pivot);
         }
-        for j in 0..N {
+        for j in 0..n {
             let bj = b[j];
             if bj != 0.0 {
-                for i in j + 1..N {
+                for i in j + 1..n {
                     b[i] -= lu[(i, j)] * bj;
                 }
             }
         }
-        for j in (0..N).rev() {
+        for j in (0..n).rev() {
             b[j] /= lu[(j, j)];
             let bj = b[j];
             for i in 0..j {

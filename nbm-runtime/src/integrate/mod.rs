@@ -23,9 +23,10 @@ mod rk4;
 
 use core::fmt;
 
-use nalgebra::SVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{Const, DefaultAllocator, Dim, OVector, U1};
 
-use crate::model::Model;
+use crate::model::System;
 
 pub use dopri5::{Dopri5, Dopri5Options};
 pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha, GeneralizedAlphaOptions};
@@ -108,12 +109,36 @@ pub struct Stats {
     pub factorizations: usize,
 }
 
-/// The state of a second-order system.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct State<const N: usize> {
+/// The state of a second-order system: `Copy` for a generated model's `State<Const<N>>`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     pub t: f64,
-    pub q: SVector<f64, N>,
-    pub qd: SVector<f64, N>,
+    pub q: OVector<f64, D>,
+    pub qd: OVector<f64, D>,
+}
+
+impl<const N: usize> Copy for State<Const<N>> {}
+
+impl<D: Dim> State<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    /// Time 0 and every coordinate and rate 0, in dimension `dim`.
+    pub fn zeros(dim: D) -> Self {
+        State {
+            t: 0.0,
+            q: OVector::zeros_generic(dim, U1),
+            qd: OVector::zeros_generic(dim, U1),
+        }
+    }
+
+    /// The dimension of the state.
+    pub fn dim(&self) -> D {
+        self.q.shape_generic().0
+    }
 }
 
 /// Why a call of [`Integrator::step`] returned.
@@ -155,19 +180,22 @@ impl Stepping {
 }
 
 /// A time integrator of second-order models.
-pub trait Integrator<const N: usize> {
+pub trait Integrator<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     /// Advances `state` by one accepted step towards `t_end`, never beyond it. On error the
     /// state is left as it was.
-    fn step<M: Model<N> + ?Sized>(
+    fn step<M: System<D> + ?Sized>(
         &mut self,
         model: &M,
-        state: &mut State<N>,
+        state: &mut State<D>,
         t_end: f64,
     ) -> Result<StepOutcome, IntegrationError>;
 
     /// `(q, q̇)` at `t` within the last accepted step `[t_prev, t_now]`; `None` outside it, before
     /// the first step and after a failed one.
-    fn dense(&self, t: f64) -> Option<(SVector<f64, N>, SVector<f64, N>)>;
+    fn dense(&self, t: f64) -> Option<(OVector<f64, D>, OVector<f64, D>)>;
 
     /// Work done so far.
     fn stats(&self) -> Stats;
@@ -205,12 +233,18 @@ fn tolerances(rtol: f64, atol: f64) -> Result<(), IntegrationError> {
     positive(atol, "atol must be positive and finite").map(drop)
 }
 
-fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
+fn first_non_finite<D: Dim>(v: &OVector<f64, D>) -> Option<usize>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     v.iter().position(|x| !x.is_finite())
 }
 
 /// Checks the times; `Ok(false)` when the state is already at `t_end` and nothing is to be done.
-fn begin<const N: usize>(state: &State<N>, t_end: f64) -> Result<bool, IntegrationError> {
+fn begin<D: Dim>(state: &State<D>, t_end: f64) -> Result<bool, IntegrationError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     if t_end.is_nan() {
         return Err(IntegrationError::InvalidOptions("t_end must not be NaN"));
     }
@@ -223,7 +257,10 @@ fn begin<const N: usize>(state: &State<N>, t_end: f64) -> Result<bool, Integrati
 }
 
 /// Checks the values of a state the integrator has not produced itself.
-fn check_state<const N: usize>(state: &State<N>) -> Result<(), IntegrationError> {
+fn check_state<D: Dim>(state: &State<D>) -> Result<(), IntegrationError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     match first_non_finite(&state.q).or_else(|| first_non_finite(&state.qd)) {
         Some(coordinate) => Err(IntegrationError::NonFinite {
             t: state.t,
@@ -234,26 +271,32 @@ fn check_state<const N: usize>(state: &State<N>) -> Result<(), IntegrationError>
 }
 
 /// One counted call of `acceleration`; `Err` names the first non-finite component.
-fn accelerate<M: Model<N> + ?Sized, const N: usize>(
+fn accelerate<M: System<D> + ?Sized, D: Dim>(
     model: &M,
     stats: &mut Stats,
     t: f64,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    qdd: &mut SVector<f64, N>,
-) -> Result<(), usize> {
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+    qdd: &mut OVector<f64, D>,
+) -> Result<(), usize>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     stats.evaluations += 1;
     model.acceleration(t, q, qd, qdd);
     first_non_finite(qdd).map_or(Ok(()), Err)
 }
 
 /// The acceleration at the start of an integration, from a state already checked.
-fn start_acceleration<M: Model<N> + ?Sized, const N: usize>(
+fn start_acceleration<M: System<D> + ?Sized, D: Dim>(
     model: &M,
     stats: &mut Stats,
-    state: &State<N>,
-) -> Result<SVector<f64, N>, IntegrationError> {
-    let mut a = SVector::zeros();
+    state: &State<D>,
+) -> Result<OVector<f64, D>, IntegrationError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let mut a = OVector::zeros_generic(state.dim(), U1);
     accelerate(model, stats, state.t, &state.q, &state.qd, &mut a).map_err(|coordinate| {
         IntegrationError::NonFinite {
             t: state.t,
@@ -282,16 +325,19 @@ fn too_small(t: f64, h: f64) -> bool {
 /// estimate of its second derivative, for a method of the given order, on the first-order system
 /// `(q, q̇)' = (q̇, q̈)`. Costs one evaluation.
 #[allow(clippy::too_many_arguments)] // the first-order system's pieces, kept apart on purpose
-fn initial_step<M: Model<N> + ?Sized, const N: usize>(
+fn initial_step<M: System<D> + ?Sized, D: Dim>(
     model: &M,
     stats: &mut Stats,
-    state: &State<N>,
-    a0: &SVector<f64, N>,
+    state: &State<D>,
+    a0: &OVector<f64, D>,
     order: f64,
     rtol: f64,
     atol: f64,
     hmax: f64,
-) -> f64 {
+) -> f64
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     let sk = |y: f64| atol + rtol * libm::fabs(y);
     // y = (q, q̇) and f0 = (q̇, q̈), in that order as Hairer sums them.
     let y = state.q.iter().chain(state.qd.iter());
@@ -309,20 +355,20 @@ fn initial_step<M: Model<N> + ?Sized, const N: usize>(
     }
     .min(hmax);
     // An explicit Euler step to estimate the second derivative.
-    let q1 = state.q + state.qd * h;
-    let qd1 = state.qd + a0 * h;
-    let mut a1 = SVector::zeros();
+    let q1 = &state.q + &state.qd * h;
+    let qd1 = &state.qd + a0 * h;
+    let mut a1 = OVector::zeros_generic(state.dim(), U1);
     if accelerate(model, stats, state.t + h, &q1, &qd1, &mut a1).is_err() {
         // The probe says nothing about the second derivative; keep the first guess and let step
         // rejection shrink it.
         return h;
     }
     let mut der2 = 0.0;
-    for i in 0..N {
+    for i in 0..state.q.len() {
         let d = (qd1[i] - state.qd[i]) / sk(state.q[i]);
         der2 += d * d;
     }
-    for i in 0..N {
+    for i in 0..state.q.len() {
         let d = (a1[i] - a0[i]) / sk(state.qd[i]);
         der2 += d * d;
     }
@@ -344,25 +390,31 @@ fn within_step(t: f64, t0: f64, t1: f64) -> bool {
 
 /// The ends of one step with their accelerations: cubic Hermite dense output (q with q̇, q̇ with
 /// q̈), and the end acceleration the next step starts from.
-#[derive(Clone, Copy, Debug)]
-struct StepEnds<const N: usize> {
+#[derive(Clone, Debug)]
+struct StepEnds<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     t0: f64,
-    q0: SVector<f64, N>,
-    v0: SVector<f64, N>,
-    a0: SVector<f64, N>,
+    q0: OVector<f64, D>,
+    v0: OVector<f64, D>,
+    a0: OVector<f64, D>,
     t1: f64,
-    q1: SVector<f64, N>,
-    v1: SVector<f64, N>,
-    a1: SVector<f64, N>,
+    q1: OVector<f64, D>,
+    v1: OVector<f64, D>,
+    a1: OVector<f64, D>,
 }
 
-impl<const N: usize> StepEnds<N> {
+impl<D: Dim> StepEnds<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     /// Whether `state` is exactly where this step ended (so `a1` is its acceleration).
-    fn ends_at(&self, state: &State<N>) -> bool {
+    fn ends_at(&self, state: &State<D>) -> bool {
         state.t == self.t1 && state.q == self.q1 && state.qd == self.v1
     }
 
-    fn hermite(&self, t: f64) -> Option<(SVector<f64, N>, SVector<f64, N>)> {
+    fn hermite(&self, t: f64) -> Option<(OVector<f64, D>, OVector<f64, D>)> {
         if !within_step(t, self.t0, self.t1) {
             return None;
         }
@@ -373,8 +425,8 @@ impl<const N: usize> StepEnds<N> {
             s * (1.0 - s) * (1.0 - s),
         );
         let (h01, h11) = (s * s * (3.0 - 2.0 * s), s * s * (s - 1.0));
-        let q = self.q0 * h00 + self.v0 * (h10 * h) + self.q1 * h01 + self.v1 * (h11 * h);
-        let v = self.v0 * h00 + self.a0 * (h10 * h) + self.v1 * h01 + self.a1 * (h11 * h);
+        let q = &self.q0 * h00 + &self.v0 * (h10 * h) + &self.q1 * h01 + &self.v1 * (h11 * h);
+        let v = &self.v0 * h00 + &self.a0 * (h10 * h) + &self.v1 * h01 + &self.a1 * (h11 * h);
         Some((q, v))
     }
 }

@@ -6,6 +6,7 @@
 
 use nalgebra::{DMatrix, SMatrix, SVector};
 use nbm_runtime::integrate::{IntegrationError, Integrator, State, StepOutcome};
+use nbm_runtime::nalgebra::Const;
 use nbm_runtime::{Jacobians, Matrices, Model};
 
 /// `M q̈ + C q̇ + K q = 0`: masses in series, spring `i` between mass `i − 1` and mass `i`
@@ -175,7 +176,7 @@ impl<const N: usize> Model<N> for Chain<N> {
 }
 
 /// The four-mass chain of the convergence and dense-output tests, and its start.
-pub fn test_chain() -> (Chain<4>, State<4>) {
+pub fn test_chain() -> (Chain<4>, State<Const<4>>) {
     let chain = Chain::new([1.0, 2.0, 1.0, 1.5], [4.0, 3.0, 5.0, 2.0], (0.05, 0.01));
     let start = State {
         t: 0.0,
@@ -195,7 +196,7 @@ pub const MU: f64 = 0.012277471;
 pub const ARENSTORF_PERIOD: f64 = 17.0652165601579625588917206249;
 
 #[allow(clippy::excessive_precision)]
-pub fn arenstorf_start() -> State<2> {
+pub fn arenstorf_start() -> State<Const<2>> {
     State {
         t: 0.0,
         q: SVector::from([0.994, 0.0]),
@@ -292,10 +293,10 @@ impl Model<2> for Arenstorf {
 }
 
 /// Steps until `t_end`, returning the number of calls.
-pub fn run<const N: usize, I: Integrator<N>, M: Model<N>>(
+pub fn run<const N: usize, I: Integrator<Const<N>>, M: Model<N>>(
     integrator: &mut I,
     model: &M,
-    state: &mut State<N>,
+    state: &mut State<Const<N>>,
     t_end: f64,
 ) -> Result<usize, IntegrationError> {
     let mut calls = 0;
