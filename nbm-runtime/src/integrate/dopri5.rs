@@ -63,6 +63,9 @@ const DENSE: [f64; 7] = [
     69997945.0 / 29380423.0,
 ];
 
+/// A step's fifth-order `(q, q̇)`.
+type Solution<D> = (OVector<f64, D>, OVector<f64, D>);
+
 /// Options of [`Dopri5`]; the defaults are Hairer's.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dopri5Options {
@@ -198,7 +201,7 @@ where
         model: &M,
         state: &State<D>,
         h: f64,
-    ) -> Result<(OVector<f64, D>, OVector<f64, D>), (f64, usize)> {
+    ) -> Result<Solution<D>, (f64, usize)> {
         let (mut q, mut v) = (state.q.clone(), state.qd.clone());
         for s in 1..7 {
             // Sums in Hairer's order, so that the arithmetic matches dopri5.f.
