@@ -71,6 +71,8 @@ impl Model<4> for NanAfter {
     }
 }
 
+type D4 = Const<4>;
+
 fn nan_after(after: f64, coordinate: usize) -> (NanAfter, State<Const<4>>) {
     let (chain, start) = test_chain();
     let model = NanAfter {
@@ -552,11 +554,11 @@ fn extreme_inputs_give_results_not_panics() {
         for h in steps {
             for t_end in ends {
                 let mut integrators: (
-                    Rk4<Const<4>>,
-                    Dopri5<Const<4>>,
-                    Dopri5<Const<4>>,
-                    GeneralizedAlpha<Const<4>>,
-                    GeneralizedAlpha<Const<4>>,
+                    Rk4<D4>,
+                    Dopri5<D4>,
+                    Dopri5<D4>,
+                    GeneralizedAlpha<D4>,
+                    GeneralizedAlpha<D4>,
                 ) = (
                     Rk4::new(Const, h).expect("valid step"),
                     Dopri5::new(
