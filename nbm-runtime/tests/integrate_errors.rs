@@ -72,6 +72,14 @@ impl Model<4> for NanAfter {
 }
 
 type D4 = Const<4>;
+/// Every integrator in every stepping mode.
+type AllIntegrators = (
+    Rk4<D4>,
+    Dopri5<D4>,
+    Dopri5<D4>,
+    GeneralizedAlpha<D4>,
+    GeneralizedAlpha<D4>,
+);
 
 fn nan_after(after: f64, coordinate: usize) -> (NanAfter, State<Const<4>>) {
     let (chain, start) = test_chain();
@@ -553,13 +561,7 @@ fn extreme_inputs_give_results_not_panics() {
     for state in extremes {
         for h in steps {
             for t_end in ends {
-                let mut integrators: (
-                    Rk4<D4>,
-                    Dopri5<D4>,
-                    Dopri5<D4>,
-                    GeneralizedAlpha<D4>,
-                    GeneralizedAlpha<D4>,
-                ) = (
+                let mut integrators: AllIntegrators = (
                     Rk4::new(Const, h).expect("valid step"),
                     Dopri5::new(
                         Const,
