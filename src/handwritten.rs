@@ -35,6 +35,9 @@ const COORDINATES: [&str; N] = [
     "w4", "w5", "w6", "w7", "w8", "w9", "w10", "w11", "w12", "w13", "w14", "w15", "w16",
 ];
 
+/// Every branch has a cam, cam j on branch j + 1.
+const CAM_BRANCHES: [usize; B] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16];
+
 /// The 16-BM with bending, by hand. Arrays are indexed by branch, 0-based: entry j belongs to
 /// branch j + 1.
 #[derive(Clone, Debug)]
@@ -142,6 +145,13 @@ impl Handwritten16 {
         core::array::from_fn(|j| self.cams[j].eval(q[PHI + j]))
     }
 
+    /// The contact force of branch j + 1: F = c (w − y) + b (ẇ − ẏ).
+    #[inline]
+    fn contact(&self, j: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
+        let (y, w) = (Y + j, W + j);
+        self.contact_stiffness[j] * (q[w] - q[y]) + self.contact_damping[j] * (qd[w] - qd[y])
+    }
+
     fn forces(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, lifts: &[Lift; B]) -> Forces {
         let mut f = Forces {
             shaft: [0.0; B + 1],
@@ -152,11 +162,10 @@ impl Handwritten16 {
                 + self.bending_damping * qd.fixed_rows::<B>(W),
         };
         for (j, p) in lifts.iter().enumerate() {
-            let (s, y, z, w) = (PHI + j, Y + j, Z + j, W + j);
+            let (s, y, z) = (PHI + j, Y + j, Z + j);
             f.shaft[j] = self.shaft_stiffness[j] * (q[s - 1] - q[s])
                 + self.shaft_damping[j] * (qd[s - 1] - qd[s]);
-            f.contact[j] = self.contact_stiffness[j] * (q[w] - q[y])
-                + self.contact_damping[j] * (qd[w] - qd[y]);
+            f.contact[j] = self.contact(j, q, qd);
             f.closing[j] = self.closing_stiffness[j] * (p.value + q[y])
                 + self.closing_damping[j] * (p.d1 * qd[s] + qd[y])
                 + self.closing_force[j];
@@ -324,7 +333,7 @@ impl Model<N> for Handwritten16 {
             let (ca, ba) = (self.valve_stiffness[j], self.valve_damping[j]);
             let (m, ma) = (self.follower_mass[j], self.valve_mass[j]);
             let (speed, acc) = (qd[s], qdd[s]);
-            let contact = c * (q[w] - q[y]) + bc * (qd[w] - qd[y]);
+            let contact = self.contact(j, q, qd);
             // ∂P̈/∂φ and ∂P̈/∂φ̇.
             let lift_acc_angle = p.d2 * acc + p.d3 * speed * speed;
             let lift_acc_speed = 2.0 * p.d2 * speed;
@@ -391,5 +400,21 @@ impl Model<N> for Handwritten16 {
                 + (0.5 * self.closing_stiffness[j] * closing + self.closing_force[j]) * closing;
         }
         energy
+    }
+
+    fn cams(&self) -> &[Cam] {
+        &self.cams
+    }
+
+    fn cam_branches(&self) -> &[usize] {
+        &CAM_BRANCHES
+    }
+
+    fn contact_force(&self, cam: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
+        if cam < B {
+            self.contact(cam, q, qd)
+        } else {
+            f64::NAN
+        }
     }
 }

@@ -31,6 +31,10 @@ pub trait Evaluate {
     fn matrices(&self, s: &State) -> DynamicMatrices;
     fn jacobians(&self, s: &State) -> DynamicJacobians;
     fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64;
+    /// The branch (1-based) of each cam.
+    fn cam_branches(&self) -> Vec<usize>;
+    /// The contact force of cam `cam` at the state's `(q, q̇)` (NaN out of range).
+    fn contact_force(&self, cam: usize, s: &State) -> f64;
 }
 
 /// A generated model seen through [`Evaluate`].
@@ -90,6 +94,14 @@ impl<const N: usize, M: Model<N>> Evaluate for Generated<'_, M, N> {
     fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         self.0.energy(&fixed(q), &fixed(qd))
     }
+
+    fn cam_branches(&self) -> Vec<usize> {
+        self.0.cam_branches().to_vec()
+    }
+
+    fn contact_force(&self, cam: usize, s: &State) -> f64 {
+        self.0.contact_force(cam, &fixed(&s.q), &fixed(&s.qd))
+    }
 }
 
 impl Evaluate for DynamicModel {
@@ -123,6 +135,14 @@ impl Evaluate for DynamicModel {
 
     fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         DynamicModel::energy(self, q, qd)
+    }
+
+    fn cam_branches(&self) -> Vec<usize> {
+        DynamicModel::cam_branches(self).to_vec()
+    }
+
+    fn contact_force(&self, cam: usize, s: &State) -> f64 {
+        DynamicModel::contact_force(self, cam, &s.q, &s.qd)
     }
 }
 
@@ -323,8 +343,9 @@ pub fn check_forced(model: &impl Evaluate, s: &State) -> Result<(), String> {
     jacobians_match_finite_differences(model, s, 1e-6)
 }
 
-/// Two models give the same residual, accelerations, matrices, Jacobians and energy at a state,
-/// each to `tolerance` relative to its own scale.
+/// Two models give the same residual, accelerations, matrices, Jacobians, energy and contact
+/// forces at a state, each to `tolerance` relative to its own scale; they have the same cams
+/// (by branch), and both give NaN for the contact force of a cam out of range.
 pub fn agree(
     a: &impl Evaluate,
     b: &impl Evaluate,
@@ -367,5 +388,32 @@ pub fn agree(
     close(ja.dr_dq.as_slice(), jb.dr_dq.as_slice(), "dr/dq")?;
     close(ja.dr_dqd.as_slice(), jb.dr_dqd.as_slice(), "dr/dq'")?;
     close(ja.dr_dqdd.as_slice(), jb.dr_dqdd.as_slice(), "dr/dq''")?;
-    close(&[a.energy(&s.q, &s.qd)], &[b.energy(&s.q, &s.qd)], "energy")
+    close(&[a.energy(&s.q, &s.qd)], &[b.energy(&s.q, &s.qd)], "energy")?;
+    let branches = a.cam_branches();
+    if branches != b.cam_branches() {
+        return Err(format!(
+            "cam branches differ: {branches:?} vs {:?}",
+            b.cam_branches()
+        ));
+    }
+    let cams = 0..branches.len();
+    let (fa, fb): (Vec<f64>, Vec<f64>) = cams
+        .map(|cam| (a.contact_force(cam, s), b.contact_force(cam, s)))
+        .unzip();
+    if let Some(cam) = fa.iter().chain(&fb).position(|f| !f.is_finite()) {
+        return Err(format!(
+            "contact force of cam {} is not finite: {fa:?} vs {fb:?}",
+            cam % branches.len()
+        ));
+    }
+    close(&fa, &fb, "contact force")?;
+    for cam in [branches.len(), branches.len() + 1, usize::MAX] {
+        let (u, v) = (a.contact_force(cam, s), b.contact_force(cam, s));
+        if !(u.is_nan() && v.is_nan()) {
+            return Err(format!(
+                "contact force of cam {cam}, out of range: {u:e} vs {v:e}, NaN expected"
+            ));
+        }
+    }
+    Ok(())
 }

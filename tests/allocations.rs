@@ -1,5 +1,5 @@
 //! Generated code allocates nothing: a counting global allocator sees no allocation while the
-//! 16-BM evaluates its residual, accelerations, matrices, Jacobians and energy.
+//! 16-BM evaluates its residual, accelerations, matrices, Jacobians, energy and contact forces.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -50,6 +50,7 @@ fn evaluating_the_16bm_allocates_nothing() {
     let mut matrices = Box::new(Matrices::zeros());
     let mut jacobians = Box::new(Jacobians::zeros());
     let mut energy = 0.0;
+    let mut contact = 0.0;
     // Make sure the counter itself works before trusting a zero.
     assert_eq!(allocations_during(|| drop(Box::new(1.0))), 1);
 
@@ -60,8 +61,15 @@ fn evaluating_the_16bm_allocates_nothing() {
             model.matrices(*t, q, qd, &mut matrices);
             model.jacobians(*t, q, qd, qdd_in, &mut jacobians);
             energy += model.energy(q, qd);
+            for cam in 0..model.cam_branches().len() {
+                contact += model.contact_force(cam, q, qd);
+            }
         }
     });
     assert_eq!(counted, 0);
-    assert!(energy.is_finite() && r.iter().chain(qdd.iter()).all(|x| x.is_finite()));
+    assert!(
+        energy.is_finite()
+            && contact.is_finite()
+            && r.iter().chain(qdd.iter()).all(|x| x.is_finite())
+    );
 }

@@ -39,8 +39,8 @@ fn rows_agree(a: &DMatrix<f64>, b: &DMatrix<f64>, tolerance: f64, what: &str) {
     }
 }
 
-/// Residual (to each row's scale), accelerations, matrices, Jacobians and energy agree at 50
-/// random states; the Jacobians also row by row, which is stricter than `agree`'s per-matrix
+/// Residual (to each row's scale), accelerations, matrices, Jacobians, energy, cam branches and
+/// contact forces agree at 50 random states; the Jacobians also row by row, which is stricter than `agree`'s per-matrix
 /// scale for the light rows (stations, bending) beside the stiff ones.
 #[test]
 fn handwritten_agrees_with_generated() {
@@ -52,6 +52,24 @@ fn handwritten_agrees_with_generated() {
         rows_agree(&jg.dr_dq, &jh.dr_dq, 1e-12, "dr/dq");
         rows_agree(&jg.dr_dqd, &jh.dr_dqd, 1e-12, "dr/dq'");
         rows_agree(&jg.dr_dqdd, &jh.dr_dqdd, 1e-12, "dr/dq''");
+    }
+}
+
+/// The same cams, branch by branch: the same position function at every angle, and the contact
+/// force of each (in `handwritten_agrees_with_generated`) with the cam of the same branch.
+#[test]
+fn handwritten_cams_are_the_generated_ones() {
+    use nbm_runtime::Model;
+    let (generated, hand) = models();
+    assert_eq!(Model::cam_branches(&hand), Model::cam_branches(&generated));
+    let (gc, hc) = (Model::cams(&generated), Model::cams(&hand));
+    assert_eq!(gc.len(), 16);
+    assert_eq!(hc.len(), gc.len());
+    for (k, (g, h)) in gc.iter().zip(hc).enumerate() {
+        for step in 0..72 {
+            let angle = f64::from(step) * std::f64::consts::TAU / 72.0 + 0.01;
+            assert_eq!(g.eval(angle), h.eval(angle), "cam {k} at {angle}");
+        }
     }
 }
 

@@ -43,6 +43,7 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
     let a = index(l.additionals.len());
     let b = index(l.bendings.len());
     let coordinates = &l.coordinates;
+    let cam_branches = l.cams.iter().map(|cam| index(cam.branch));
     let text = symbolic::render(ir, Format::Text);
     let latex = symbolic::render(ir, Format::Latex);
     let mathematica = symbolic::render(ir, Format::Mathematica);
@@ -117,12 +118,10 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
             /// The structure (DE and MVE) this model was compiled from, as YAML.
             pub const DESCRIPTOR: &'static str = #descriptor;
 
-            #new
+            /// The branch (1-based) of each cam, in the order of `Model::cams` (SPEC §2.1).
+            pub const CAM_BRANCHES: [usize; #c] = [#(#cam_branches),*];
 
-            /// The position function of each cam, in branch order.
-            pub fn cams(&self) -> &[::nbm_runtime::position::Cam; #c] {
-                &self.cams
-            }
+            #new
         }
 
         #from_values
@@ -681,6 +680,27 @@ impl Emitter<'_> {
         cams
     }
 
+    /// The value of an element force other than the drive: the signed sum of its terms, each
+    /// `param * factor * var`, in the IR's order.
+    fn force_value(&self, force: Force) -> TokenStream {
+        let terms: Vec<(bool, TokenStream)> = self
+            .ir
+            .force_terms(force)
+            .iter()
+            .map(|t| {
+                (
+                    t.negative,
+                    product([
+                        t.param.map(|p| self.param(p)),
+                        self.factor(t.factor),
+                        Self::var(t.var),
+                    ]),
+                )
+            })
+            .collect();
+        signed_sum(&terms)
+    }
+
     /// One binding per element force the rows use; the drive as `drive`.
     fn force_bindings(&self, rows: &[&Row]) -> TokenStream {
         let bindings = self.forces_of(rows).into_iter().map(|force| {
@@ -688,25 +708,44 @@ impl Emitter<'_> {
             if force == Force::Drive {
                 return quote! { let drive = self.drive.torque(t, q[0], qd[0]); };
             }
-            let terms: Vec<(bool, TokenStream)> = self
-                .ir
-                .force_terms(force)
-                .iter()
-                .map(|t| {
-                    (
-                        t.negative,
-                        product([
-                            t.param.map(|p| self.param(p)),
-                            self.factor(t.factor),
-                            Self::var(t.var),
-                        ]),
-                    )
-                })
-                .collect();
-            let value = signed_sum(&terms);
+            let value = self.force_value(force);
             quote! { let #ident = #value; }
         });
         quote! { #(#bindings)* }
+    }
+
+    /// The body of `contact_force`: one arm per cam with the value of its contact force (the
+    /// chain element of its first main mass), as the rows compute it, and NaN for any other
+    /// index.
+    fn contact_force(&self) -> TokenStream {
+        let cams = self.ir.layout.cams.len();
+        if cams == 0 {
+            return quote! { f64::NAN };
+        }
+        let arms = (0..cams).map(|c| {
+            let force = self
+                .ir
+                .contact(c)
+                .expect("nbm-macros: every cam drives a first main mass");
+            let needed: BTreeSet<usize> = self
+                .ir
+                .force_terms(force)
+                .iter()
+                .filter_map(|t| factor_cam(t.factor))
+                .collect();
+            let bindings = self.cam_bindings(&needed);
+            let value = self.force_value(force);
+            let c = index(c);
+            quote! { #c => { #bindings #value } }
+        });
+        quote! {
+            let [q] = &q.data.0;
+            let [qd] = &qd.data.0;
+            match cam {
+                #(#arms)*
+                _ => f64::NAN,
+            }
+        }
     }
 
     /// `Σ ± force` of a row (the residual without its inertial part).
@@ -1204,6 +1243,7 @@ impl Emitter<'_> {
                 energy
             };
         }
+        let contact_force = self.contact_force();
         let helpers = (!helpers.is_empty()).then(|| {
             quote! {
                 #[allow(unused_variables, unused_mut, clippy::all)]
@@ -1277,6 +1317,18 @@ impl Emitter<'_> {
                     let [q] = &q.data.0;
                     let [qd] = &qd.data.0;
                     #energy
+                }
+
+                fn cams(&self) -> &[::nbm_runtime::position::Cam] {
+                    &self.cams
+                }
+
+                fn cam_branches(&self) -> &[usize] {
+                    &Self::CAM_BRANCHES
+                }
+
+                fn contact_force(&self, cam: usize, q: &#vector, qd: &#vector) -> f64 {
+                    #contact_force
                 }
             }
         }
