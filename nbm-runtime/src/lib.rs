@@ -18,6 +18,7 @@ mod load;
 pub mod model;
 pub mod params;
 pub mod position;
+pub mod simulate;
 
 #[doc(hidden)]
 pub mod __private;

@@ -1,0 +1,93 @@
+//! The samples of a run as CSV.
+
+use std::format;
+use std::io::{self, Write};
+use std::string::ToString;
+use std::vec;
+use std::vec::Vec;
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim};
+
+use super::{normalized_perturbation, perturbation, Kind, Simulation};
+use crate::integrate::Integrator;
+use crate::model::System;
+
+impl<D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'_, D, M, I>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// One row per sample: `angle_deg,t`, every coordinate, every rate (`<name>_dot`), and
+    /// `F<j>`, the contact force of each branch with a cam (N). Values in full precision.
+    pub fn write_states_csv(&self, mut out: impl Write) -> io::Result<()> {
+        let names: Vec<&str> = self.coordinates().iter().map(|c| c.name.as_str()).collect();
+        let mut header = vec!["angle_deg".to_string(), "t".to_string()];
+        header.extend(names.iter().map(|n| n.to_string()));
+        header.extend(names.iter().map(|n| format!("{n}_dot")));
+        header.extend(self.model().cam_branches().iter().map(|j| format!("F{j}")));
+        writeln!(out, "{}", header.join(","))?;
+        for sample in self.samples() {
+            let mut row = vec![sample.angle.to_degrees(), sample.t];
+            row.extend(sample.q.iter());
+            row.extend(sample.qd.iter());
+            row.extend(&sample.contact_forces);
+            write_row(&mut out, &row)?;
+        }
+        out.flush()
+    }
+
+    /// One row per sample: `angle_deg,t,phi0_dot`, then for every coordinate but the motor its
+    /// dynamic perturbation (`d_<name>`: `φ_s − φ0` for stations, the value for y, z and w) and
+    /// the perturbation's rate (`d_<name>_dot`), and for followers of a cam with a lift the
+    /// perturbation normalized by the lift (`n_<name>`).
+    pub fn write_perturbations_csv(&self, mut out: impl Write) -> io::Result<()> {
+        let coordinates = self.coordinates();
+        let mut header = vec![
+            "angle_deg".to_string(),
+            "t".to_string(),
+            "phi0_dot".to_string(),
+        ];
+        let moving: Vec<usize> = (0..coordinates.len())
+            .filter(|&i| coordinates[i].kind != Kind::Motor)
+            .collect();
+        let lifted: Vec<usize> = moving
+            .iter()
+            .copied()
+            .filter(|&i| coordinates[i].lift.is_some())
+            .collect();
+        header.extend(moving.iter().map(|&i| format!("d_{}", coordinates[i].name)));
+        header.extend(
+            moving
+                .iter()
+                .map(|&i| format!("d_{}_dot", coordinates[i].name)),
+        );
+        header.extend(lifted.iter().map(|&i| format!("n_{}", coordinates[i].name)));
+        writeln!(out, "{}", header.join(","))?;
+        for sample in self.samples() {
+            let mut row = vec![sample.angle.to_degrees(), sample.t, sample.qd[0]];
+            let value = |i, x| perturbation(coordinates, i, x).unwrap_or(f64::NAN);
+            row.extend(moving.iter().map(|&i| value(i, &sample.q)));
+            row.extend(moving.iter().map(|&i| value(i, &sample.qd)));
+            row.extend(
+                lifted.iter().map(|&i| {
+                    normalized_perturbation(coordinates, i, &sample.q).unwrap_or(f64::NAN)
+                }),
+            );
+            write_row(&mut out, &row)?;
+        }
+        out.flush()
+    }
+}
+
+fn write_row(out: &mut impl Write, values: &[f64]) -> io::Result<()> {
+    let mut first = true;
+    for value in values {
+        if !first {
+            out.write_all(b",")?;
+        }
+        first = false;
+        // `{}` prints the shortest representation that reads back to the same f64.
+        write!(out, "{value}")?;
+    }
+    out.write_all(b"\n")
+}

@@ -1,0 +1,722 @@
+//! The simulation driver: runs a model over revolutions of the motor or to a steady state,
+//! samples it at uniform motor angle, and locates events on the integrator's dense output.
+//!
+//! ```no_run
+//! # use nbm_runtime::{DynamicModel, System};
+//! # use nbm_runtime::integrate::{Dopri5, Dopri5Options};
+//! # use nbm_runtime::simulate::{rigid_rotation, Duration, Simulation, SimulationOptions};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let model = DynamicModel::from_yaml(&std::fs::read_to_string("model.yaml")?)?;
+//! let start = rigid_rotation(&model, 600.0 * std::f64::consts::TAU / 60.0);
+//! let integrator = Dopri5::new(model.dim(), Dopri5Options::default())?;
+//! let options = SimulationOptions {
+//!     duration: Duration::steady_state(),
+//!     ..Default::default()
+//! };
+//! let mut simulation = Simulation::new(&model, integrator, start, options)?;
+//! let finish = simulation.run()?;
+//! println!("{finish:?}\n{}", simulation.summary());
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! The driver keeps everything it has recorded: when a run fails (a diverging model, a stalled
+//! motor) the samples and crossings up to the failure stay available, and the error says when
+//! and in which coordinate.
+
+mod coordinates;
+#[cfg(feature = "std")]
+mod csv;
+mod roots;
+mod summary;
+
+use alloc::boxed::Box;
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::f64::consts::TAU;
+use core::fmt;
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OVector};
+
+use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
+use crate::model::System;
+
+pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, Coordinate, Kind};
+pub use summary::{BranchSummary, Extreme, SpeedSummary, Summary};
+
+/// How long to run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Duration {
+    /// This many revolutions of the motor (fractions allowed).
+    Revolutions(f64),
+    /// Revolution after revolution until one repeats the previous: every coordinate's
+    /// perturbation and rate, sample by sample, within `tolerance` of its range over the
+    /// revolution. Gives up after `max_revolutions` (and says so in [`Finish::NotSteady`]).
+    SteadyState {
+        tolerance: f64,
+        max_revolutions: usize,
+    },
+}
+
+impl Duration {
+    /// Steady state within 0.1 % of each coordinate's range, in at most 200 revolutions.
+    pub fn steady_state() -> Self {
+        Duration::SteadyState {
+            tolerance: 1e-3,
+            max_revolutions: 200,
+        }
+    }
+}
+
+/// Options of a [`Simulation`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimulationOptions {
+    pub duration: Duration,
+    /// Samples per revolution of the motor, at uniform angle (360: one a degree).
+    pub samples_per_revolution: usize,
+    /// The latest time the run may reach (s); `None` allows 20 times the time the requested
+    /// revolutions would take at the starting speed. A motor that stalls ends the run there.
+    pub time_limit: Option<f64>,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        SimulationOptions {
+            duration: Duration::Revolutions(1.0),
+            samples_per_revolution: 360,
+            time_limit: None,
+        }
+    }
+}
+
+/// The start the paper's method assumes: every shaft station (and the motor) at angle 0 turning
+/// at `speed` (rad/s), every deflection and its rate 0.
+pub fn rigid_rotation<D: Dim, M: System<D> + ?Sized>(model: &M, speed: f64) -> State<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let mut state = State::zeros(model.dim());
+    for (i, coordinate) in coordinates_of(model).iter().enumerate() {
+        if coordinate.is_shaft_angle() {
+            state.qd[i] = speed;
+        }
+    }
+    state
+}
+
+/// Which sign changes an event reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// From negative to positive.
+    Rising,
+    /// From positive to negative.
+    Falling,
+    Either,
+}
+
+/// An event function of the state, type-erased so that events of any closure can sit together.
+pub type EventFunction<'a, D> = Box<dyn Fn(f64, &OVector<f64, D>, &OVector<f64, D>) -> f64 + 'a>;
+
+/// A user event: where `function` changes sign in `direction`, located on the dense output. A
+/// stopping event ends the run there, with the state at the event.
+pub struct Event<'a, D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    pub name: String,
+    pub direction: Direction,
+    pub stop: bool,
+    pub function: EventFunction<'a, D>,
+}
+
+impl<'a, D: Dim> Event<'a, D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    /// An event that is recorded and does not stop the run.
+    pub fn new(
+        name: impl Into<String>,
+        direction: Direction,
+        function: impl Fn(f64, &OVector<f64, D>, &OVector<f64, D>) -> f64 + 'a,
+    ) -> Self {
+        Event {
+            name: name.into(),
+            direction,
+            stop: false,
+            function: Box::new(function),
+        }
+    }
+
+    /// The same event, ending the run where it occurs.
+    pub fn stopping(self) -> Self {
+        Event { stop: true, ..self }
+    }
+}
+
+/// What crossed zero.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventSource {
+    /// The contact force of the cam of `branch` (built in, both directions): falling, the
+    /// follower leaves the cam; rising, it comes back.
+    Contact { branch: usize },
+    /// The user event at this index, in the order they were added.
+    User { index: usize },
+}
+
+/// One located sign change.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossing {
+    pub source: EventSource,
+    /// `Rising` or `Falling`.
+    pub direction: Direction,
+    pub t: f64,
+    /// The motor angle φ0 at `t` (rad).
+    pub angle: f64,
+}
+
+impl Crossing {
+    /// Whether this is a follower leaving its cam.
+    pub fn is_contact_loss(&self) -> bool {
+        matches!(self.source, EventSource::Contact { .. }) && self.direction == Direction::Falling
+    }
+}
+
+/// The state at one sampled motor angle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    /// The motor angle φ0 (rad) the sample was taken at.
+    pub angle: f64,
+    /// The time φ0 reached it.
+    pub t: f64,
+    pub q: OVector<f64, D>,
+    pub qd: OVector<f64, D>,
+    /// The contact force of each cam (N), in the order of `System::cams`.
+    pub contact_forces: Vec<f64>,
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Finish {
+    /// The requested revolutions are done.
+    Completed { revolutions: f64 },
+    /// The last revolution repeated the one before within the tolerance.
+    Steady { revolutions: usize, deviation: f64 },
+    /// `max_revolutions` passed without a steady state; `deviation` (relative to the range, of
+    /// coordinate `coordinate`) is how far the last two revolutions differed.
+    NotSteady {
+        revolutions: usize,
+        deviation: f64,
+        coordinate: usize,
+    },
+    /// A stopping user event occurred.
+    Stopped { event: usize, t: f64 },
+}
+
+/// Why a run could not go on. The simulation keeps what it recorded before.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimulationError {
+    /// The integrator failed; `coordinate` names the coordinate its error refers to.
+    Integration {
+        error: IntegrationError,
+        coordinate: Option<String>,
+    },
+    /// The motor did not reach `target` (rad) by the time limit.
+    Stalled { t: f64, angle: f64, target: f64 },
+    /// An option or the start is unusable; the text says which and why.
+    InvalidOptions(&'static str),
+}
+
+impl fmt::Display for SimulationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimulationError::Integration {
+                error,
+                coordinate: Some(name),
+            } => write!(f, "{error} ({name})"),
+            SimulationError::Integration { error, .. } => write!(f, "{error}"),
+            SimulationError::Stalled { t, angle, target } => write!(
+                f,
+                "the motor stalled: at the time limit t = {t} s it had turned {:.3}° of the \
+                 {:.3}° to run",
+                angle.to_degrees(),
+                target.to_degrees()
+            ),
+            SimulationError::InvalidOptions(why) => write!(f, "invalid simulation options: {why}"),
+        }
+    }
+}
+
+impl core::error::Error for SimulationError {}
+
+/// The revolution check of a steady-state run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Repetition {
+    deviation: f64,
+    coordinate: usize,
+}
+
+/// A model, an integrator and a start, run over motor revolutions (see the module docs).
+pub struct Simulation<'a, D: Dim, M: ?Sized, I>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    model: &'a M,
+    integrator: I,
+    state: State<D>,
+    options: SimulationOptions,
+    coordinates: Vec<Coordinate>,
+    events: Vec<Event<'a, D>>,
+    /// The event functions at `state`: one per cam, then one per user event.
+    values: Vec<f64>,
+    samples: Vec<Sample<D>>,
+    crossings: Vec<Crossing>,
+    /// φ0 at the start: sample k is taken at `angle0 + 2π k / S`.
+    angle0: f64,
+    /// Revolution boundaries passed so far.
+    revolutions: usize,
+    last_repetition: Option<Repetition>,
+    finish: Option<Finish>,
+}
+
+impl<'a, D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'a, D, M, I>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// Checks the options and the start (the motor must turn forward) and takes the first
+    /// sample.
+    pub fn new(
+        model: &'a M,
+        integrator: I,
+        start: State<D>,
+        options: SimulationOptions,
+    ) -> Result<Self, SimulationError> {
+        let invalid = |why| Err(SimulationError::InvalidOptions(why));
+        if options.samples_per_revolution == 0 {
+            return invalid("samples_per_revolution must be positive");
+        }
+        match options.duration {
+            Duration::Revolutions(k) if !(k > 0.0 && k.is_finite()) => {
+                return invalid("the number of revolutions must be positive and finite")
+            }
+            Duration::SteadyState { tolerance, .. } if !(tolerance > 0.0 && tolerance < 1.0) => {
+                return invalid("the steady-state tolerance must lie in (0, 1)")
+            }
+            Duration::SteadyState {
+                max_revolutions, ..
+            } if max_revolutions < 2 => {
+                return invalid("a steady state needs max_revolutions of at least 2")
+            }
+            _ => {}
+        }
+        if matches!(options.time_limit, Some(limit) if !(limit > start.t)) {
+            return invalid("the time limit must lie after the start");
+        }
+        if start.q.is_empty() {
+            return invalid("the model has no coordinates");
+        }
+        if !start.q.iter().chain(start.qd.iter()).all(|x| x.is_finite()) || !start.t.is_finite() {
+            return invalid("the start must be finite");
+        }
+        if !(start.qd[0] > 0.0) {
+            return invalid("the motor must turn forward at the start (phi0_dot > 0)");
+        }
+        let coordinates = coordinates_of(model);
+        let mut simulation = Simulation {
+            model,
+            integrator,
+            angle0: start.q[0],
+            state: start,
+            options,
+            coordinates,
+            events: Vec::new(),
+            values: Vec::new(),
+            samples: Vec::new(),
+            crossings: Vec::new(),
+            revolutions: 0,
+            last_repetition: None,
+            finish: None,
+        };
+        simulation.values = simulation.event_values(&simulation.state);
+        let first = simulation.sample(simulation.angle0, &simulation.state);
+        simulation.samples.push(first);
+        Ok(simulation)
+    }
+
+    /// Adds a user event (before [`Simulation::run`]).
+    pub fn with_event(mut self, event: Event<'a, D>) -> Self {
+        self.events.push(event);
+        self.values = self.event_values(&self.state);
+        self
+    }
+
+    pub fn coordinates(&self) -> &[Coordinate] {
+        &self.coordinates
+    }
+
+    pub fn samples(&self) -> &[Sample<D>] {
+        &self.samples
+    }
+
+    /// Every located sign change, in time order.
+    pub fn crossings(&self) -> &[Crossing] {
+        &self.crossings
+    }
+
+    /// The current state: at the end of the run, exactly at its last motor angle (or event).
+    pub fn state(&self) -> &State<D> {
+        &self.state
+    }
+
+    pub fn integrator(&self) -> &I {
+        &self.integrator
+    }
+
+    pub fn options(&self) -> &SimulationOptions {
+        &self.options
+    }
+
+    /// How the last run ended; `None` before one has ended.
+    pub fn finish(&self) -> Option<Finish> {
+        self.finish
+    }
+
+    pub fn model(&self) -> &'a M {
+        self.model
+    }
+
+    /// The motor angle φ0 at the start (rad): sample `k` is at `start_angle + 2π k / S`.
+    pub fn start_angle(&self) -> f64 {
+        self.angle0
+    }
+
+    /// The samples of the last complete revolution for a steady-state run, else all of them:
+    /// what the summary describes.
+    pub fn window(&self) -> &[Sample<D>] {
+        let s = self.options.samples_per_revolution;
+        match self.options.duration {
+            Duration::SteadyState { .. } if self.samples.len() >= 2 * s => {
+                let end = self.revolutions * s;
+                &self.samples[end.saturating_sub(s)..end.min(self.samples.len())]
+            }
+            _ => &self.samples,
+        }
+    }
+
+    /// Runs to the end of the duration (or to a stopping event).
+    pub fn run(&mut self) -> Result<Finish, SimulationError> {
+        if let Some(finish) = self.finish {
+            return Ok(finish);
+        }
+        let time_limit = self.time_limit();
+        loop {
+            let (t0, phi0_start) = (self.state.t, self.state.q[0]);
+            let outcome = self
+                .integrator
+                .step(self.model, &mut self.state, time_limit)
+                .map_err(|error| self.integration_error(error))?;
+            let values = self.event_values(&self.state);
+            if let Some(finish) = self.after_step(t0, phi0_start, values) {
+                self.finish = Some(finish);
+                return Ok(finish);
+            }
+            if outcome == StepOutcome::ReachedEnd {
+                return Err(SimulationError::Stalled {
+                    t: self.state.t,
+                    angle: self.state.q[0] - self.angle0,
+                    target: self.target_angle() - self.angle0,
+                });
+            }
+        }
+    }
+
+    fn time_limit(&self) -> f64 {
+        let revolutions = match self.options.duration {
+            Duration::Revolutions(k) => k,
+            Duration::SteadyState {
+                max_revolutions, ..
+            } => max_revolutions as f64,
+        };
+        self.options
+            .time_limit
+            .unwrap_or(self.state.t + 20.0 * revolutions * TAU / self.state.qd[0])
+    }
+
+    /// The motor angle at which the run ends, as far as it is known now.
+    fn target_angle(&self) -> f64 {
+        match self.options.duration {
+            Duration::Revolutions(k) => self.angle0 + TAU * k,
+            Duration::SteadyState {
+                max_revolutions, ..
+            } => self.angle0 + TAU * max_revolutions as f64,
+        }
+    }
+
+    fn integration_error(&self, error: IntegrationError) -> SimulationError {
+        let coordinate = match error {
+            IntegrationError::NonFinite { coordinate, .. }
+            | IntegrationError::StepTooSmall { coordinate, .. }
+            | IntegrationError::NewtonDiverged { coordinate, .. } => {
+                self.coordinates.get(coordinate).map(|c| c.name.clone())
+            }
+            IntegrationError::TooManySteps { .. } | IntegrationError::InvalidOptions(_) => None,
+        };
+        SimulationError::Integration { error, coordinate }
+    }
+
+    fn event_values(&self, state: &State<D>) -> Vec<f64> {
+        let cams = self.model.cams().len();
+        (0..cams)
+            .map(|cam| self.model.contact_force(cam, &state.q, &state.qd))
+            .chain(
+                self.events
+                    .iter()
+                    .map(|event| (event.function)(state.t, &state.q, &state.qd)),
+            )
+            .collect()
+    }
+
+    fn event_value(&self, index: usize, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64 {
+        let cams = self.model.cams().len();
+        match index.checked_sub(cams) {
+            None => self.model.contact_force(index, q, qd),
+            Some(user) => (self.events[user].function)(t, q, qd),
+        }
+    }
+
+    fn sample(&self, angle: f64, state: &State<D>) -> Sample<D> {
+        let cams = self.model.cams().len();
+        Sample {
+            angle,
+            t: state.t,
+            q: state.q.clone(),
+            qd: state.qd.clone(),
+            contact_forces: (0..cams)
+                .map(|cam| self.model.contact_force(cam, &state.q, &state.qd))
+                .collect(),
+        }
+    }
+
+    /// The state on the last step's dense output.
+    fn dense_state(&self, t: f64) -> Option<State<D>> {
+        let (q, qd) = self.integrator.dense(t)?;
+        Some(State { t, q, qd })
+    }
+
+    /// Where φ0 reaches `angle` in `[t_lo, t1]`, given φ0(t_lo) ≤ angle ≤ φ0(t1).
+    fn angle_time(&self, angle: f64, (t_lo, phi_lo): (f64, f64), t1: f64) -> Option<f64> {
+        roots::sign_change(
+            |t| self.integrator.dense(t).map(|(q, _)| q[0] - angle),
+            (t_lo, phi_lo - angle),
+            (t1, self.state.q[0] - angle),
+        )
+    }
+
+    /// Everything that happened in the step just taken from `t0` (`values`: the event functions
+    /// at its end): event crossings, samples, revolution boundaries, and whether the run ends in
+    /// it, with the state then moved back to where it ends.
+    fn after_step(&mut self, t0: f64, phi0_start: f64, values: Vec<f64>) -> Option<Finish> {
+        let t1 = self.state.t;
+        let mut crossings = self.step_crossings(t0, &values);
+        let stop = crossings.iter().find_map(|c| match c.source {
+            EventSource::User { index } if self.events[index].stop => Some((c.t, index)),
+            _ => None,
+        });
+        let t_stop = stop.map_or(f64::INFINITY, |(t, _)| t);
+
+        // Samples, revolution boundaries and the end, in angle order. Positions along the run
+        // are counted in ticks of one sample, so that a boundary and the sample on it are the
+        // same number.
+        let s = self.options.samples_per_revolution;
+        let end_tick = match self.options.duration {
+            Duration::Revolutions(k) => Some(k * s as f64),
+            Duration::SteadyState { .. } => None,
+        };
+        let mut lower = (t0, phi0_start);
+        let mut finish = None;
+        loop {
+            let sample_tick = self.samples.len() as f64;
+            let boundary_tick = ((self.revolutions + 1) * s) as f64;
+            let tick = end_tick.map_or(sample_tick, |end| end.min(sample_tick));
+            let angle = self.angle0 + TAU * tick / s as f64;
+            if angle > self.state.q[0] {
+                break;
+            }
+            let Some(t) = self.angle_time(angle, lower, t1) else {
+                break;
+            };
+            if t > t_stop {
+                break;
+            }
+            lower = (t, angle);
+            if end_tick == Some(tick) {
+                finish = Some((
+                    t,
+                    Finish::Completed {
+                        revolutions: tick / s as f64,
+                    },
+                ));
+                break;
+            }
+            let at = self.dense_state(t).unwrap_or_else(|| self.state.clone());
+            let sample = self.sample(angle, &at);
+            self.samples.push(sample);
+            if tick == boundary_tick {
+                self.revolutions += 1;
+                if let Some(done) = self.check_repetition() {
+                    // The boundary's sample opens a revolution that will not run.
+                    self.samples.pop();
+                    finish = Some((t, done));
+                    break;
+                }
+            }
+        }
+
+        let finish = finish.or(stop.map(|(t, event)| (t, Finish::Stopped { event, t })));
+        let t_end = finish.map_or(f64::INFINITY, |(t, _)| t);
+        crossings.retain(|c| c.t <= t_end);
+        self.crossings.extend(crossings);
+        self.values = values;
+        if t_end < t1 {
+            if let Some(at) = self.dense_state(t_end) {
+                self.state = at;
+                self.values = self.event_values(&self.state);
+            }
+        }
+        finish.map(|(_, finish)| finish)
+    }
+
+    /// The sign changes of the event functions in the step `[t0, state.t]`, by time.
+    fn step_crossings(&self, t0: f64, values: &[f64]) -> Vec<Crossing> {
+        let cams = self.model.cams().len();
+        let branches = self.model.cam_branches();
+        let mut found = Vec::new();
+        for (index, (&before, &after)) in self.values.iter().zip(values).enumerate() {
+            let direction = if before > 0.0 && after <= 0.0 {
+                Direction::Falling
+            } else if before < 0.0 && after >= 0.0 {
+                Direction::Rising
+            } else {
+                continue;
+            };
+            let (source, wanted) = match index.checked_sub(cams) {
+                None => (
+                    EventSource::Contact {
+                        branch: branches.get(index).copied().unwrap_or(0),
+                    },
+                    Direction::Either,
+                ),
+                Some(user) => (
+                    EventSource::User { index: user },
+                    self.events[user].direction,
+                ),
+            };
+            if wanted != Direction::Either && wanted != direction {
+                continue;
+            }
+            let value_at = |t: f64| {
+                let (q, qd) = self.integrator.dense(t)?;
+                Some(self.event_value(index, t, &q, &qd))
+            };
+            let Some(t) = roots::sign_change(value_at, (t0, before), (self.state.t, after)) else {
+                continue;
+            };
+            let angle = self
+                .integrator
+                .dense(t)
+                .map_or(self.state.q[0], |(q, _)| q[0]);
+            found.push(Crossing {
+                source,
+                direction,
+                t,
+                angle,
+            });
+        }
+        found.sort_by(|a, b| a.t.total_cmp(&b.t));
+        found
+    }
+
+    /// After a revolution boundary of a steady-state run: whether the run ends here.
+    fn check_repetition(&mut self) -> Option<Finish> {
+        let Duration::SteadyState {
+            tolerance,
+            max_revolutions,
+        } = self.options.duration
+        else {
+            return None;
+        };
+        let r = self.revolutions;
+        if r < 2 {
+            return None;
+        }
+        let s = self.options.samples_per_revolution;
+        let repetition = self.repetition(
+            &self.samples[(r - 2) * s..(r - 1) * s],
+            &self.samples[(r - 1) * s..r * s],
+        );
+        self.last_repetition = Some(repetition);
+        if repetition.deviation <= tolerance {
+            Some(Finish::Steady {
+                revolutions: r,
+                deviation: repetition.deviation,
+            })
+        } else if r >= max_revolutions {
+            Some(Finish::NotSteady {
+                revolutions: r,
+                deviation: repetition.deviation,
+                coordinate: repetition.coordinate,
+            })
+        } else {
+            None
+        }
+    }
+
+    /// How far revolution `now` departs from `before`, sample by sample: for each coordinate's
+    /// perturbation and rate (the motor's speed), the largest difference over the range the
+    /// quantity sweeps in `now`; the worst over all.
+    fn repetition(&self, before: &[Sample<D>], now: &[Sample<D>]) -> Repetition {
+        let mut worst = Repetition {
+            deviation: 0.0,
+            coordinate: 0,
+        };
+        let series = |samples: &'_ [Sample<D>], i: usize, rate: bool| -> Vec<f64> {
+            samples
+                .iter()
+                .map(|sample| {
+                    let x = if rate { &sample.qd } else { &sample.q };
+                    perturbation(&self.coordinates, i, x).unwrap_or(x[i])
+                })
+                .collect()
+        };
+        for i in 0..self.coordinates.len() {
+            for rate in [false, true] {
+                if i == 0 && !rate {
+                    // The motor angle is the sampling variable itself.
+                    continue;
+                }
+                let (old, new) = (series(before, i, rate), series(now, i, rate));
+                let (lo, hi, big) = new.iter().fold(
+                    (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64),
+                    |(lo, hi, big), &x| (lo.min(x), hi.max(x), big.max(libm::fabs(x))),
+                );
+                let scale = (hi - lo).max(1e-6 * big).max(f64::MIN_POSITIVE);
+                let difference = old
+                    .iter()
+                    .zip(&new)
+                    .map(|(a, b)| libm::fabs(a - b))
+                    .fold(0.0, f64::max);
+                let deviation = difference / scale;
+                if deviation > worst.deviation || deviation.is_nan() {
+                    worst = Repetition {
+                        deviation,
+                        coordinate: i,
+                    };
+                }
+            }
+        }
+        worst
+    }
+}

@@ -1,0 +1,254 @@
+//! What a run amounts to, per branch: peak perturbations, the smallest contact force, where a
+//! follower leaves its cam, and the motor's speed fluctuation (SPEC §4 outputs).
+
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::fmt;
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim};
+
+use super::{
+    normalized_perturbation, perturbation, Crossing, EventSource, Kind, Sample, Simulation,
+};
+use crate::integrate::Integrator;
+use crate::model::System;
+
+/// The sample where a quantity is largest in magnitude (or smallest, for contact forces).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extreme {
+    /// The signed value there (m, rad or N).
+    pub value: f64,
+    /// The value divided by the cam lift, for followers.
+    pub normalized: Option<f64>,
+    /// The coordinate it belongs to (for contact forces, the branch's first main mass).
+    pub coordinate: usize,
+    /// The motor angle (rad) and time of the sample.
+    pub angle: f64,
+    pub t: f64,
+}
+
+/// One branch's results over the summary's window.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BranchSummary {
+    pub branch: usize,
+    /// The largest perturbation of a main or additional mass, ranked by its normalized value
+    /// where the branch has a lift.
+    pub peak_follower: Option<Extreme>,
+    /// The largest twist `φ_s − φ0` of the branch's shaft stations.
+    pub peak_twist: Option<Extreme>,
+    /// The largest bending deflection under the branch's cam.
+    pub peak_bending: Option<Extreme>,
+    /// The smallest contact force between cam and follower.
+    pub min_contact_force: Option<Extreme>,
+    /// Where the follower first leaves the cam, over the whole run.
+    pub contact_loss: Option<Crossing>,
+}
+
+/// The motor speed φ̇0 over the window, rad/s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedSummary {
+    pub min: f64,
+    pub max: f64,
+    pub mean: f64,
+    /// `(max − min) / mean`.
+    pub fluctuation: f64,
+}
+
+/// The results of a run: over the last revolution of a steady-state run, else over all of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    pub coordinates: Vec<String>,
+    pub branches: Vec<BranchSummary>,
+    pub speed: SpeedSummary,
+    /// The time span of the window.
+    pub from: f64,
+    pub to: f64,
+}
+
+impl<D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'_, D, M, I>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// The summary over [`Simulation::window`].
+    pub fn summary(&self) -> Summary {
+        let window = self.window();
+        let coordinates = self.coordinates();
+        let branch_count = coordinates.iter().map(|c| c.branch).max().unwrap_or(0);
+        let cam_branches = self.model().cam_branches();
+        let branches = (1..=branch_count)
+            .map(|branch| {
+                let of_kind = |kinds: &[Kind]| {
+                    coordinates
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, c)| c.branch == branch && kinds.contains(&c.kind))
+                        .map(|(i, _)| i)
+                        .collect::<Vec<_>>()
+                };
+                let cam = cam_branches.iter().position(|&b| b == branch);
+                let first_main = of_kind(&[Kind::Main]).first().copied();
+                BranchSummary {
+                    branch,
+                    peak_follower: peak(
+                        window,
+                        coordinates,
+                        &of_kind(&[Kind::Main, Kind::Additional]),
+                    ),
+                    peak_twist: peak(window, coordinates, &of_kind(&[Kind::Station])),
+                    peak_bending: peak(window, coordinates, &of_kind(&[Kind::Bending])),
+                    min_contact_force: cam
+                        .zip(first_main)
+                        .and_then(|(cam, coordinate)| min_contact(window, cam, coordinate)),
+                    contact_loss: self.crossings().iter().copied().find(|c| {
+                        c.is_contact_loss() && c.source == EventSource::Contact { branch }
+                    }),
+                }
+            })
+            .collect();
+        Summary {
+            coordinates: coordinates.iter().map(|c| c.name.clone()).collect(),
+            branches,
+            speed: speed(window),
+            from: window.first().map_or(0.0, |s| s.t),
+            to: window.last().map_or(0.0, |s| s.t),
+        }
+    }
+}
+
+/// The largest perturbation among `indices` over the samples, ranked by the normalized value
+/// where there is one.
+fn peak<D: Dim>(
+    samples: &[Sample<D>],
+    coordinates: &[super::Coordinate],
+    indices: &[usize],
+) -> Option<Extreme>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let mut best: Option<(f64, Extreme)> = None;
+    for sample in samples {
+        for &i in indices {
+            let Some(value) = perturbation(coordinates, i, &sample.q) else {
+                continue;
+            };
+            let normalized = normalized_perturbation(coordinates, i, &sample.q);
+            let rank = libm::fabs(normalized.unwrap_or(value));
+            if best.is_none_or(|(r, _)| rank > r) {
+                best = Some((
+                    rank,
+                    Extreme {
+                        value,
+                        normalized,
+                        coordinate: i,
+                        angle: sample.angle,
+                        t: sample.t,
+                    },
+                ));
+            }
+        }
+    }
+    best.map(|(_, extreme)| extreme)
+}
+
+fn min_contact<D: Dim>(samples: &[Sample<D>], cam: usize, coordinate: usize) -> Option<Extreme>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    samples
+        .iter()
+        .filter_map(|sample| {
+            Some(Extreme {
+                value: *sample.contact_forces.get(cam)?,
+                normalized: None,
+                coordinate,
+                angle: sample.angle,
+                t: sample.t,
+            })
+        })
+        .min_by(|a, b| a.value.total_cmp(&b.value))
+}
+
+fn speed<D: Dim>(samples: &[Sample<D>]) -> SpeedSummary
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let (mut min, mut max, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
+    for sample in samples {
+        let v = sample.qd[0];
+        min = min.min(v);
+        max = max.max(v);
+        sum += v;
+    }
+    let mean = sum / samples.len().max(1) as f64;
+    SpeedSummary {
+        min,
+        max,
+        mean,
+        fluctuation: (max - min) / mean,
+    }
+}
+
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = |i: usize| self.coordinates.get(i).map_or("?", String::as_str);
+        let deg = |angle: f64| angle.to_degrees();
+        writeln!(f, "over t = {:.6} … {:.6} s:", self.from, self.to)?;
+        for b in &self.branches {
+            write!(f, "branch {:>2}:", b.branch)?;
+            if let Some(p) = b.peak_follower {
+                write!(f, " peak {} = {:+.4e} m", name(p.coordinate), p.value)?;
+                if let Some(n) = p.normalized {
+                    write!(f, " ({:+.3} % of the lift)", 100.0 * n)?;
+                }
+                write!(f, " at {:.1}°;", deg(p.angle))?;
+            }
+            if let Some(p) = b.peak_twist {
+                write!(
+                    f,
+                    " twist {} − phi0 = {:+.4e} rad at {:.1}°;",
+                    name(p.coordinate),
+                    p.value,
+                    deg(p.angle)
+                )?;
+            }
+            if let Some(p) = b.peak_bending {
+                write!(
+                    f,
+                    " bending {} = {:+.4e} m at {:.1}°;",
+                    name(p.coordinate),
+                    p.value,
+                    deg(p.angle)
+                )?;
+            }
+            if let Some(c) = b.min_contact_force {
+                write!(
+                    f,
+                    " min contact force {:.1} N at {:.1}°",
+                    c.value,
+                    deg(c.angle)
+                )?;
+            }
+            match b.contact_loss {
+                Some(loss) => writeln!(
+                    f,
+                    "; the follower LEAVES the cam at {:.2}° (t = {:.6} s)",
+                    deg(loss.angle),
+                    loss.t
+                )?,
+                None if b.min_contact_force.is_some() => writeln!(f, "; contact kept")?,
+                None => writeln!(f)?,
+            }
+        }
+        let s = &self.speed;
+        write!(
+            f,
+            "motor speed: mean {:.4} rad/s ({:.2} rpm), min {:.4}, max {:.4}, fluctuation {:.4e}",
+            s.mean,
+            s.mean * 60.0 / core::f64::consts::TAU,
+            s.min,
+            s.max,
+            s.fluctuation
+        )
+    }
+}
