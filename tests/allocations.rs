@@ -52,7 +52,10 @@ fn evaluating_the_16bm_allocates_nothing() {
     let mut energy = 0.0;
     let mut contact = 0.0;
     // Make sure the counter itself works before trusting a zero.
-    assert_eq!(allocations_during(|| drop(Box::new(1.0))), 1);
+    assert_eq!(
+        allocations_during(|| drop(std::hint::black_box(Box::new(1.0)))),
+        1
+    );
 
     let counted = allocations_during(|| {
         for (t, (q, qd, qdd_in)) in &states {

@@ -33,7 +33,7 @@ fn revolutions(k: f64, samples: usize) -> SimulationOptions {
     SimulationOptions {
         duration: Duration::Revolutions(k),
         samples_per_revolution: samples,
-        time_limit: None,
+        ..Default::default()
     }
 }
 
@@ -253,6 +253,38 @@ fn a_breaking_model_is_an_error_naming_time_and_coordinate_and_keeps_the_samples
 }
 
 #[test]
+fn a_diverging_run_is_an_error_before_the_numbers_overflow() {
+    // RK4 at 1 ms is beyond the stability limit of the 16-BM's stiffest modes.
+    let model = Camshaft16::from_yaml(CAMSHAFT16).unwrap();
+    let integrator = Rk4::new(Const, 1e-3).unwrap();
+    let start = rigid_rotation(&model, RPM_600);
+    let mut simulation = Simulation::new(&model, integrator, start, revolutions(5.0, 360)).unwrap();
+    match simulation.run() {
+        Err(SimulationError::Diverged {
+            t,
+            coordinate,
+            value,
+        }) => {
+            assert!(t > 0.0 && t < 0.5, "{t}");
+            assert!(
+                value.is_finite() && value.abs() > 1.0,
+                "{coordinate}: {value}"
+            );
+            let i = Camshaft16::COORDINATES
+                .iter()
+                .position(|&c| c == coordinate)
+                .unwrap();
+            assert!(i > 0);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(simulation
+        .samples()
+        .iter()
+        .all(|s| s.q.iter().all(|x| x.abs() < 1e3)));
+}
+
+#[test]
 fn bad_options_and_starts_are_errors() {
     let model = Oscillator::new(1.0);
     let run = |start: State<Const<2>>, options: SimulationOptions| {
@@ -290,6 +322,13 @@ fn bad_options_and_starts_are_errors() {
                 ..good
             },
             "time limit",
+        ),
+        (
+            SimulationOptions {
+                max_twist: 0.0,
+                ..good
+            },
+            "max_twist",
         ),
     ] {
         let error = run(oscillator_start(), options).expect("an error");
@@ -392,7 +431,11 @@ where
             let ys: Vec<f64> = b.iter().map(|s| pick(s.q[i], s.qd[i])).collect();
             let range = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
                 - xs.iter().cloned().fold(f64::INFINITY, f64::min);
-            let difference = xs.iter().zip(&ys).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+            let difference = xs
+                .iter()
+                .zip(&ys)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
             worst = worst.max(difference / range.max(1e-300));
         }
     }
@@ -428,7 +471,11 @@ fn generated_and_dynamic_models_simulate_alike() {
         println!("{stepping:?}: largest difference {difference:.2e} of the range");
         // At a fixed step only the models' rounding differs; adaptive runs may also take
         // different steps, within the tolerance.
-        let bound = if stepping == Stepping::default() { 1e-5 } else { 1e-9 };
+        let bound = if stepping == Stepping::default() {
+            1e-5
+        } else {
+            1e-9
+        };
         assert!(difference < bound, "{stepping:?}: {difference}");
         assert_eq!(a.crossings().len(), b.crossings().len());
     }
@@ -443,7 +490,7 @@ fn a_steady_state_repeats_when_run_on() {
             max_revolutions: 100,
         },
         samples_per_revolution: 90,
-        time_limit: None,
+        ..Default::default()
     };
     let mut simulation = Simulation::new(
         &model,
@@ -505,23 +552,7 @@ fn a_steady_state_repeats_when_run_on() {
 
 /// One branch whose follower is held by a weak closing spring: at speed it leaves the cam where
 /// the cam decelerates it more than the spring can hold.
-const WEAK_SPRING: &str = r"
-de:
-  - [1, 1]
-  - [0, 1]
-  - [0, 0]
-params:
-  motor: { inertia: 50.0, drive: { linear: { torque: 0.0, speed: 104.72, slope: 1000.0 } } }
-  branch:
-    shaft: { inertia: 1.0e-3, stiffness: 1.0e7, zeta: 0.1 }
-    cam:
-      profile:
-        - { rise: { law: cycloidal, angle_deg: 90, lift: 0.01 } }
-        - { dwell: { angle_deg: 90 } }
-        - { return: { law: cycloidal, angle_deg: 90 } }
-        - { dwell: { angle_deg: 90 } }
-    main: { mass: 0.3, stiffness: 1.0e8, zeta: 0.7, closing: { stiffness: 1.0e3, zeta: 0.0, force: 60.0 } }
-";
+const WEAK_SPRING: &str = include_str!("../examples/models/weak_spring.yaml");
 
 #[test]
 fn a_follower_leaving_its_cam_is_reported_with_branch_and_time() {

@@ -71,7 +71,10 @@ fn allocations_stepping<I: Integrator<Const<4>>>(
 #[test]
 fn no_integrator_allocates_while_stepping() {
     // Make sure the counter itself works before trusting a zero.
-    assert_eq!(allocations_during(|| drop(Box::new(1.0))), 1);
+    assert_eq!(
+        allocations_during(|| drop(std::hint::black_box(Box::new(1.0)))),
+        1
+    );
     let (chain, _) = test_chain();
     let alpha = |stepping| {
         GeneralizedAlpha::new(

@@ -78,6 +78,11 @@ pub struct SimulationOptions {
     /// The latest time the run may reach (s); `None` allows 20 times the time the requested
     /// revolutions would take at the starting speed. A motor that stalls ends the run there.
     pub time_limit: Option<f64>,
+    /// Bounds on the perturbations beyond which the motion counts as diverged (an unstable
+    /// model, or a fixed step beyond the integrator's stability limit, long before the numbers
+    /// overflow): deflections of y, z and w (m), and station twists `φ_s − φ0` (rad).
+    pub max_deflection: f64,
+    pub max_twist: f64,
 }
 
 impl Default for SimulationOptions {
@@ -86,6 +91,8 @@ impl Default for SimulationOptions {
             duration: Duration::Revolutions(1.0),
             samples_per_revolution: 360,
             time_limit: None,
+            max_deflection: 1.0,
+            max_twist: core::f64::consts::PI,
         }
     }
 }
@@ -103,6 +110,17 @@ where
         }
     }
     state
+}
+
+/// A motor angle (rad) as degrees within its revolution, [0, 360): the cam angle of the paper's
+/// figures.
+pub fn degrees_in_revolution(angle: f64) -> f64 {
+    let degrees = angle.to_degrees() % 360.0;
+    if degrees < 0.0 {
+        degrees + 360.0
+    } else {
+        degrees
+    }
 }
 
 /// Which sign changes an event reports.
@@ -226,6 +244,12 @@ pub enum SimulationError {
     },
     /// The motor did not reach `target` (rad) by the time limit.
     Stalled { t: f64, angle: f64, target: f64 },
+    /// A perturbation grew beyond the options' bounds: `coordinate` reached `value` at `t`.
+    Diverged {
+        t: f64,
+        coordinate: String,
+        value: f64,
+    },
     /// An option or the start is unusable; the text says which and why.
     InvalidOptions(&'static str),
 }
@@ -244,6 +268,15 @@ impl fmt::Display for SimulationError {
                  {:.3}° to run",
                 angle.to_degrees(),
                 target.to_degrees()
+            ),
+            SimulationError::Diverged {
+                t,
+                coordinate,
+                value,
+            } => write!(
+                f,
+                "the motion diverged: the perturbation of {coordinate} reached {value:e} at t = \
+                 {t} s"
             ),
             SimulationError::InvalidOptions(why) => write!(f, "invalid simulation options: {why}"),
         }
@@ -312,7 +345,10 @@ where
             }
             _ => {}
         }
-        if matches!(options.time_limit, Some(limit) if !(limit > start.t)) {
+        if !(options.max_deflection > 0.0 && options.max_twist > 0.0) {
+            return invalid("max_deflection and max_twist must be positive");
+        }
+        if matches!(options.time_limit, Some(limit) if limit.is_nan() || limit <= start.t) {
             return invalid("the time limit must lie after the start");
         }
         if start.q.is_empty() {
@@ -321,7 +357,7 @@ where
         if !start.q.iter().chain(start.qd.iter()).all(|x| x.is_finite()) || !start.t.is_finite() {
             return invalid("the start must be finite");
         }
-        if !(start.qd[0] > 0.0) {
+        if start.qd[0] <= 0.0 {
             return invalid("the motor must turn forward at the start (phi0_dot > 0)");
         }
         let coordinates = coordinates_of(model);
@@ -418,6 +454,7 @@ where
                 .integrator
                 .step(self.model, &mut self.state, time_limit)
                 .map_err(|error| self.integration_error(error))?;
+            self.check_bounds()?;
             let values = self.event_values(&self.state);
             if let Some(finish) = self.after_step(t0, phi0_start, values) {
                 self.finish = Some(finish);
@@ -453,6 +490,26 @@ where
                 max_revolutions, ..
             } => self.angle0 + TAU * max_revolutions as f64,
         }
+    }
+
+    /// Whether the state is within the perturbation bounds.
+    fn check_bounds(&self) -> Result<(), SimulationError> {
+        for (i, coordinate) in self.coordinates.iter().enumerate() {
+            let bound = match coordinate.kind {
+                Kind::Motor => continue,
+                Kind::Station => self.options.max_twist,
+                Kind::Main | Kind::Additional | Kind::Bending => self.options.max_deflection,
+            };
+            let value = perturbation(&self.coordinates, i, &self.state.q).unwrap_or(0.0);
+            if libm::fabs(value) > bound {
+                return Err(SimulationError::Diverged {
+                    t: self.state.t,
+                    coordinate: coordinate.name.clone(),
+                    value,
+                });
+            }
+        }
+        Ok(())
     }
 
     fn integration_error(&self, error: IntegrationError) -> SimulationError {

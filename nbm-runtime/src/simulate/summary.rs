@@ -9,7 +9,8 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
 use super::{
-    normalized_perturbation, perturbation, Crossing, EventSource, Kind, Sample, Simulation,
+    degrees_in_revolution, normalized_perturbation, perturbation, Crossing, EventSource, Kind,
+    Sample, Simulation,
 };
 use crate::integrate::Integrator;
 use crate::model::System;
@@ -192,7 +193,7 @@ where
 impl fmt::Display for Summary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let name = |i: usize| self.coordinates.get(i).map_or("?", String::as_str);
-        let deg = |angle: f64| angle.to_degrees();
+        let deg = degrees_in_revolution;
         writeln!(f, "over t = {:.6} … {:.6} s:", self.from, self.to)?;
         for b in &self.branches {
             write!(f, "branch {:>2}:", b.branch)?;
