@@ -285,6 +285,10 @@ impl fmt::Display for SimulationError {
 
 impl core::error::Error for SimulationError {}
 
+/// Revolution-to-revolution differences of a perturbation below this (m or rad; times the
+/// motor speed for rates) count as none in the steady-state test: a nanometre, a nanoradian.
+pub const STEADY_FLOOR: f64 = 1e-9;
+
 /// The revolution check of a steady-state run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Repetition {
@@ -713,6 +717,7 @@ where
         let repetition = self.repetition(
             &self.samples[(r - 2) * s..(r - 1) * s],
             &self.samples[(r - 1) * s..r * s],
+            tolerance,
         );
         self.last_repetition = Some(repetition);
         if repetition.deviation <= tolerance {
@@ -733,8 +738,9 @@ where
 
     /// How far revolution `now` departs from `before`, sample by sample: for each coordinate's
     /// perturbation and rate (the motor's speed), the largest difference over the range the
-    /// quantity sweeps in `now`; the worst over all.
-    fn repetition(&self, before: &[Sample<D>], now: &[Sample<D>]) -> Repetition {
+    /// quantity sweeps in `now` (or over [`STEADY_FLOOR`] / `tolerance`); the worst over all.
+    fn repetition(&self, before: &[Sample<D>], now: &[Sample<D>], tolerance: f64) -> Repetition {
+        let speed = now.iter().map(|s| libm::fabs(s.qd[0])).fold(0.0, f64::max);
         let mut worst = Repetition {
             deviation: 0.0,
             coordinate: 0,
@@ -759,7 +765,17 @@ where
                     (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64),
                     |(lo, hi, big), &x| (lo.min(x), hi.max(x), big.max(libm::fabs(x))),
                 );
-                let scale = (hi - lo).max(1e-6 * big).max(f64::MIN_POSITIVE);
+                // Differences below the floor count as none, whatever the range: a motion that
+                // settles to a constant has no range to compare with.
+                let floor = if rate {
+                    STEADY_FLOOR * speed
+                } else {
+                    STEADY_FLOOR
+                };
+                let scale = (hi - lo)
+                    .max(1e-6 * big)
+                    .max(floor / tolerance)
+                    .max(f64::MIN_POSITIVE);
                 let difference = old
                     .iter()
                     .zip(&new)

@@ -1,0 +1,292 @@
+//! Linear analysis of a model at a state: the state matrix, natural frequencies, damping ratios
+//! and mode shapes (issue 5).
+//!
+//! The state matrix is built from the analytic Jacobians at the actual acceleration: with
+//! `x = (q, q̇)` and `q̈ = a(t, q, q̇)` defined by `r(t, q, q̇, q̈) = 0`,
+//!
+//! ```text
+//! A = ∂f/∂x = | 0                      I                    |
+//!             | −(∂r/∂q̈)⁻¹ ∂r/∂q      −(∂r/∂q̈)⁻¹ ∂r/∂q̇    |
+//! ```
+//!
+//! Its eigenvalues come from nalgebra's real Schur decomposition of the balanced matrix; each
+//! mode shape from two steps of inverse iteration on `A` with a complex shift.
+
+mod floquet;
+
+use alloc::vec::Vec;
+use core::fmt;
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, Schur, U1};
+
+use crate::model::{JacobiansOf, System};
+use crate::simulate::coordinates_of;
+
+pub use floquet::{floquet, monodromy, Floquet, FloquetOptions, Stability};
+
+/// Why an analysis could not be done.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnalysisError {
+    /// The model gave a non-finite value at the state (the coordinate names where).
+    NonFinite {
+        coordinate: usize,
+    },
+    /// `∂r/∂q̈` is singular (an inertia of zero).
+    SingularInertia,
+    /// The eigenvalue iteration did not converge.
+    NoConvergence,
+    /// The simulation the analysis needs failed; the text says how.
+    Simulation(alloc::string::String),
+    InvalidOptions(&'static str),
+}
+
+impl fmt::Display for AnalysisError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AnalysisError::NonFinite { coordinate } => write!(
+                f,
+                "the model is not finite at this state (coordinate {coordinate})"
+            ),
+            AnalysisError::SingularInertia => f.write_str("the inertia matrix ∂r/∂q̈ is singular"),
+            AnalysisError::NoConvergence => {
+                f.write_str("the eigenvalue iteration (real Schur form) did not converge")
+            }
+            AnalysisError::Simulation(why) => write!(f, "the simulation failed: {why}"),
+            AnalysisError::InvalidOptions(why) => write!(f, "invalid options: {why}"),
+        }
+    }
+}
+
+impl core::error::Error for AnalysisError {}
+
+/// The state matrix `A = ∂f/∂x` (2N × 2N) of `x′ = f(t, x)`, `x = (q, q̇)`, at a state.
+pub fn state_matrix<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    t: f64,
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+) -> Result<DMatrix<f64>, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let dim = model.dim();
+    let n = dim.value();
+    let mut qdd = q.clone();
+    model.acceleration(t, q, qd, &mut qdd);
+    if let Some(coordinate) = qdd.iter().position(|x| !x.is_finite()) {
+        return Err(AnalysisError::NonFinite { coordinate });
+    }
+    let mut jacobians = JacobiansOf::zeros_in(dim);
+    model.jacobians(t, q, qd, &qdd, &mut jacobians);
+    let to_dense = |m: &nalgebra::OMatrix<f64, D, D>| DMatrix::from_fn(n, n, |i, j| m[(i, j)]);
+    let inertia = to_dense(&jacobians.dr_dqdd);
+    let mut rhs = DMatrix::zeros(n, 2 * n);
+    rhs.columns_mut(0, n).copy_from(&to_dense(&jacobians.dr_dq));
+    rhs.columns_mut(n, n)
+        .copy_from(&to_dense(&jacobians.dr_dqd));
+    if let Some(k) = rhs.iter().position(|x| !x.is_finite()) {
+        return Err(AnalysisError::NonFinite { coordinate: k % n });
+    }
+    let lower = inertia
+        .lu()
+        .solve(&rhs)
+        .ok_or(AnalysisError::SingularInertia)?;
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+    }
+    a.view_mut((n, 0), (n, 2 * n)).copy_from(&(-lower));
+    Ok(a)
+}
+
+/// What kind of motion a mode is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModeKind {
+    /// A vibration: a complex pair, reported once with `Im λ > 0`.
+    Oscillatory,
+    /// A real eigenvalue whose motion is not mostly a rigid rotation: an overdamped motion.
+    Overdamped,
+    /// The free rotation of the whole shaft: eigenvalue 0, or one (the drive characteristic's
+    /// decay of speed, the cams' torque at a frozen angle) whose kinetic energy is mostly the
+    /// shaft turning as a whole.
+    RigidBody,
+}
+
+/// One eigenvalue of the state matrix and its motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mode {
+    pub eigenvalue: Complex<f64>,
+    pub kind: ModeKind,
+    /// The undamped natural frequency `|λ| / 2π` (Hz).
+    pub frequency_hz: f64,
+    /// `−Re λ / |λ|` (0 for `λ = 0`).
+    pub damping_ratio: f64,
+    /// The coordinates' part of the eigenvector, scaled so that its largest component is 1.
+    pub shape: DVector<Complex<f64>>,
+}
+
+/// Every mode at one state: oscillatory modes by ascending frequency, then overdamped and
+/// rigid-body ones.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Modes {
+    pub modes: Vec<Mode>,
+}
+
+impl Modes {
+    pub fn oscillatory(&self) -> impl Iterator<Item = &Mode> {
+        self.modes
+            .iter()
+            .filter(|m| m.kind == ModeKind::Oscillatory)
+    }
+
+    pub fn rigid_body(&self) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().filter(|m| m.kind == ModeKind::RigidBody)
+    }
+
+    /// The main frequency (Hz): the lowest of the oscillatory modes.
+    pub fn main_frequency(&self) -> Option<f64> {
+        self.oscillatory().next().map(|m| m.frequency_hz)
+    }
+}
+
+/// The modes of `model` linearized at a state.
+///
+/// A mode is rigid-body when its eigenvalue vanishes, or when most of its kinetic energy (by the model's own energy function, the mass-weighted measure) is a uniform
+/// rotation of the shaft; the rest are oscillatory (complex pairs) or overdamped (real).
+pub fn modes<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    t: f64,
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+) -> Result<Modes, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let a = state_matrix(model, t, q, qd)?;
+    let coordinates = coordinates_of(model);
+    let n = coordinates.len();
+    let dim = model.dim();
+    let at_rest = model.energy(q, &OVector::zeros_generic(dim, U1));
+    let kinetic = |v: &DVector<f64>| {
+        let rates = OVector::from_iterator_generic(dim, U1, v.iter().copied());
+        model.energy(q, &rates) - at_rest
+    };
+    let rigid = DVector::from_fn(n, |i, _| {
+        if coordinates[i].is_shaft_angle() {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let rigid_share = |shape: &DVector<Complex<f64>>| {
+        let (re, im) = (shape.map(|c| c.re), shape.map(|c| c.im));
+        let total = kinetic(&re) + kinetic(&im);
+        let norm = kinetic(&rigid);
+        // Polarization: ⟨v, r⟩ / ⟨r, r⟩ in the kinetic-energy inner product.
+        let along =
+            |v: &DVector<f64>| (kinetic(&(v + &rigid)) - kinetic(&(v - &rigid))) / (4.0 * norm);
+        let (a_re, a_im) = (along(&re), along(&im));
+        if total > 0.0 && norm > 0.0 {
+            (a_re * a_re + a_im * a_im) * norm / total
+        } else {
+            0.0
+        }
+    };
+    let eigenvalues = eigenvalues(&a)?;
+    let scale = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    let tiny = 1e-9 * scale.max(f64::MIN_POSITIVE);
+    let mut modes: Vec<Mode> = eigenvalues
+        .iter()
+        // One of each complex pair; every real eigenvalue.
+        .filter(|l| l.im > tiny || l.im.abs() <= tiny)
+        .map(|&eigenvalue| {
+            let shape = shape(&a, eigenvalue, n);
+            let norm = eigenvalue.norm();
+            let real = eigenvalue.im.abs() <= tiny;
+            let kind = if norm <= tiny || rigid_share(&shape) > 0.5 {
+                ModeKind::RigidBody
+            } else if real {
+                ModeKind::Overdamped
+            } else {
+                ModeKind::Oscillatory
+            };
+            Mode {
+                eigenvalue,
+                kind,
+                frequency_hz: norm / core::f64::consts::TAU,
+                damping_ratio: if norm > 0.0 {
+                    -eigenvalue.re / norm
+                } else {
+                    0.0
+                },
+                shape,
+            }
+        })
+        .collect();
+    let rank = |m: &Mode| match m.kind {
+        ModeKind::Oscillatory => 0,
+        ModeKind::Overdamped => 1,
+        ModeKind::RigidBody => 2,
+    };
+    modes.sort_by(|x, y| {
+        rank(x)
+            .cmp(&rank(y))
+            .then(x.frequency_hz.total_cmp(&y.frequency_hz))
+    });
+    Ok(Modes { modes })
+}
+
+/// The eigenvalues of a real matrix, by the real Schur form of its balanced version.
+pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, AnalysisError> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(AnalysisError::NonFinite { coordinate: 0 });
+    }
+    let mut balanced = a.clone();
+    nalgebra::balancing::balance_parlett_reinsch(&mut balanced);
+    let schur = Schur::try_new(balanced, f64::EPSILON, 100 * a.nrows().max(10))
+        .ok_or(AnalysisError::NoConvergence)?;
+    Ok(schur.complex_eigenvalues().iter().copied().collect())
+}
+
+/// The eigenvector of `a` for `eigenvalue`, restricted to the first `n` components (the
+/// coordinates) and scaled so that the largest is 1.
+fn shape(a: &DMatrix<f64>, eigenvalue: Complex<f64>, n: usize) -> DVector<Complex<f64>> {
+    let size = a.nrows();
+    // A shift just off the eigenvalue: (A − σ I) is regular but nearly singular, so each solve
+    // multiplies the eigenvector's share by about 1/|λ − σ|.
+    let offset = 1e-9 * eigenvalue.norm().max(1e-6);
+    let sigma = eigenvalue + Complex::new(offset, offset);
+    let shifted = DMatrix::from_fn(size, size, |i, j| {
+        let diagonal = if i == j {
+            sigma
+        } else {
+            Complex::new(0.0, 0.0)
+        };
+        Complex::new(a[(i, j)], 0.0) - diagonal
+    });
+    let lu = shifted.lu();
+    let mut v = DVector::from_fn(size, |i, _| Complex::new(1.0 + i as f64 * 1e-3, 0.0));
+    for _ in 0..2 {
+        match lu.solve(&v) {
+            Some(next) => {
+                let largest = next.iter().map(|c| c.norm()).fold(0.0, f64::max);
+                if !(largest > 0.0 && largest.is_finite()) {
+                    break;
+                }
+                v = next.unscale(largest);
+            }
+            None => break,
+        }
+    }
+    let mut q = v.rows(0, n).into_owned();
+    if let Some(pivot) = q
+        .iter()
+        .copied()
+        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+        .filter(|p| p.norm() > 0.0)
+    {
+        q.iter_mut().for_each(|c| *c /= pivot);
+    }
+    q
+}
