@@ -18,8 +18,12 @@ pub mod integrate;
 mod load;
 pub mod model;
 pub mod params;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod position;
 pub mod simulate;
+#[cfg(feature = "sweep")]
+pub mod sweep;
 
 #[doc(hidden)]
 pub mod __private;

@@ -7,7 +7,7 @@ use alloc::vec::Vec;
 use nalgebra::allocator::Allocator;
 use nalgebra::{Complex, DMatrix, DefaultAllocator, Dim, OVector, U1};
 
-use super::{eigenvalues, state_matrix, AnalysisError};
+use super::{eigenvalues, modulus, state_matrix, AnalysisError};
 use crate::integrate::{Dopri5, Dopri5Options, State};
 use crate::model::{JacobiansOf, System};
 use crate::simulate::{rigid_rotation, Duration, Finish, Simulation, SimulationOptions};
@@ -140,11 +140,11 @@ where
     };
     let (monodromy, steps) = monodromy(model, &x0, period, options.min_steps)?;
     let mut multipliers = eigenvalues(&monodromy)?;
-    multipliers.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    multipliers.sort_by(|a, b| modulus(b).total_cmp(&modulus(a)));
     let trivial_index = multipliers
         .iter()
         .enumerate()
-        .min_by(|(_, a), (_, b)| (*a - 1.0).norm().total_cmp(&(*b - 1.0).norm()))
+        .min_by(|(_, a), (_, b)| modulus(&(*a - 1.0)).total_cmp(&modulus(&(*b - 1.0))))
         .map(|(i, _)| i)
         .unwrap_or(0);
     let trivial = multipliers[trivial_index];
@@ -152,7 +152,7 @@ where
         .iter()
         .enumerate()
         .filter(|&(i, _)| i != trivial_index)
-        .map(|(_, m)| m.norm())
+        .map(|(_, m)| modulus(m))
         .fold(0.0, f64::max);
     let stability = match open_contact {
         Some((branch, angle, force)) => Stability::NotApplicable {
@@ -194,7 +194,7 @@ where
     let n = model.dim().value();
     let stiffest = eigenvalues(&state_matrix(model, start.t, &start.q, &start.qd)?)?
         .iter()
-        .map(|l| l.norm())
+        .map(modulus)
         .fold(0.0, f64::max);
     let steps = min_steps.max(libm::ceil(0.5 * period * stiffest) as usize);
     let h = period / steps as f64;

@@ -20,8 +20,9 @@ use core::fmt;
 use nalgebra::allocator::Allocator;
 use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, Schur, U1};
 
+use crate::integrate::State;
 use crate::model::{JacobiansOf, System};
-use crate::simulate::coordinates_of;
+use crate::simulate::{coordinates_of, rigid_rotation};
 
 pub use floquet::{floquet, monodromy, Floquet, FloquetOptions, Stability};
 
@@ -194,7 +195,7 @@ where
         }
     };
     let eigenvalues = eigenvalues(&a)?;
-    let scale = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    let scale = eigenvalues.iter().map(modulus).fold(0.0, f64::max);
     let tiny = 1e-9 * scale.max(f64::MIN_POSITIVE);
     let mut modes: Vec<Mode> = eigenvalues
         .iter()
@@ -202,7 +203,7 @@ where
         .filter(|l| l.im > tiny || l.im.abs() <= tiny)
         .map(|&eigenvalue| {
             let shape = shape(&a, eigenvalue, n);
-            let norm = eigenvalue.norm();
+            let norm = modulus(&eigenvalue);
             let real = eigenvalue.im.abs() <= tiny;
             let kind = if norm <= tiny || rigid_share(&shape) > 0.5 {
                 ModeKind::RigidBody
@@ -237,6 +238,50 @@ where
     Ok(Modes { modes })
 }
 
+/// The state of a frozen cam angle: every shaft station (and the motor) at `angle` (rad)
+/// turning at `speed` (rad/s), every deflection and its rate 0.
+pub fn frozen_state<D: Dim, M: System<D> + ?Sized>(model: &M, angle: f64, speed: f64) -> State<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let mut state = rigid_rotation(model, speed);
+    for (i, coordinate) in coordinates_of(model).iter().enumerate() {
+        if coordinate.is_shaft_angle() {
+            state.q[i] = angle;
+        }
+    }
+    state
+}
+
+/// The modes at `samples` frozen cam angles over one revolution (`2π k / samples`), turning at
+/// `speed`: how the frequencies vary with the cams' positions.
+pub fn modes_over_revolution<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    speed: f64,
+    samples: usize,
+) -> Result<Vec<(f64, Modes)>, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    if samples == 0 {
+        return Err(AnalysisError::InvalidOptions(
+            "at least one angle is needed",
+        ));
+    }
+    (0..samples)
+        .map(|k| {
+            let angle = core::f64::consts::TAU * k as f64 / samples as f64;
+            let state = frozen_state(model, angle, speed);
+            modes(model, 0.0, &state.q, &state.qd).map(|m| (angle, m))
+        })
+        .collect()
+}
+
+/// `|c|`, without the std-only `Complex::norm`.
+pub fn modulus(c: &Complex<f64>) -> f64 {
+    libm::hypot(c.re, c.im)
+}
+
 /// The eigenvalues of a real matrix, by the real Schur form of its balanced version.
 pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, AnalysisError> {
     if a.iter().any(|x| !x.is_finite()) {
@@ -255,7 +300,7 @@ fn shape(a: &DMatrix<f64>, eigenvalue: Complex<f64>, n: usize) -> DVector<Comple
     let size = a.nrows();
     // A shift just off the eigenvalue: (A − σ I) is regular but nearly singular, so each solve
     // multiplies the eigenvector's share by about 1/|λ − σ|.
-    let offset = 1e-9 * eigenvalue.norm().max(1e-6);
+    let offset = 1e-9 * modulus(&eigenvalue).max(1e-6);
     let sigma = eigenvalue + Complex::new(offset, offset);
     let shifted = DMatrix::from_fn(size, size, |i, j| {
         let diagonal = if i == j {
@@ -270,7 +315,7 @@ fn shape(a: &DMatrix<f64>, eigenvalue: Complex<f64>, n: usize) -> DVector<Comple
     for _ in 0..2 {
         match lu.solve(&v) {
             Some(next) => {
-                let largest = next.iter().map(|c| c.norm()).fold(0.0, f64::max);
+                let largest = next.iter().map(modulus).fold(0.0, f64::max);
                 if !(largest > 0.0 && largest.is_finite()) {
                     break;
                 }
@@ -283,8 +328,8 @@ fn shape(a: &DMatrix<f64>, eigenvalue: Complex<f64>, n: usize) -> DVector<Comple
     if let Some(pivot) = q
         .iter()
         .copied()
-        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
-        .filter(|p| p.norm() > 0.0)
+        .max_by(|x, y| modulus(x).total_cmp(&modulus(y)))
+        .filter(|p| modulus(p) > 0.0)
     {
         q.iter_mut().for_each(|c| *c /= pivot);
     }

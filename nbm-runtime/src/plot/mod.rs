@@ -1,0 +1,1 @@
+//! Figures as SVG (issue 5).

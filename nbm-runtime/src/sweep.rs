@@ -1,0 +1,322 @@
+//! Sweeps over speeds or over any parameter: one simulation per variant, run in parallel on every
+//! core (rayon), with a progress bar on a terminal (indicatif). The table comes back in the order
+//! of the variants whatever the number of threads, and each variant's run is deterministic, so
+//! the same sweep always gives the same table.
+//!
+//! From the table: the resonance curve (peak perturbation and smallest contact force against
+//! speed), the speed at which each branch's follower first leaves its cam, and a CSV of every
+//! variant.
+
+use std::format;
+use std::io::{self, Write};
+use std::string::{String, ToString};
+use std::vec;
+use std::vec::Vec;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim};
+use rayon::prelude::*;
+
+use crate::integrate::{Dopri5, Dopri5Options, Integrator, Stats};
+use crate::model::System;
+use crate::simulate::{rigid_rotation, Duration, Finish, Simulation, SimulationOptions, Summary};
+
+/// How every variant of a sweep is run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepOptions {
+    /// Revolutions from the rigid rotation, or to a steady state.
+    pub duration: Duration,
+    pub samples_per_revolution: usize,
+    /// DOPRI5's relative tolerance (atol is a thousandth of it).
+    pub rtol: f64,
+    /// Worker threads; `None` for one per core.
+    pub threads: Option<usize>,
+    /// Whether to draw a progress bar (only ever on a terminal).
+    pub progress: bool,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions {
+            duration: Duration::Revolutions(5.0),
+            samples_per_revolution: 360,
+            rtol: 1e-6,
+            threads: None,
+            progress: true,
+        }
+    }
+}
+
+/// What one variant gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VariantResult {
+    pub finish: Finish,
+    /// Over the last revolution of a steady run, else over the whole run.
+    pub summary: Summary,
+    pub stats: Stats,
+}
+
+/// One row of a sweep: the variant's speed and parameter value, and its result or why it
+/// failed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRow {
+    pub rpm: f64,
+    pub value: f64,
+    pub result: Result<VariantResult, String>,
+}
+
+/// A whole sweep, rows in the order of the variants.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// What `value` is: `rpm` for a speed sweep, else the parameter's name.
+    pub parameter: String,
+    pub rows: Vec<SweepRow>,
+}
+
+/// Runs `model` from the rigid rotation at each speed (rpm).
+pub fn speed_sweep<D: Dim, M: System<D> + Sync + ?Sized>(
+    model: &M,
+    rpms: &[f64],
+    options: &SweepOptions,
+) -> Result<Sweep, String>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let rows = parallel(rpms, options, |&rpm| SweepRow {
+        rpm,
+        value: rpm,
+        result: run_variant(model, rpm, options),
+    })?;
+    Ok(Sweep {
+        parameter: "rpm".to_string(),
+        rows,
+    })
+}
+
+/// Runs the model `build(value)` makes for each value, at `rpm`. A value whose model cannot be
+/// built is a row with that error.
+pub fn parameter_sweep<D: Dim, M: System<D>, B>(
+    parameter: &str,
+    values: &[f64],
+    build: B,
+    rpm: f64,
+    options: &SweepOptions,
+) -> Result<Sweep, String>
+where
+    B: Fn(f64) -> Result<M, String> + Sync,
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let rows = parallel(values, options, |&value| SweepRow {
+        rpm,
+        value,
+        result: build(value).and_then(|model| run_variant(&model, rpm, options)),
+    })?;
+    Ok(Sweep {
+        parameter: parameter.to_string(),
+        rows,
+    })
+}
+
+/// `run` over `items` on the options' threads, in order, advancing a progress bar.
+fn parallel<T: Sync, R: Send>(
+    items: &[T],
+    options: &SweepOptions,
+    run: impl Fn(&T) -> R + Sync,
+) -> Result<Vec<R>, String> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(threads) = options.threads {
+        if threads == 0 {
+            return Err("a sweep needs at least one thread".to_string());
+        }
+        pool = pool.num_threads(threads);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| format!("cannot start the sweep's threads: {e}"))?;
+    let bar = if options.progress {
+        ProgressBar::new(items.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    if let Ok(style) = ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} variants, {elapsed} elapsed, ~{eta} left",
+    ) {
+        bar.set_style(style);
+    }
+    let rows = pool.install(|| {
+        items
+            .par_iter()
+            .map(|item| {
+                let row = run(item);
+                bar.inc(1);
+                row
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    Ok(rows)
+}
+
+/// One simulation from the rigid rotation at `rpm`.
+pub fn run_variant<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    rpm: f64,
+    options: &SweepOptions,
+) -> Result<VariantResult, String>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let integrator = Dopri5::new(
+        model.dim(),
+        Dopri5Options {
+            rtol: options.rtol,
+            atol: 1e-3 * options.rtol,
+            max_steps: usize::MAX,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    let start = rigid_rotation(model, rpm * core::f64::consts::TAU / 60.0);
+    let run = SimulationOptions {
+        duration: options.duration,
+        samples_per_revolution: options.samples_per_revolution,
+        ..Default::default()
+    };
+    let mut simulation =
+        Simulation::new(model, integrator, start, run).map_err(|e| e.to_string())?;
+    let finish = simulation.run().map_err(|e| e.to_string())?;
+    Ok(VariantResult {
+        finish,
+        summary: simulation.summary(),
+        stats: simulation.integrator().stats(),
+    })
+}
+
+impl Sweep {
+    /// The branches the rows report on (those of the first successful row).
+    pub fn branches(&self) -> Vec<usize> {
+        self.rows
+            .iter()
+            .find_map(|row| row.result.as_ref().ok())
+            .map_or_else(Vec::new, |r| {
+                r.summary.branches.iter().map(|b| b.branch).collect()
+            })
+    }
+
+    /// For each branch, the lowest speed (rpm) of the sweep at which its follower leaves the
+    /// cam: where the smallest contact force crosses zero between two neighbouring rows (by
+    /// linear interpolation; the row's own speed when the first row already has a loss), `None`
+    /// when it never does. Rows are taken in ascending speed.
+    pub fn separation_speeds(&self) -> Vec<(usize, Option<f64>)> {
+        let mut rows: Vec<(f64, &VariantResult)> = self
+            .rows
+            .iter()
+            .filter_map(|row| row.result.as_ref().ok().map(|r| (row.rpm, r)))
+            .collect();
+        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        self.branches()
+            .into_iter()
+            .map(|branch| {
+                let force = |r: &VariantResult| {
+                    r.summary
+                        .branches
+                        .iter()
+                        .find(|b| b.branch == branch)
+                        .and_then(|b| b.min_contact_force)
+                        .map(|f| f.value)
+                };
+                let mut previous: Option<(f64, f64)> = None;
+                let mut separation = None;
+                for &(rpm, result) in &rows {
+                    let Some(f) = force(result) else { continue };
+                    if f < 0.0 {
+                        separation = Some(match previous {
+                            Some((rpm0, f0)) => rpm0 + (rpm - rpm0) * f0 / (f0 - f),
+                            None => rpm,
+                        });
+                        break;
+                    }
+                    previous = Some((rpm, f));
+                }
+                (branch, separation)
+            })
+            .collect()
+    }
+
+    /// One line per variant: `rpm`, the parameter (unless the sweep is over speed), `status`
+    /// (`ok` or the error), `finish`, `revolutions`, `speed_fluctuation`, and per branch
+    /// `peak<j>` (the largest follower perturbation, normalized by the lift where there is one),
+    /// `peak<j>_m` (the same in metres), `min_contact<j>` (N), `min_contact<j>_deg` and
+    /// `leaves<j>_deg` (the cam angle where the follower first leaves, empty if it does not).
+    pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
+        let branches = self.branches();
+        let mut header = vec!["rpm".to_string()];
+        if self.parameter != "rpm" {
+            header.push(self.parameter.clone());
+        }
+        header.extend(
+            ["status", "finish", "revolutions", "speed_fluctuation"]
+                .iter()
+                .map(|s| s.to_string()),
+        );
+        for j in &branches {
+            header.extend([
+                format!("peak{j}"),
+                format!("peak{j}_m"),
+                format!("min_contact{j}"),
+                format!("min_contact{j}_deg"),
+                format!("leaves{j}_deg"),
+            ]);
+        }
+        writeln!(out, "{}", header.join(","))?;
+        for row in &self.rows {
+            let mut cells = vec![row.rpm.to_string()];
+            if self.parameter != "rpm" {
+                cells.push(row.value.to_string());
+            }
+            match &row.result {
+                Err(e) => {
+                    cells.push(csv_text(e));
+                    cells.resize(header.len(), String::new());
+                }
+                Ok(r) => {
+                    let (finish, revolutions) = match r.finish {
+                        Finish::Completed { revolutions } => ("completed", revolutions),
+                        Finish::Steady { revolutions, .. } => ("steady", revolutions as f64),
+                        Finish::NotSteady { revolutions, .. } => ("not_steady", revolutions as f64),
+                        Finish::Stopped { .. } => ("stopped", f64::NAN),
+                    };
+                    cells.extend([
+                        "ok".to_string(),
+                        finish.to_string(),
+                        revolutions.to_string(),
+                        r.summary.speed.fluctuation.to_string(),
+                    ]);
+                    let text = |x: Option<f64>| x.map_or_else(String::new, |x| x.to_string());
+                    let degrees = crate::simulate::degrees_in_revolution;
+                    for j in &branches {
+                        let b = r.summary.branches.iter().find(|b| b.branch == *j);
+                        let peak = b.and_then(|b| b.peak_follower);
+                        let contact = b.and_then(|b| b.min_contact_force);
+                        let leaves = b.and_then(|b| b.contact_loss);
+                        cells.extend([
+                            text(peak.map(|p| p.normalized.unwrap_or(p.value).abs())),
+                            text(peak.map(|p| p.value.abs())),
+                            text(contact.map(|c| c.value)),
+                            text(contact.map(|c| degrees(c.angle))),
+                            text(leaves.map(|c| degrees(c.angle))),
+                        ]);
+                    }
+                }
+            }
+            writeln!(out, "{}", cells.join(","))?;
+        }
+        out.flush()
+    }
+}
+
+/// Text as one CSV cell: quoted, with quotes doubled.
+fn csv_text(text: &str) -> String {
+    format!("\"{}\"", text.replace('"', "\"\"").replace('\n', " "))
+}
