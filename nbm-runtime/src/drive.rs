@@ -32,6 +32,19 @@ pub enum Drive {
 }
 
 impl Drive {
+    /// The same characteristic run at another nominal speed (rad/s): a linear drive's speed is
+    /// replaced, keeping its torque and slope; a constant or user drive is returned as it is.
+    pub fn at_speed(&self, speed: f64) -> Drive {
+        match self {
+            Drive::Linear { torque, slope, .. } => Drive::Linear {
+                torque: *torque,
+                speed,
+                slope: *slope,
+            },
+            other => other.clone(),
+        }
+    }
+
     #[inline]
     pub fn torque(&self, t: f64, angle: f64, speed: f64) -> Torque {
         match self {

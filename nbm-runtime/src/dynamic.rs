@@ -253,6 +253,19 @@ impl DynamicModel {
         &self.cams
     }
 
+    /// The motor's torque characteristic.
+    pub fn drive(&self) -> &Drive {
+        &self.drive
+    }
+
+    /// The same model driven by `drive`, e.g. `model.drive().at_speed(Ω)` for a speed sweep.
+    pub fn with_drive(&self, drive: Drive) -> DynamicModel {
+        DynamicModel {
+            drive,
+            ..self.clone()
+        }
+    }
+
     /// The branch (1-based) of each cam, in the order of [`DynamicModel::cams`].
     pub fn cam_branches(&self) -> &[usize] {
         &self.cam_branches

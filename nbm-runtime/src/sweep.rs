@@ -74,19 +74,23 @@ pub struct Sweep {
     pub rows: Vec<SweepRow>,
 }
 
-/// Runs `model` from the rigid rotation at each speed (rpm).
-pub fn speed_sweep<D: Dim, M: System<D> + Sync + ?Sized>(
-    model: &M,
+/// Runs the model `model_at(rpm)` from the rigid rotation at each speed (rpm). For a motor with
+/// a linear characteristic, `model_at` should move its nominal speed along (for a DynamicModel:
+/// `|rpm| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)))`), or every variant
+/// will run towards the one speed of the descriptor; for a constant torque, `|_| Ok(model.clone())`.
+pub fn speed_sweep<D: Dim, M: System<D>, B>(
     rpms: &[f64],
+    model_at: B,
     options: &SweepOptions,
 ) -> Result<Sweep, String>
 where
+    B: Fn(f64) -> Result<M, String> + Sync,
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let rows = parallel(rpms, options, |&rpm| SweepRow {
         rpm,
         value: rpm,
-        result: run_variant(model, rpm, options),
+        result: model_at(rpm).and_then(|model| run_variant(&model, rpm, options)),
     })?;
     Ok(Sweep {
         parameter: "rpm".to_string(),

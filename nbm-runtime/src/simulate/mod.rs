@@ -43,7 +43,7 @@ use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
 pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, Coordinate, Kind};
-pub use summary::{BranchSummary, Extreme, SpeedSummary, Summary};
+pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation};
 
 /// How long to run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -433,16 +433,30 @@ where
         self.angle0
     }
 
-    /// The samples of the last complete revolution for a steady-state run, else all of them:
-    /// what the summary describes.
+    /// The samples of the last complete revolution once two or more are complete, else all of
+    /// them: what the summary describes. A run from the rigid rotation starts with its
+    /// followers unloaded; the last revolution is the one the start disturbs least.
     pub fn window(&self) -> &[Sample<D>] {
+        let (from, to) = self.window_range();
+        &self.samples[from..to]
+    }
+
+    /// The time span of [`Simulation::window`]: from its first sample to the next sample (or
+    /// the end of the run).
+    pub fn window_span(&self) -> (f64, f64) {
+        let (from, to) = self.window_range();
+        let start = self.samples.get(from).map_or(self.state.t, |s| s.t);
+        let end = self.samples.get(to).map_or(self.state.t, |s| s.t);
+        (start, end)
+    }
+
+    fn window_range(&self) -> (usize, usize) {
         let s = self.options.samples_per_revolution;
-        match self.options.duration {
-            Duration::SteadyState { .. } if self.samples.len() >= 2 * s => {
-                let end = self.revolutions * s;
-                &self.samples[end.saturating_sub(s)..end.min(self.samples.len())]
-            }
-            _ => &self.samples,
+        let complete = self.samples.len() / s;
+        if complete >= 2 {
+            ((complete - 1) * s, complete * s)
+        } else {
+            (0, self.samples.len())
         }
     }
 

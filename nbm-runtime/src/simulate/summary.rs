@@ -42,7 +42,8 @@ pub struct BranchSummary {
     pub peak_bending: Option<Extreme>,
     /// The smallest contact force between cam and follower.
     pub min_contact_force: Option<Extreme>,
-    /// Where the follower first leaves the cam, over the whole run.
+    /// Where the follower first leaves the cam within the window (every loss of the run is in
+    /// `Simulation::crossings`).
     pub contact_loss: Option<Crossing>,
 }
 
@@ -56,7 +57,8 @@ pub struct SpeedSummary {
     pub fluctuation: f64,
 }
 
-/// The results of a run: over the last revolution of a steady-state run, else over all of it.
+/// The results of a run over [`Simulation::window`]: the last complete revolution once two are
+/// complete, else the whole run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     pub coordinates: Vec<String>,
@@ -74,6 +76,7 @@ where
     /// The summary over [`Simulation::window`].
     pub fn summary(&self) -> Summary {
         let window = self.window();
+        let (from, to) = self.window_span();
         let coordinates = self.coordinates();
         let branch_count = coordinates.iter().map(|c| c.branch).max().unwrap_or(0);
         let cam_branches = self.model().cam_branches();
@@ -102,7 +105,9 @@ where
                         .zip(first_main)
                         .and_then(|(cam, coordinate)| min_contact(window, cam, coordinate)),
                     contact_loss: self.crossings().iter().copied().find(|c| {
-                        c.is_contact_loss() && c.source == EventSource::Contact { branch }
+                        c.is_contact_loss()
+                            && c.source == EventSource::Contact { branch }
+                            && (from..=to).contains(&c.t)
                     }),
                 }
             })
@@ -111,8 +116,8 @@ where
             coordinates: coordinates.iter().map(|c| c.name.clone()).collect(),
             branches,
             speed: speed(window),
-            from: window.first().map_or(0.0, |s| s.t),
-            to: window.last().map_or(0.0, |s| s.t),
+            from,
+            to,
         }
     }
 }
@@ -251,5 +256,135 @@ impl fmt::Display for Summary {
             s.max,
             s.fluctuation
         )
+    }
+}
+
+/// The performance conditions a design must meet: the follower stays on its cam (with a margin,
+/// if wanted), and optional limits on the followers' peak perturbation and the motor's speed
+/// fluctuation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Requirements {
+    /// The smallest acceptable contact force (N); 0 means only that contact is never lost.
+    pub min_contact_force: f64,
+    /// The largest acceptable peak follower perturbation, normalized by the lift (or in metres
+    /// for a branch whose cam has no lift).
+    pub max_peak_perturbation: Option<f64>,
+    /// The largest acceptable `(φ̇0max − φ̇0min) / φ̇0mean`.
+    pub max_speed_fluctuation: Option<f64>,
+}
+
+impl Default for Requirements {
+    fn default() -> Self {
+        Requirements {
+            min_contact_force: 0.0,
+            max_peak_perturbation: None,
+            max_speed_fluctuation: None,
+        }
+    }
+}
+
+/// One requirement a run does not meet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Violation {
+    /// The follower of `branch` leaves its cam at motor angle `angle` (rad), time `t`.
+    ContactLost {
+        branch: usize,
+        angle: f64,
+        t: f64,
+    },
+    /// The contact force of `branch` falls to `force` (N) at `angle`, below the required margin.
+    ContactForce {
+        branch: usize,
+        force: f64,
+        angle: f64,
+    },
+    /// A follower of `branch` (coordinate `coordinate`) is perturbed by `value` beyond `limit`.
+    Perturbation {
+        branch: usize,
+        coordinate: usize,
+        value: f64,
+        limit: f64,
+    },
+    SpeedFluctuation {
+        value: f64,
+        limit: f64,
+    },
+}
+
+impl Summary {
+    /// Every requirement the summarized run breaks; empty when the design passes.
+    pub fn violations(&self, requirements: &Requirements) -> Vec<Violation> {
+        let mut found = Vec::new();
+        for b in &self.branches {
+            if let Some(loss) = b.contact_loss {
+                found.push(Violation::ContactLost {
+                    branch: b.branch,
+                    angle: loss.angle,
+                    t: loss.t,
+                });
+            } else if let Some(c) = b.min_contact_force {
+                if c.value < requirements.min_contact_force {
+                    found.push(Violation::ContactForce {
+                        branch: b.branch,
+                        force: c.value,
+                        angle: c.angle,
+                    });
+                }
+            }
+            if let (Some(limit), Some(peak)) = (requirements.max_peak_perturbation, b.peak_follower)
+            {
+                let value = peak.normalized.unwrap_or(peak.value);
+                if libm::fabs(value) > limit {
+                    found.push(Violation::Perturbation {
+                        branch: b.branch,
+                        coordinate: peak.coordinate,
+                        value,
+                        limit,
+                    });
+                }
+            }
+        }
+        if let Some(limit) = requirements.max_speed_fluctuation {
+            if self.speed.fluctuation.is_nan() || self.speed.fluctuation > limit {
+                found.push(Violation::SpeedFluctuation {
+                    value: self.speed.fluctuation,
+                    limit,
+                });
+            }
+        }
+        found
+    }
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Violation::ContactLost { branch, angle, t } => write!(
+                f,
+                "the follower of branch {branch} leaves its cam at {:.2}° (t = {t:.6} s)",
+                degrees_in_revolution(angle)
+            ),
+            Violation::ContactForce {
+                branch,
+                force,
+                angle,
+            } => write!(
+                f,
+                "the contact force of branch {branch} falls to {force:.1} N at {:.2}°",
+                degrees_in_revolution(angle)
+            ),
+            Violation::Perturbation {
+                branch,
+                value,
+                limit,
+                ..
+            } => write!(
+                f,
+                "a follower of branch {branch} is perturbed by {value:+.4e}, beyond {limit:e}"
+            ),
+            Violation::SpeedFluctuation { value, limit } => {
+                write!(f, "the speed fluctuation {value:.4e} exceeds {limit:e}")
+            }
+        }
     }
 }

@@ -1,0 +1,141 @@
+//! Sweeps: the same table in any order and with any number of threads, each row the single run
+//! it stands for, the separation speed against the quasi-static one, and the performance checks.
+
+use std::f64::consts::{PI, TAU};
+
+use nbm_runtime::simulate::{Duration, Requirements, Violation};
+use nbm_runtime::sweep::{run_variant, speed_sweep, Sweep, SweepOptions};
+use nbm_runtime::DynamicModel;
+
+const WEAK_SPRING: &str = include_str!("../examples/models/weak_spring.yaml");
+
+fn options(threads: usize) -> SweepOptions {
+    SweepOptions {
+        // The summary describes the last of three revolutions, away from the unloaded start.
+        duration: Duration::Revolutions(3.0),
+        samples_per_revolution: 180,
+        rtol: 1e-7,
+        threads: Some(threads),
+        progress: false,
+    }
+}
+
+/// The model with its drive characteristic moved to each speed of the sweep.
+fn at_speed(model: &DynamicModel) -> impl Fn(f64) -> Result<DynamicModel, String> + Sync + '_ {
+    |rpm| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)))
+}
+
+/// One variant at `rpm`, its drive moved there.
+fn single(model: &DynamicModel, rpm: f64) -> nbm_runtime::sweep::VariantResult {
+    run_variant(&at_speed(model)(rpm).unwrap(), rpm, &options(1)).unwrap()
+}
+
+fn csv(sweep: &Sweep) -> String {
+    let mut out = Vec::new();
+    sweep.write_csv(&mut out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn a_sweep_gives_the_same_table_in_any_order_and_with_any_number_of_threads() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let rpms: Vec<f64> = (1..=8).map(|k| 150.0 * k as f64).collect();
+    let one = speed_sweep(&rpms, at_speed(&model), &options(1)).unwrap();
+    let two = speed_sweep(&rpms, at_speed(&model), &options(2)).unwrap();
+    let four = speed_sweep(&rpms, at_speed(&model), &options(4)).unwrap();
+    assert_eq!(one, two);
+    assert_eq!(one, four);
+    assert_eq!(csv(&one), csv(&two));
+    let reversed: Vec<f64> = rpms.iter().rev().copied().collect();
+    let backwards = speed_sweep(&reversed, at_speed(&model), &options(2)).unwrap();
+    for (row, mirrored) in one.rows.iter().zip(backwards.rows.iter().rev()) {
+        assert_eq!(row, mirrored);
+    }
+    // Rows are in the order asked for, and every one is the single run at its speed.
+    assert_eq!(one.rows.iter().map(|r| r.rpm).collect::<Vec<_>>(), rpms);
+    assert_eq!(
+        one.rows[5].result.as_ref().unwrap(),
+        &single(&model, rpms[5])
+    );
+    let text = csv(&one);
+    assert_eq!(text.lines().count(), 1 + rpms.len());
+    assert!(text.starts_with("rpm,status,finish,revolutions,speed_fluctuation,peak1,"));
+}
+
+#[test]
+fn the_separation_speed_is_close_to_the_quasi_static_one() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let rpms: Vec<f64> = (0..=20).map(|k| 500.0 + 25.0 * k as f64).collect();
+    let sweep = speed_sweep(&rpms, at_speed(&model), &options(2)).unwrap();
+    let separations = sweep.separation_speeds();
+    assert_eq!(separations.len(), 1);
+    let (branch, separation) = separations[0];
+    assert_eq!(branch, 1);
+    let separation = separation.expect("the follower leaves its cam within the sweep");
+    // Quasi-statically the contact force is m P̈ + c′ P + g with P̈ = P″ Ω², cycloidal rise of
+    // h = 10 mm over β = 90°: contact is lost from the speed at which it first touches zero,
+    // Ω² = min over the decelerating half of −(c′ P + g) / (m P″).
+    let (h, beta, m, c, g) = (0.01, PI / 2.0, 0.3, 1.0e3, 60.0);
+    let critical = (0..=10_000)
+        .map(|k| beta * (0.5 + 0.5 * k as f64 / 10_000.0))
+        .filter_map(|x| {
+            let u = TAU * x / beta;
+            let p = h * (x / beta - u.sin() / TAU);
+            let p2 = TAU * h / (beta * beta) * u.sin();
+            (p2 < 0.0).then(|| (-(c * p + g) / (m * p2)).sqrt())
+        })
+        .fold(f64::INFINITY, f64::min);
+    let quasi_static_rpm = critical * 60.0 / TAU;
+    println!("separation at {separation:.1} rpm, quasi-statically {quasi_static_rpm:.1} rpm");
+    assert!(
+        (separation - quasi_static_rpm).abs() < 0.01 * quasi_static_rpm,
+        "{separation} vs {quasi_static_rpm}"
+    );
+    // It lies between the last row that keeps contact and the first that loses it.
+    let force = |rpm: f64| {
+        let row = sweep.rows.iter().find(|r| r.rpm == rpm).unwrap();
+        let summary = &row.result.as_ref().unwrap().summary;
+        summary.branches[0].min_contact_force.unwrap().value
+    };
+    let first_loss = rpms.iter().copied().find(|&r| force(r) < 0.0).unwrap();
+    assert!(separation <= first_loss && separation > first_loss - 25.0);
+}
+
+#[test]
+fn performance_conditions_name_what_fails() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let slow = single(&model, 300.0).summary;
+    let fast = single(&model, 1000.0).summary;
+    let none = Requirements::default();
+    assert_eq!(slow.violations(&none), vec![]);
+    let lost = fast.violations(&none);
+    assert!(
+        matches!(lost.as_slice(), [Violation::ContactLost { branch: 1, .. }]),
+        "{lost:?}"
+    );
+    // Limits tighter than what the slow run reaches are reported with the value reached.
+    let peak = slow.branches[0].peak_follower.unwrap();
+    let reached = peak.normalized.unwrap().abs();
+    let strict = Requirements {
+        min_contact_force: 1e6,
+        max_peak_perturbation: Some(0.5 * reached),
+        max_speed_fluctuation: Some(0.5 * slow.speed.fluctuation),
+    };
+    let broken = slow.violations(&strict);
+    assert_eq!(broken.len(), 3, "{broken:?}");
+    assert!(matches!(
+        broken[0],
+        Violation::ContactForce { branch: 1, .. }
+    ));
+    assert!(
+        matches!(broken[1], Violation::Perturbation { branch: 1, value, .. } if value.abs() == reached)
+    );
+    assert!(matches!(broken[2], Violation::SpeedFluctuation { .. }));
+    assert!(broken[2].to_string().contains("speed fluctuation"));
+    let loose = Requirements {
+        min_contact_force: 1.0,
+        max_peak_perturbation: Some(2.0 * reached),
+        max_speed_fluctuation: Some(2.0 * slow.speed.fluctuation),
+    };
+    assert_eq!(slow.violations(&loose), vec![]);
+}
