@@ -33,7 +33,7 @@ impl Default for FloquetOptions {
             rtol: 1e-8,
             steady_tolerance: 1e-4,
             max_revolutions: 400,
-            min_steps: 2000,
+            min_steps: 400,
             margin: 1e-6,
         }
     }
@@ -199,16 +199,15 @@ where
     let steps = min_steps.max(libm::ceil(0.5 * period * stiffest) as usize);
     let h = period / steps as f64;
     let variations = Variations { model, n };
+    // Φ(0) = I: the first n variations perturb q, the last n perturb q̇.
     let mut x = Point {
         q: start.q.clone(),
         qd: start.qd.clone(),
-        phi_q: DMatrix::zeros(n, 2 * n),
-        phi_v: DMatrix::zeros(n, 2 * n),
+        phi_q: DMatrix::identity(2 * n, n),
+        phi_v: DMatrix::zeros(2 * n, n),
     };
-    // Φ(0) = I: the first n columns perturb q, the last n perturb q̇.
     for i in 0..n {
-        x.phi_q[(i, i)] = 1.0;
-        x.phi_v[(i, n + i)] = 1.0;
+        x.phi_v[(n + i, i)] = 1.0;
     }
     let mut t = start.t;
     for _ in 0..steps {
@@ -216,12 +215,18 @@ where
         t += h;
     }
     let mut result = DMatrix::zeros(2 * n, 2 * n);
-    result.view_mut((0, 0), (n, 2 * n)).copy_from(&x.phi_q);
-    result.view_mut((n, 0), (n, 2 * n)).copy_from(&x.phi_v);
+    result
+        .view_mut((0, 0), (n, 2 * n))
+        .copy_from(&x.phi_q.transpose());
+    result
+        .view_mut((n, 0), (n, 2 * n))
+        .copy_from(&x.phi_v.transpose());
     Ok((result, steps))
 }
 
-/// A point of the motion with its variations: `Φ = [Φq; Φv]`, `2N` columns.
+/// A point of the motion with its variations, stored transposed: column `k` of `phi_q` holds
+/// the 2N variations of coordinate `k` (a row of `Φq`), so that the sparse row operations of the
+/// variational equations run down contiguous columns.
 #[derive(Clone)]
 struct Point<D: Dim>
 where
@@ -240,7 +245,8 @@ struct Variations<'a, M: ?Sized> {
 
 impl<M: ?Sized> Variations<'_, M> {
     /// The accelerations of the motion and of its variations,
-    /// `δq̈ = −(∂r/∂q̈)⁻¹ (∂r/∂q δq + ∂r/∂q̇ δq̇)`.
+    /// `δq̈ = −(∂r/∂q̈)⁻¹ (∂r/∂q δq + ∂r/∂q̇ δq̇)`, using the Jacobians' sparsity and, where
+    /// `∂r/∂q̈` is lower triangular (every n-BM), forward substitution.
     fn accelerations<D: Dim>(
         &self,
         t: f64,
@@ -259,13 +265,50 @@ impl<M: ?Sized> Variations<'_, M> {
         }
         let mut j = JacobiansOf::zeros_in(dim);
         self.model.jacobians(t, &x.q, &x.qd, &a, &mut j);
-        let dense = |m: &nalgebra::OMatrix<f64, D, D>| DMatrix::from_fn(n, n, |r, c| m[(r, c)]);
-        let rhs = dense(&j.dr_dq) * &x.phi_q + dense(&j.dr_dqd) * &x.phi_v;
-        let phi_a = dense(&j.dr_dqdd)
-            .lu()
-            .solve(&rhs)
-            .ok_or(AnalysisError::SingularInertia)?;
-        Ok((a, -phi_a))
+        let rows = 2 * n;
+        let mut rhs = DMatrix::zeros(rows, n);
+        for i in 0..n {
+            for k in 0..n {
+                for (coefficient, phi) in
+                    [(j.dr_dq[(i, k)], &x.phi_q), (j.dr_dqd[(i, k)], &x.phi_v)]
+                {
+                    if coefficient != 0.0 {
+                        rhs.column_mut(i).axpy(coefficient, &phi.column(k), 1.0);
+                    }
+                }
+            }
+        }
+        let lower = (0..n).all(|i| (i + 1..n).all(|k| j.dr_dqdd[(i, k)] == 0.0));
+        let solved = if lower {
+            let data = rhs.as_mut_slice();
+            for i in 0..n {
+                let (done, rest) = data.split_at_mut(i * rows);
+                let column = &mut rest[..rows];
+                for k in 0..i {
+                    let coefficient = j.dr_dqdd[(i, k)];
+                    if coefficient != 0.0 {
+                        let source = &done[k * rows..(k + 1) * rows];
+                        for (x, s) in column.iter_mut().zip(source) {
+                            *x -= coefficient * s;
+                        }
+                    }
+                }
+                let diagonal = j.dr_dqdd[(i, i)];
+                if diagonal == 0.0 {
+                    return Err(AnalysisError::SingularInertia);
+                }
+                column.iter_mut().for_each(|x| *x /= diagonal);
+            }
+            rhs
+        } else {
+            let inertia = DMatrix::from_fn(n, n, |r, c| j.dr_dqdd[(r, c)]);
+            inertia
+                .lu()
+                .solve(&rhs.transpose())
+                .ok_or(AnalysisError::SingularInertia)?
+                .transpose()
+        };
+        Ok((a, -solved))
     }
 
     fn rk4<D: Dim>(&self, t: f64, x: &Point<D>, h: f64) -> Result<Point<D>, AnalysisError>
