@@ -1,0 +1,447 @@
+//! The figures of `nbm_runtime::plot` from a short run of a 3-branch camshaft (every subsystem
+//! S1–S4 in each branch): each file is an SVG with its title, axis names and legends as text and
+//! one line per series; degenerate input gives an error or a valid figure, never a panic.
+
+use std::f64::consts::TAU;
+use std::path::PathBuf;
+
+use nbm_runtime::analysis::modes_over_revolution;
+use nbm_runtime::integrate::{Dopri5, Dopri5Options};
+use nbm_runtime::nalgebra::Dyn;
+use nbm_runtime::plot::{
+    branch_figure, branches_figure, frequencies_figure, resonance_figure, PlotError,
+};
+use nbm_runtime::simulate::{rigid_rotation, Duration, Simulation, SimulationOptions};
+use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow};
+use nbm_runtime::{DynamicModel, System};
+
+/// Three typical branches on a shaft on three bearings, firing 120° apart.
+const THREE_BRANCHES: &str = "
+de:
+  - [1, 1, 1, 1]
+  - [0, 1, 1, 1]
+  - [0, 1, 1, 1]
+  - [0, 1, 1, 1]
+params:
+  motor: { inertia: 0.8, drive: { linear: { torque: 10.0, speed: 62.832, slope: 10.0 } } }
+  branch:
+    shaft: { inertia: 1.8e-3, stiffness: 6.0e4, zeta: 0.02 }
+    cam:
+      profile:
+        - { rise: { law: cycloidal, angle_deg: 80, lift: 0.010 } }
+        - { dwell: { angle_deg: 40 } }
+        - { return: { law: cycloidal, angle_deg: 80 } }
+        - { dwell: { angle_deg: 160 } }
+    main: { mass: 0.35, stiffness: 4.0e6, zeta: 0.05, closing: { stiffness: 2.5e4, zeta: 0.02, force: 280.0 } }
+    additional: { mass: 0.12, stiffness: 8.0e6, zeta: 0.03 }
+  branches:
+    2: { cam: { phase_deg: 120.0 } }
+    3: { cam: { phase_deg: 240.0 } }
+  bending:
+    zeta: 0.02
+    stations: { at: [0.075, 0.15, 0.3], mass: 1.1 }
+    beam:
+      length: 0.45
+      EI: 8350.0
+      supports: [{ at: 0.0, kind: pinned }, { at: 0.225, kind: pinned }, { at: 0.45, kind: pinned }]
+";
+
+const RPM_600: f64 = 600.0 * TAU / 60.0;
+
+fn model() -> DynamicModel {
+    DynamicModel::from_yaml(THREE_BRANCHES).unwrap()
+}
+
+fn dopri(model: &DynamicModel) -> Dopri5<Dyn> {
+    Dopri5::new(
+        model.dim(),
+        Dopri5Options {
+            rtol: 1e-6,
+            atol: 1e-9,
+            max_steps: usize::MAX,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+fn options(revolutions: f64, samples: usize) -> SimulationOptions {
+    SimulationOptions {
+        duration: Duration::Revolutions(revolutions),
+        samples_per_revolution: samples,
+        ..Default::default()
+    }
+}
+
+fn out(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("plot");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// The file, checked to be a whole SVG document.
+fn svg(path: &PathBuf) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.trim_start().starts_with("<svg"), "{}", &text[..100]);
+    assert!(text.trim_end().ends_with("</svg>"));
+    assert_eq!(
+        text.matches("<text").count(),
+        text.matches("</text>").count()
+    );
+    text
+}
+
+/// The texts of the figure, as a viewer shows them (entities decoded).
+fn texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .map(|t| {
+            let body = &t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()];
+            body.trim()
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&amp;", "&")
+        })
+        .collect()
+}
+
+fn has_text(svg: &str, wanted: &str) -> bool {
+    texts(svg).iter().any(|t| t.contains(wanted))
+}
+
+/// The polylines drawn in a colour (`#RRGGBB`) at the series' stroke width.
+fn lines_in(svg: &str, color: &str) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|p| {
+            let tag = &p[..p.find("/>").unwrap_or(p.len())];
+            tag.contains(&format!("stroke=\"{color}\"")) && tag.contains("stroke-width=\"2\"")
+        })
+        .count()
+}
+
+/// The first colours of the palette: series 1, 2, 3 of a chart.
+const BLUE: &str = "#1F77B4";
+const ORANGE: &str = "#FF7F0E";
+const GREEN: &str = "#2CA02C";
+
+#[test]
+fn the_branch_figure_shows_every_inertial_point_and_the_contact_force() {
+    let model = model();
+    let start = rigid_rotation(&model, RPM_600);
+    let mut simulation = Simulation::new(&model, dopri(&model), start, options(2.0, 180)).unwrap();
+    simulation.run().unwrap();
+    let path = out("branch2.svg");
+    branch_figure(&simulation, 2, &path).unwrap();
+    let svg = svg(&path);
+    for wanted in [
+        "Branch 2: dynamic perturbations and perturbed speeds over the cam angle",
+        "S1 shaft torsion: dynamic perturbation",
+        "S1 shaft torsion: perturbed speed",
+        "S2 main mass: dynamic perturbation",
+        "S3 additional mass: perturbed speed",
+        "S4 shaft bending under the cam: dynamic perturbation",
+        "Contact force F2 between cam and follower",
+        "Motor speed",
+        // Axis names with units, both scales of the followers.
+        "twist φs − φ0 (mrad)",
+        "d(φs − φ0)/dt (rad/s)",
+        "y (µm)",
+        "dy/dt (mm/s)",
+        "z (µm)",
+        "w (µm)",
+        "y/h (% of the lift)",
+        "z/h (% of the lift)",
+        "contact force F (N)",
+        "motor speed (rpm)",
+        "cam angle φ0 within the revolution (°)",
+        // Legends.
+        "φ2 − φ0",
+        "d(φ2 − φ0)/dt",
+        "y2",
+        "dz2/dt",
+        "w2",
+        "F2",
+        "F = 0: contact lost below",
+        // The angle axis over the revolution, the subtitle.
+        "330",
+        "360",
+        "revolution 2 of the run, the last complete one",
+        "cam lift h = 10.0 mm",
+    ] {
+        assert!(
+            has_text(&svg, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&svg)
+        );
+    }
+    // Eight panels of one series each (4 subsystems × perturbation and speed) plus the contact
+    // force: nine series in the first colour, each a line and its legend swatch; the motor speed
+    // in grey.
+    assert_eq!(lines_in(&svg, BLUE), 2 * 9, "{}", svg.len());
+    assert_eq!(lines_in(&svg, "#3C3C3C"), 2);
+}
+
+#[test]
+fn the_branches_figure_gives_each_branch_its_colour() {
+    let model = model();
+    let start = rigid_rotation(&model, RPM_600);
+    let mut simulation = Simulation::new(&model, dopri(&model), start, options(1.0, 180)).unwrap();
+    simulation.run().unwrap();
+    let path = out("branches.svg");
+    branches_figure(&simulation, &[1, 2, 3], &path).unwrap();
+    let svg = svg(&path);
+    for wanted in [
+        "Branches 1, 2, 3 compared: dynamic perturbations and perturbed speeds",
+        "S1 shaft torsion at the cams: dynamic perturbation",
+        "S2 main mass: perturbed speed",
+        "S4 shaft bending under the cams: dynamic perturbation",
+        "Contact forces between cams and followers",
+        "S2 main mass in proportion to the cam lift",
+        "1.00 revolution from the start",
+        "branch 1: y1",
+        "branch 2: φ2 − φ0",
+        "branch 2: d(φ2 − φ0)/dt",
+        "branch 3: w3",
+        "branch 3: F3",
+        "branch 1: y1/h, h = 10.0 mm",
+        "y/h (%)",
+        "contact force F (N)",
+    ] {
+        assert!(
+            has_text(&svg, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&svg)
+        );
+    }
+    // Each branch: twist, main mass and bending (perturbation and speed), contact force and
+    // normalized main mass: eight series, each a line and a legend swatch.
+    for color in [BLUE, ORANGE, GREEN] {
+        assert_eq!(lines_in(&svg, color), 2 * 8, "{color}");
+    }
+    // A branch given twice is plotted once; an unknown one is an error.
+    branches_figure(&simulation, &[2, 2], out("branches_twice.svg")).unwrap();
+    assert!(matches!(
+        branches_figure(&simulation, &[1, 7], out("branches_unknown.svg")),
+        Err(PlotError::InvalidInput(_))
+    ));
+    assert!(matches!(
+        branches_figure(&simulation, &[], out("branches_none.svg")),
+        Err(PlotError::InvalidInput(_))
+    ));
+}
+
+#[test]
+fn the_frequencies_figure_draws_one_line_per_mode_rank() {
+    let model = model();
+    let data = modes_over_revolution(&model, RPM_600, 24).unwrap();
+    let path = out("frequencies.svg");
+    frequencies_figure(&data, 3, &path).unwrap();
+    let svg = svg(&path);
+    for wanted in [
+        "Natural frequencies over the cam angle",
+        "natural frequency (Hz)",
+        "frozen cam angle φ0 (°)",
+        "the lowest 3 of",
+        "at 24 cam angles",
+        "mode 1: ",
+        "mode 3: ",
+    ] {
+        assert!(
+            has_text(&svg, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&svg)
+        );
+    }
+    for color in [BLUE, ORANGE, GREEN] {
+        assert_eq!(lines_in(&svg, color), 2, "{color}");
+    }
+    // More modes than there are: every one there is.
+    frequencies_figure(&data, 1000, out("frequencies_all.svg")).unwrap();
+    assert!(matches!(
+        frequencies_figure(&data, 0, out("frequencies_none.svg")),
+        Err(PlotError::InvalidInput(_))
+    ));
+    assert!(matches!(
+        frequencies_figure(&[], 3, out("frequencies_empty.svg")),
+        Err(PlotError::NoData(_))
+    ));
+    // A single cam angle: points, not lines.
+    let path = out("frequencies_single.svg");
+    frequencies_figure(&data[..1], 3, &path).unwrap();
+    assert!(self::svg(&path).contains("<circle"));
+}
+
+fn quick_sweep(rpms: &[f64]) -> Sweep {
+    let model = model();
+    let options = SweepOptions {
+        duration: Duration::Revolutions(2.0),
+        samples_per_revolution: 72,
+        rtol: 1e-5,
+        threads: Some(2),
+        progress: false,
+    };
+    let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
+    speed_sweep(rpms, at_speed, &options).unwrap()
+}
+
+#[test]
+fn the_resonance_figure_marks_separation_speeds_and_failed_variants() {
+    let mut sweep = quick_sweep(&[400.0, 600.0, 800.0]);
+    assert!(sweep.rows.iter().all(|r| r.result.is_ok()));
+    let path = out("resonance.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    let svg1 = svg(&path);
+    for wanted in [
+        "Resonance curve: peak perturbations and contact forces over the speed",
+        "Peak dynamic perturbation of the followers",
+        "peak |y|/h, |z|/h (% of the lift)",
+        "Smallest contact force between cam and follower",
+        "min contact force F (N)",
+        "motor speed (rpm)",
+        "F = 0: the follower leaves the cam below",
+        "3 of 3 variants ran",
+        "branch 1",
+        "branch 3",
+    ] {
+        assert!(
+            has_text(&svg1, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&svg1)
+        );
+    }
+    for color in [BLUE, ORANGE, GREEN] {
+        assert_eq!(lines_in(&svg1, color), 2 * 2, "{color}");
+    }
+
+    // Branch 2 losing contact at 800 rpm, and a variant that failed.
+    let row = sweep.rows.last_mut().unwrap();
+    let result = row.result.as_mut().unwrap();
+    let contact = result.summary.branches[1]
+        .min_contact_force
+        .as_mut()
+        .unwrap();
+    contact.value = -50.0;
+    sweep.rows.push(SweepRow {
+        rpm: 1000.0,
+        value: 1000.0,
+        result: Err(String::from("the motion diverged")),
+    });
+    let separation = sweep.separation_speeds()[1].1.unwrap();
+    let path = out("resonance_separation.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    let svg2 = svg(&path);
+    let label = format!("branch 2 leaves the cam at ≈ {separation:.0} rpm");
+    for wanted in [
+        label.as_str(),
+        "failed variant (1)",
+        "3 of 4 variants ran",
+        "1 failed",
+    ] {
+        assert!(
+            has_text(&svg2, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&svg2)
+        );
+    }
+    assert!(
+        svg2.contains("1000"),
+        "the failed variant's speed is on the axis"
+    );
+}
+
+#[test]
+fn degenerate_input_gives_an_error_or_a_valid_figure() {
+    let model = model();
+    let start = rigid_rotation(&model, RPM_600);
+    // Before the run: a single sample.
+    let simulation = Simulation::new(&model, dopri(&model), start, options(1.0, 36)).unwrap();
+    assert_eq!(simulation.samples().len(), 1);
+    let path = out("branch_single.svg");
+    branch_figure(&simulation, 1, &path).unwrap();
+    let single = svg(&path);
+    assert!(single.contains("<circle"));
+    branches_figure(&simulation, &[1, 3], out("branches_single.svg")).unwrap();
+    assert!(matches!(
+        branch_figure(&simulation, 0, out("branch0.svg")),
+        Err(PlotError::InvalidInput(_))
+    ));
+    assert!(matches!(
+        branch_figure(&simulation, 4, out("branch4.svg")),
+        Err(PlotError::InvalidInput(_))
+    ));
+    // A file that cannot be written.
+    let nowhere = out("no such directory").join("branch.svg");
+    match branch_figure(&simulation, 1, &nowhere) {
+        Err(PlotError::Drawing(why)) => assert!(!why.is_empty()),
+        other => panic!("{other:?}"),
+    }
+
+    // Sweeps: empty, all failed, NaN values.
+    let empty = Sweep {
+        parameter: String::from("rpm"),
+        rows: Vec::new(),
+    };
+    assert!(matches!(
+        resonance_figure(&empty, out("resonance_empty.svg")),
+        Err(PlotError::NoData(_))
+    ));
+    let failed = Sweep {
+        parameter: String::from("rpm"),
+        rows: vec![SweepRow {
+            rpm: 600.0,
+            value: 600.0,
+            result: Err(String::from("stalled")),
+        }],
+    };
+    assert!(matches!(
+        resonance_figure(&failed, out("resonance_failed.svg")),
+        Err(PlotError::NoData(_))
+    ));
+    let mut sweep = quick_sweep(&[600.0]);
+    let result = sweep.rows[0].result.as_mut().unwrap();
+    for b in &mut result.summary.branches {
+        b.min_contact_force.as_mut().unwrap().value = f64::NAN;
+    }
+    result.summary.branches[0].peak_follower = None;
+    let path = out("resonance_degenerate.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    svg(&path);
+    // A parameter sweep reads against its parameter.
+    sweep.parameter = String::from("stiffness");
+    sweep.rows[0].value = 4.0e6;
+    let path = out("resonance_parameter.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    assert!(has_text(&svg(&path), "stiffness (at 600 rpm)"));
+}
+
+#[test]
+fn frequencies_over_decades_read_on_a_log_axis() {
+    use nbm_runtime::analysis::{Mode, ModeKind, Modes};
+    use nbm_runtime::nalgebra::{Complex, DVector};
+    let mode = |f: f64| Mode {
+        eigenvalue: Complex::new(-0.01 * TAU * f, TAU * f),
+        kind: ModeKind::Oscillatory,
+        frequency_hz: f,
+        damping_ratio: 0.01,
+        shape: DVector::from_element(1, Complex::new(1.0, 0.0)),
+    };
+    let data: Vec<(f64, Modes)> = (0..36)
+        .map(|k| {
+            let angle = TAU * k as f64 / 36.0;
+            let first = if k == 7 { f64::NAN } else { 5.0 + angle.sin() };
+            let modes = vec![mode(first), mode(800.0), mode(4000.0 + 100.0 * angle.cos())];
+            (angle, Modes { modes })
+        })
+        .collect();
+    let path = out("frequencies_log.svg");
+    frequencies_figure(&data, 3, &path).unwrap();
+    let svg = svg(&path);
+    assert!(has_text(&svg, "logarithmic scale"));
+    for decade in ["1", "10", "100", "1000", "10000"] {
+        assert!(texts(&svg).iter().any(|t| t == decade), "no tick {decade}");
+    }
+    // The NaN breaks the first mode's line in two.
+    assert_eq!(lines_in(&svg, BLUE), 2 + 1);
+    assert_eq!(lines_in(&svg, GREEN), 2);
+}
