@@ -8,7 +8,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{Complex, DMatrix, DefaultAllocator, Dim, OVector, U1};
 
 use super::{eigenvalues, modulus, state_matrix, AnalysisError};
-use crate::integrate::{Dopri5, Dopri5Options, State};
+use crate::integrate::{Dopri5, Dopri5Options, Integrator, State};
 use crate::model::{JacobiansOf, System};
 use crate::simulate::{rigid_rotation, Duration, Finish, Simulation, SimulationOptions};
 
@@ -74,7 +74,7 @@ pub struct Floquet {
 }
 
 /// Runs `model` from the rigid rotation at `speed` (rad/s) to its steady state, then computes the
-/// monodromy matrix of the last revolution and its multipliers.
+/// monodromy matrix of the last revolution and its multipliers ([`floquet_of_steady`]).
 pub fn floquet<D: Dim, M: System<D> + ?Sized>(
     model: &M,
     speed: f64,
@@ -107,9 +107,24 @@ where
     let start = rigid_rotation(model, speed);
     let mut simulation = Simulation::new(model, integrator, start, run)
         .map_err(|e| AnalysisError::Simulation(format!("{e}")))?;
-    match simulation.run() {
-        Ok(Finish::Steady { .. }) => {}
-        Ok(Finish::NotSteady {
+    simulation
+        .run()
+        .map_err(|e| AnalysisError::Simulation(format!("{e}")))?;
+    floquet_of_steady(&simulation, options)
+}
+
+/// The Floquet multipliers of the last revolution of a simulation that has reached its steady
+/// state (`Finish::Steady`), e.g. the one whose results are being reported.
+pub fn floquet_of_steady<D: Dim, M: System<D> + ?Sized, I: Integrator<D>>(
+    simulation: &Simulation<'_, D, M, I>,
+    options: FloquetOptions,
+) -> Result<Floquet, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    match simulation.finish() {
+        Some(Finish::Steady { .. }) => {}
+        Some(Finish::NotSteady {
             revolutions,
             deviation,
             ..
@@ -119,15 +134,19 @@ where
                  {deviation:.2e} of their range)"
             )))
         }
-        Ok(other) => return Err(AnalysisError::Simulation(format!("ended early: {other:?}"))),
-        Err(e) => return Err(AnalysisError::Simulation(format!("{e}"))),
+        other => {
+            return Err(AnalysisError::Simulation(format!(
+                "the run has not reached a steady state ({other:?})"
+            )))
+        }
     }
-    let window = simulation.window();
-    let first = window
+    let model = simulation.model();
+    let first = simulation
+        .window()
         .first()
         .ok_or(AnalysisError::Simulation("no revolution recorded".into()))?;
-    let end = simulation.state();
-    let (t0, period) = (first.t, end.t - first.t);
+    let (t0, t1) = simulation.window_span();
+    let period = t1 - t0;
     let open_contact = simulation.summary().branches.iter().find_map(|b| {
         b.min_contact_force
             .filter(|f| f.value < 0.0)

@@ -24,7 +24,7 @@ use crate::integrate::State;
 use crate::model::{JacobiansOf, System};
 use crate::simulate::{coordinates_of, rigid_rotation};
 
-pub use floquet::{floquet, monodromy, Floquet, FloquetOptions, Stability};
+pub use floquet::{floquet, floquet_of_steady, monodromy, Floquet, FloquetOptions, Stability};
 
 /// Why an analysis could not be done.
 #[derive(Clone, Debug, PartialEq)]
@@ -164,6 +164,34 @@ pub fn modes<D: Dim, M: System<D> + ?Sized>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
+    modes_up_to(model, t, q, qd, None)
+}
+
+/// The `count` lowest oscillatory modes (with the rigid-body and overdamped ones below them):
+/// [`modes`] without the cost of the fast modes' shapes.
+pub fn lowest_modes<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    t: f64,
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+    count: usize,
+) -> Result<Modes, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    modes_up_to(model, t, q, qd, Some(count))
+}
+
+fn modes_up_to<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    t: f64,
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+    count: Option<usize>,
+) -> Result<Modes, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     let a = state_matrix(model, t, q, qd)?;
     let coordinates = coordinates_of(model);
     let n = coordinates.len();
@@ -197,34 +225,46 @@ where
     let eigenvalues = eigenvalues(&a)?;
     let scale = eigenvalues.iter().map(modulus).fold(0.0, f64::max);
     let tiny = 1e-9 * scale.max(f64::MIN_POSITIVE);
-    let mut modes: Vec<Mode> = eigenvalues
-        .iter()
-        // One of each complex pair; every real eigenvalue.
+    // One of each complex pair and every real eigenvalue, from the slowest: a shape costs an
+    // LU, so with a `count` the fast modes are not looked at.
+    let mut candidates: Vec<Complex<f64>> = eigenvalues
+        .into_iter()
         .filter(|l| l.im > tiny || l.im.abs() <= tiny)
-        .map(|&eigenvalue| {
-            let shape = shape(&a, eigenvalue, n);
-            let norm = modulus(&eigenvalue);
-            let real = eigenvalue.im.abs() <= tiny;
-            let kind = if norm <= tiny || rigid_share(&shape) > 0.5 {
-                ModeKind::RigidBody
-            } else if real {
-                ModeKind::Overdamped
-            } else {
-                ModeKind::Oscillatory
-            };
-            Mode {
-                eigenvalue,
-                kind,
-                frequency_hz: norm / core::f64::consts::TAU,
-                damping_ratio: if norm > 0.0 {
-                    -eigenvalue.re / norm
-                } else {
-                    0.0
-                },
-                shape,
-            }
-        })
         .collect();
+    candidates.sort_by(|x, y| modulus(x).total_cmp(&modulus(y)));
+    let mut modes: Vec<Mode> = Vec::new();
+    for eigenvalue in candidates {
+        if count.is_some_and(|count| {
+            modes
+                .iter()
+                .filter(|m| m.kind == ModeKind::Oscillatory)
+                .count()
+                >= count
+        }) {
+            break;
+        }
+        let shape = shape(&a, eigenvalue, n);
+        let norm = modulus(&eigenvalue);
+        let real = eigenvalue.im.abs() <= tiny;
+        let kind = if norm <= tiny || rigid_share(&shape) > 0.5 {
+            ModeKind::RigidBody
+        } else if real {
+            ModeKind::Overdamped
+        } else {
+            ModeKind::Oscillatory
+        };
+        modes.push(Mode {
+            eigenvalue,
+            kind,
+            frequency_hz: norm / core::f64::consts::TAU,
+            damping_ratio: if norm > 0.0 {
+                -eigenvalue.re / norm
+            } else {
+                0.0
+            },
+            shape,
+        });
+    }
     let rank = |m: &Mode| match m.kind {
         ModeKind::Oscillatory => 0,
         ModeKind::Overdamped => 1,
@@ -237,6 +277,9 @@ where
     });
     Ok(Modes { modes })
 }
+
+/// How many of the lowest oscillatory modes [`modes_over_revolution`] follows.
+pub const MODES_OVER_REVOLUTION: usize = 12;
 
 /// The state of a frozen cam angle: every shaft station (and the motor) at `angle` (rad)
 /// turning at `speed` (rad/s), every deflection and its rate 0.
@@ -253,8 +296,9 @@ where
     state
 }
 
-/// The modes at `samples` frozen cam angles over one revolution (`2π k / samples`), turning at
-/// `speed`: how the frequencies vary with the cams' positions.
+/// The lowest [`MODES_OVER_REVOLUTION`] oscillatory modes at `samples` frozen cam angles over one
+/// revolution (`2π k / samples`), turning at `speed`: how the frequencies vary with the cams'
+/// positions.
 pub fn modes_over_revolution<D: Dim, M: System<D> + ?Sized>(
     model: &M,
     speed: f64,
@@ -272,7 +316,7 @@ where
         .map(|k| {
             let angle = core::f64::consts::TAU * k as f64 / samples as f64;
             let state = frozen_state(model, angle, speed);
-            modes(model, 0.0, &state.q, &state.qd).map(|m| (angle, m))
+            lowest_modes(model, 0.0, &state.q, &state.qd, MODES_OVER_REVOLUTION).map(|m| (angle, m))
         })
         .collect()
 }
