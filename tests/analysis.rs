@@ -227,7 +227,12 @@ fn multipliers_of_a_constant_coefficient_model_are_exp_lambda_t() {
     // constant, so the monodromy over one period is exp(A T) and its multipliers exp(λ T).
     let yaml = "de: [[1, 1], [0, 2], [0, 1]]\nparams:\n  motor: { inertia: 0.5, drive: { linear: { torque: 2.0, speed: 20.0, slope: 5.0 } } }\n  branch:\n    shaft: { inertia: 2.0e-3, stiffness: 3.0e4, zeta: 0.05 }\n    cam: { linear: { ratio: 0.004 } }\n    main: { mass: 0.3, stiffness: 2.0e5, zeta: 0.1, closing: { stiffness: 0.0, force: 50.0 } }\n    additional: { mass: 0.1, stiffness: 1.0e5, zeta: 0.08 }\n";
     let model = DynamicModel::from_yaml(yaml).unwrap();
-    let result = floquet(&model, 20.0, FloquetOptions::default()).unwrap();
+    // Enough RK4 steps over the period for 1e-6 on every multiplier (the error goes as h⁴).
+    let options = FloquetOptions {
+        min_steps: 2000,
+        ..Default::default()
+    };
+    let result = floquet(&model, 20.0, options).unwrap();
     let at = rigid_rotation(&model, 20.0);
     let lambdas = eigenvalues(&state_matrix(&model, 0.0, &at.q, &at.qd).unwrap()).unwrap();
     let expected: Vec<_> = lambdas.iter().map(|l| (l * result.period).exp()).collect();
