@@ -10,13 +10,13 @@ use nbm_runtime::integrate::{
 };
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
-    degrees_in_revolution, rigid_rotation, Duration, EventSource, Finish, Simulation,
+    degrees_in_revolution, rigid_rotation, Crossing, Duration, EventSource, Finish, Simulation,
     SimulationOptions,
 };
-use nbm_runtime::{DynamicModel, LoadError, System};
+use nbm_runtime::{DynamicModel, System};
 
 use crate::args::Args;
-use crate::Failure;
+use crate::{figures, model, Failure};
 
 /// What the user asked for, checked.
 struct Request {
@@ -26,6 +26,7 @@ struct Request {
     method: Method,
     out: String,
     samples_per_revolution: usize,
+    plot: bool,
 }
 
 enum Method {
@@ -55,9 +56,7 @@ impl Method {
 
 pub fn run(raw: &[String]) -> Result<(), Failure> {
     let request = parse(raw)?;
-    let text = fs::read_to_string(&request.model_path)
-        .map_err(|e| format!("cannot read {}: {e}", request.model_path))?;
-    let model = DynamicModel::from_yaml(&text).map_err(|e| load_error(&request.model_path, e))?;
+    let model = model::at_rpm(&model::load(&request.model_path)?, request.rpm);
     fs::create_dir_all(&request.out)
         .map_err(|e| format!("cannot create the output folder {}: {e}", request.out))?;
     let dim = model.dim();
@@ -92,7 +91,7 @@ fn parse(raw: &[String]) -> Result<Request, Failure> {
             "samples-per-rev",
             "out",
         ],
-        &["steady"],
+        &["steady", "plot"],
     )?;
     let model_path = args
         .single_positional("the model file MODEL.yaml")?
@@ -152,21 +151,8 @@ fn parse(raw: &[String]) -> Result<Request, Failure> {
         method,
         out,
         samples_per_revolution,
+        plot: args.switch("plot"),
     })
-}
-
-/// A descriptor's errors with the file in front of each position.
-fn load_error(path: &str, error: LoadError) -> Failure {
-    match error {
-        LoadError::Source(errors) => Failure::Usage(
-            errors
-                .iter()
-                .map(|e| format!("{path}:{e}"))
-                .collect::<Vec<_>>()
-                .join("; "),
-        ),
-        other => Failure::Usage(format!("{path}: {other}")),
-    }
 }
 
 fn simulate<I: Integrator<Dyn>>(
@@ -222,36 +208,58 @@ fn simulate<I: Integrator<Dyn>>(
     }
     let summary = simulation.summary();
     println!("{summary}");
-    let losses: Vec<String> = simulation
+    // The first loss of each branch, and how many there are in all.
+    let mut losses: Vec<(usize, &Crossing, usize)> = Vec::new();
+    for crossing in simulation
         .crossings()
         .iter()
         .filter(|c| c.is_contact_loss())
-        .map(|c| {
-            let branch = match c.source {
-                EventSource::Contact { branch } => branch,
-                EventSource::User { .. } => 0,
-            };
-            format!(
-                "branch {branch} at {:.2}° (t = {:.6} s)",
-                degrees_in_revolution(c.angle),
-                c.t
-            )
-        })
-        .collect();
+    {
+        let branch = match crossing.source {
+            EventSource::Contact { branch } => branch,
+            EventSource::User { .. } => 0,
+        };
+        match losses.iter_mut().find(|(b, _, _)| *b == branch) {
+            Some((_, _, count)) => *count += 1,
+            None => losses.push((branch, crossing, 1)),
+        }
+    }
     if losses.is_empty() {
         println!("every follower stays on its cam");
     } else {
+        let losses: Vec<String> = losses
+            .iter()
+            .map(|(branch, first, count)| {
+                let times = if *count == 1 {
+                    String::new()
+                } else {
+                    format!(", {count} times in all")
+                };
+                format!(
+                    "branch {branch} at {:.2}° (t = {:.6} s{times})",
+                    degrees_in_revolution(first.angle),
+                    first.t
+                )
+            })
+            .collect();
         println!("followers leave their cams: {}", losses.join(", "));
     }
     let rows = simulation.samples().len();
     written.map_err(Failure::Runtime)?;
+    let out = Path::new(&request.out);
     println!(
-        "wrote {rows} samples to {}",
-        Path::new(&request.out).join("states.csv").display()
+        "wrote {rows} samples to {} and {}",
+        out.join("states.csv").display(),
+        out.join("perturbations.csv").display()
     );
-    outcome
-        .map(drop)
-        .map_err(|e| Failure::Runtime(format!("the simulation failed: {e}")))
+    outcome.map_err(|e| Failure::Runtime(format!("the simulation failed: {e}")))?;
+    if request.plot {
+        let figures = figures::simulation(&simulation, model, speed, out)?;
+        for path in figures {
+            println!("wrote {}", path.display());
+        }
+    }
+    Ok(())
 }
 
 fn write_csv<I: Integrator<Dyn>>(

@@ -1,4 +1,5 @@
-//! `nbm simulate` end to end, on the example models: files, columns, summary and exit status.
+//! The `nbm` commands end to end, on the example models and small models written by the tests:
+//! files, columns, printed results against closed forms and the CSVs, and exit statuses.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -144,12 +145,16 @@ fn simulate_reports_where_the_follower_leaves_its_cam() {
 #[test]
 fn a_steady_run_ends_on_whole_revolutions() {
     let out = scratch("steady");
+    // The weak spring's shaft twists by some 1e-7 rad only: DOPRI5 must resolve that on top of
+    // the shaft's whole angle for two revolutions to agree.
     let output = nbm(&[
         "simulate",
         WEAK_SPRING,
         "--rpm",
         "300",
         "--steady",
+        "--rtol",
+        "1e-11",
         "--samples-per-rev",
         "36",
         "--out",
@@ -157,7 +162,10 @@ fn a_steady_run_ends_on_whole_revolutions() {
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = stdout(&output);
-    assert!(text.contains("steady after"), "{text}");
+    assert!(
+        text.lines().any(|line| line.starts_with("steady after")),
+        "{text}"
+    );
     let (_, rows) = read_csv(&out.join("states.csv"));
     assert!(rows.len() >= 72 && rows.len() % 36 == 0, "{}", rows.len());
 }
@@ -170,7 +178,12 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
     let broken = out.join("broken.yaml");
     std::fs::write(&broken, "de:\n  - [1, 1]\n  - [0, 1]\n  - [0, -1]\n").unwrap();
     let broken = broken.to_str().unwrap();
-    // Each command line is split at spaces, then {model}, {broken} and {dir} are filled in.
+    // A structure without parameters: enough for the equations, not for a run.
+    let structure = out.join("structure.yaml");
+    std::fs::write(&structure, "de: [[1, 1], [0, 1], [0, 0]]\n").unwrap();
+    let structure = structure.to_str().unwrap();
+    // Each command line is split at spaces, then {model}, {broken}, {structure} and {dir} are
+    // filled in.
     let cases = [
         ("", "no command"),
         ("frobnicate", "unknown command"),
@@ -218,6 +231,54 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
             "cannot read",
         ),
         ("simulate {broken} --rpm 600 --out {dir}", "broken.yaml:4:"),
+        ("simulate {structure} --rpm 600 --out {dir}", "params"),
+        (
+            "simulate {model} --rpm 600 --plot=yes --out {dir}",
+            "no value",
+        ),
+        ("equations", "MODEL.yaml"),
+        ("equations {model} --format pdf", "unknown format"),
+        ("equations {broken}", "broken.yaml:4:"),
+        ("equations {model} --rpm 600", "unknown option"),
+        ("modes {model} --rpm -5", "non-negative"),
+        ("modes {model} --angle-deg east", "number"),
+        ("modes {model} --csv --csv", "twice"),
+        ("modes {structure}", "params"),
+        ("modes {broken} --csv", "broken.yaml:4:"),
+        ("stability {model}", "--rpm"),
+        ("stability {model} --rpm 0", "positive"),
+        ("stability {model} --rpm 300 --steady-tol 2", "below 1"),
+        ("stability {model} --rpm 300 --max-revs 1", "at least 2"),
+        ("sweep {model} --rpm 100:200 --out {dir}", "FROM:TO:STEP"),
+        ("sweep {model} --rpm 100:x:10 --out {dir}", "number"),
+        (
+            "sweep {model} --rpm 100:200:0 --out {dir}",
+            "STEP must be positive",
+        ),
+        (
+            "sweep {model} --rpm 100:200:-10 --out {dir}",
+            "STEP must be positive",
+        ),
+        ("sweep {model} --rpm 300:200:10 --out {dir}", "above TO"),
+        (
+            "sweep {model} --rpm 0:200:10 --out {dir}",
+            "FROM must be positive",
+        ),
+        (
+            "sweep {model} --rpm 1:1000000:1 --out {dir}",
+            "more than 100000",
+        ),
+        ("sweep {model} --out {dir}", "--rpm"),
+        ("sweep {model} --rpm 100:200:10", "--out"),
+        (
+            "sweep {model} --rpm 100:200:10 --threads 0 --out {dir}",
+            "--threads",
+        ),
+        (
+            "sweep {model} --rpm 100:200:10 --revs 2 --steady --out {dir}",
+            "exclude",
+        ),
+        ("sweep {structure} --rpm 100:200:10 --out {dir}", "params"),
     ];
     for (line, expected) in cases {
         let args: Vec<&str> = line
@@ -225,6 +286,7 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
             .map(|word| match word {
                 "{model}" => CAMSHAFT16,
                 "{broken}" => broken,
+                "{structure}" => structure,
                 "{dir}" => dir,
                 other => other,
             })
@@ -267,8 +329,392 @@ fn a_diverging_run_exits_with_1_after_writing_what_it_computed() {
 }
 
 #[test]
-fn help_lists_the_simulate_command() {
+fn help_lists_every_command() {
     let output = nbm(&["help"]);
     assert!(output.status.success());
-    assert!(stdout(&output).contains("simulate MODEL.yaml --rpm R"));
+    let text = stdout(&output);
+    for usage in [
+        "equations MODEL.yaml [--format text|latex|mathematica]",
+        "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]",
+        "stability MODEL.yaml --rpm R",
+        "sweep MODEL.yaml --rpm FROM:TO:STEP [--revs K | --steady] [--threads T] --out DIR",
+        "simulate MODEL.yaml --rpm R",
+        "[--plot]",
+    ] {
+        assert!(text.contains(usage), "{usage}: {text}");
+    }
+}
+
+/// Writes `text` as `name` in a fresh folder and returns the file's path.
+fn model_file(name: &str, text: &str) -> PathBuf {
+    let dir = scratch(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.yaml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn equations_print_the_symbolic_model_in_each_format() {
+    let text = nbm(&["equations", CAMSHAFT16]);
+    assert!(text.status.success(), "{}", stderr(&text));
+    let text = stdout(&text);
+    assert!(
+        text.starts_with("# nbm symbolic model: n = 16 branches, N = 65 degrees of freedom"),
+        "{}",
+        &text[..200]
+    );
+    assert!(text.contains("## element forces, positive in compression"));
+    assert!(text.contains("r[phi0] = J0*phi0'' - M0 + T1"), "{text}");
+    assert!(text.contains("Mj[y1, phi1] = m1*P'1"));
+    assert_eq!(
+        stdout(&nbm(&["equations", CAMSHAFT16, "--format", "text"])),
+        text
+    );
+
+    let latex = stdout(&nbm(&["equations", CAMSHAFT16, "--format", "latex"]));
+    assert!(latex.starts_with("% nbm symbolic model: n = 16 branches"));
+    assert!(latex.contains("\\begin{aligned}") && latex.contains("\\end{aligned}"));
+    assert!(latex.contains("J_{0} \\ddot{\\varphi}_{0}"), "{latex}");
+
+    let mathematica = stdout(&nbm(&["equations", CAMSHAFT16, "--format", "mathematica"]));
+    assert!(mathematica.starts_with("(* nbm symbolic model: n = 16 branches"));
+    assert!(mathematica.contains("q = {phi[0][t], phi[1][t],"));
+    assert!(
+        mathematica.contains("r[[1]] = J[0]*phi[0]''[t]"),
+        "{mathematica}"
+    );
+    assert!(mathematica.contains("cam[1][phi[1][t]]"));
+
+    // The structure alone is enough: Table 1's variant (a) without parameters, N = 5.
+    let structure = model_file("structure", "de: [[1, 1, 1], [0, 1, 1], [0, 0, 0]]\n");
+    let output = nbm(&["equations", structure.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(
+        text.contains("n = 2 branches, N = 5 degrees of freedom"),
+        "{text}"
+    );
+    assert!(text.contains("# q = [phi0, phi1, phi2, y1, y2]"), "{text}");
+}
+
+/// The rows of `nbm modes --csv`, after checking that stdout is exactly the header and rows.
+fn modes_csv(args: &[&str]) -> Vec<(f64, f64)> {
+    let mut full = vec!["modes"];
+    full.extend_from_slice(args);
+    full.push("--csv");
+    let output = nbm(&full);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("f_hz,zeta"), "{text}");
+    let rows: Vec<(f64, f64)> = lines
+        .map(|line| {
+            let (f, zeta) = line.split_once(',').expect("two columns");
+            (f.parse().expect("f_hz"), zeta.parse().expect("zeta"))
+        })
+        .collect();
+    assert!(
+        rows.windows(2).all(|w| w[0].0 <= w[1].0),
+        "not ascending: {rows:?}"
+    );
+    rows
+}
+
+#[test]
+fn modes_csv_has_one_ascending_row_per_oscillatory_mode() {
+    let rows = modes_csv(&[CAMSHAFT16, "--rpm", "600", "--angle-deg", "30"]);
+    // 65 coordinates: 64 vibrations beside the shaft's rotation and the drive's speed decay.
+    assert_eq!(rows.len(), 64, "{rows:?}");
+    assert!(rows
+        .iter()
+        .all(|&(f, zeta)| f > 0.0 && (0.0..1.0).contains(&zeta)));
+
+    let output = nbm(&["modes", CAMSHAFT16, "--rpm", "600", "--angle-deg", "30"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let table = stdout(&output);
+    assert!(table.contains("linearized at 30° and 600 rpm"), "{table}");
+    assert!(
+        table.contains(&format!("main frequency: {:.6} Hz", rows[0].0)),
+        "{table}"
+    );
+    assert!(table.contains("rigid-body rotation"), "{table}");
+    assert!(table.contains("64 oscillatory"), "{table}");
+    // The table's first row is the main frequency, with its damping ratio and kind.
+    let first = table
+        .lines()
+        .find(|line| line.trim_start().starts_with("1 "))
+        .expect("a first mode");
+    assert!(first.contains(&format!("{:.6}", rows[0].0)), "{first}");
+    assert!(first.contains("oscillatory"), "{first}");
+}
+
+#[test]
+fn modes_of_a_free_free_torsional_chain_match_the_closed_form() {
+    // Five equal inertias (the motor and four stations) joined by four equal shaft segments,
+    // free at both ends and undamped: ω_m = 2 √(k/J) sin(mπ/10), m = 1..4, and one rigid
+    // rotation.
+    let (inertia, stiffness): (f64, f64) = (0.02, 3.0e4);
+    let chain = model_file(
+        "chain",
+        &format!(
+            "de: [[1, 4], [0, 0], [0, 0]]\nparams:\n  motor: {{ inertia: {inertia}, drive: {{ \
+             constant: 0.0 }} }}\n  branch:\n    shaft: {{ inertia: {inertia}, stiffness: \
+             {stiffness}, zeta: 0.0 }}\n"
+        ),
+    );
+    let chain = chain.to_str().unwrap();
+    let rows = modes_csv(&[chain]);
+    assert_eq!(rows.len(), 4, "{rows:?}");
+    for (m, &(f, zeta)) in rows.iter().enumerate() {
+        let omega = 2.0
+            * (stiffness / inertia).sqrt()
+            * (((m + 1) as f64) * std::f64::consts::PI / 10.0).sin();
+        let expected = omega / std::f64::consts::TAU;
+        assert!(
+            ((f - expected) / expected).abs() < 1e-9,
+            "mode {}: {f} Hz against {expected} Hz",
+            m + 1
+        );
+        assert!(zeta.abs() < 1e-9, "{zeta}");
+    }
+    // The free rotation (a double eigenvalue 0) is listed after the vibrations, without a
+    // frequency.
+    let table = stdout(&nbm(&["modes", chain]));
+    let rigid: Vec<&str> = table
+        .lines()
+        .filter(|line| line.contains("rigid-body rotation  "))
+        .collect();
+    assert!(!rigid.is_empty(), "{table}");
+    for row in rigid {
+        let cells: Vec<&str> = row.split_whitespace().collect();
+        assert!(cells[0].parse::<usize>().unwrap() > 4, "{table}");
+        assert_eq!(&cells[1..3], ["-", "-"], "{table}");
+    }
+    assert!(
+        table.contains(&format!("main frequency: {:.6} Hz", rows[0].0)),
+        "{table}"
+    );
+}
+
+#[test]
+fn stability_gives_a_verdict_while_contact_holds_and_says_when_it_does_not() {
+    // The weak spring's shaft twists by some 1e-7 rad only: DOPRI5 must resolve that on top of
+    // the shaft's whole angle to find the steady state.
+    let run = |rpm: &str| {
+        let output = nbm(&[
+            "stability",
+            WEAK_SPRING,
+            "--rpm",
+            rpm,
+            "--rtol",
+            "1e-11",
+            "--max-revs",
+            "20",
+        ]);
+        assert!(output.status.success(), "{rpm} rpm: {}", stderr(&output));
+        stdout(&output)
+    };
+    let value = |text: &str, key: &str| -> f64 {
+        let line = text
+            .lines()
+            .find(|line| line.starts_with(key))
+            .unwrap_or_else(|| panic!("no {key:?} in {text}"));
+        line[key.len()..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let slow = run("300");
+    assert!(slow.contains("verdict: stable"), "{slow}");
+    assert!(slow.contains("period 0.2"), "{slow}");
+    assert!(
+        slow.contains("trivial multiplier (free shaft rotation): 1.0000"),
+        "{slow}"
+    );
+    // Apart from the shaft's rotation, the slowest decay is the drive's: exp(−(slope/J) T).
+    let radius = value(&slow, "spectral radius (every other multiplier): ");
+    let expected = (-1000.0_f64 / 50.0 * 0.2).exp();
+    assert!((radius - expected).abs() < 1e-3 * expected, "{slow}");
+    assert!(slow.contains("largest multipliers (6 of 6):"), "{slow}");
+    assert!(slow.contains("|μ| = 1.000000"), "{slow}");
+
+    let fast = run("1000");
+    assert!(
+        fast.contains("verdict: does not apply: the follower of branch 1 leaves its cam"),
+        "{fast}"
+    );
+    assert!(!fast.contains("verdict: stable") && !fast.contains("verdict: unstable"));
+
+    // Without a steady state there is no analysis: exit status 1, one line, and a hint.
+    let output = nbm(&["stability", WEAK_SPRING, "--rpm", "300", "--max-revs", "3"]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains("no steady state after 3 revolutions") && message.contains("--rtol"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_sweep_writes_one_row_per_speed_and_brackets_the_separation_speed() {
+    let out = scratch("sweep");
+    let dir = out.to_str().unwrap();
+    // Two revolutions each: the summary then describes the second, away from the unloaded
+    // start.
+    let sweep = |threads: &str| {
+        let output = nbm(&[
+            "sweep",
+            WEAK_SPRING,
+            "--rpm",
+            "200:1000:200",
+            "--revs",
+            "2",
+            "--threads",
+            threads,
+            "--out",
+            dir,
+        ]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        (
+            stdout(&output),
+            std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+        )
+    };
+    let (text, csv) = sweep("2");
+    assert!(text.contains("5 speeds from 200 to 1000 rpm"), "{text}");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (rpm, status, force) = (column("rpm"), column("status"), column("min_contact1"));
+    let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
+    let speeds: Vec<f64> = rows.iter().map(|r| r[rpm].parse().unwrap()).collect();
+    assert_eq!(speeds, [200.0, 400.0, 600.0, 800.0, 1000.0]);
+    assert!(rows.iter().all(|r| r[status] == "ok"), "{csv}");
+    let forces: Vec<f64> = rows.iter().map(|r| r[force].parse().unwrap()).collect();
+    let last_positive = (0..5)
+        .rev()
+        .find(|&k| forces[k] > 0.0)
+        .expect("contact kept");
+    let first_negative = (0..5).find(|&k| forces[k] < 0.0).expect("contact lost");
+    assert_eq!(first_negative, last_positive + 1, "{forces:?}");
+
+    let line = text
+        .lines()
+        .find(|line| line.starts_with("branch 1: the follower leaves its cam from "))
+        .unwrap_or_else(|| panic!("no separation speed: {text}"));
+    let separation: f64 = line
+        .trim_start_matches("branch 1: the follower leaves its cam from ")
+        .trim_end_matches(" rpm")
+        .parse()
+        .unwrap();
+    assert!(
+        speeds[last_positive] < separation && separation < speeds[first_negative],
+        "{separation} rpm, forces {forces:?}"
+    );
+    let svg = std::fs::read_to_string(out.join("resonance.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("</svg>"));
+    // The same table on one thread.
+    assert_eq!(sweep("1").1, csv);
+
+    // Below the separation every branch keeps its contact up to the top speed.
+    let output = nbm(&[
+        "sweep",
+        WEAK_SPRING,
+        "--rpm",
+        "300:500:100",
+        "--revs",
+        "2",
+        "--out",
+        dir,
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        stdout(&output).contains("branch 1: keeps contact up to 500 rpm"),
+        "{}",
+        stdout(&output)
+    );
+}
+
+fn svg(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(
+        text.contains("<svg") && text.contains("</svg>"),
+        "{}",
+        path.display()
+    );
+    text
+}
+
+#[test]
+fn simulate_plot_writes_the_figures() {
+    let out = scratch("plot");
+    let output = nbm(&[
+        "simulate",
+        WEAK_SPRING,
+        "--rpm",
+        "1000",
+        "--revs",
+        "2",
+        "--plot",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    for name in ["branch1.svg", "branches.svg", "frequencies.svg"] {
+        let path = out.join(name);
+        assert!(
+            text.contains(&format!("wrote {}", path.display())),
+            "{name}: {text}"
+        );
+        svg(&path);
+    }
+    assert!(!out.join("branch2.svg").exists());
+
+    // Sixteen branches: a figure for each, and the three whose followers move most compared.
+    let out = scratch("plot16");
+    let output = nbm(&[
+        "simulate",
+        CAMSHAFT16,
+        "--rpm",
+        "600",
+        "--revs",
+        "0.25",
+        "--samples-per-rev",
+        "180",
+        "--plot",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    for j in 1..=16 {
+        svg(&out.join(format!("branch{j}.svg")));
+    }
+    let compared = svg(&out.join("branches.svg"));
+    let mut shown: Vec<usize> = (1..=16)
+        .filter(|j| compared.contains(&format!("branch {j}:")))
+        .collect();
+    shown.sort_unstable();
+    // The largest normalized follower perturbation of each branch, from the CSV.
+    let (header, rows) = read_csv(&out.join("perturbations.csv"));
+    let mut peaks: Vec<(usize, f64)> = (1..=16)
+        .map(|j| {
+            let peak = header
+                .iter()
+                .enumerate()
+                .filter(|(_, h)| *h == &format!("n_y{j}") || *h == &format!("n_z{j}"))
+                .flat_map(|(i, _)| rows.iter().map(move |row| row[i].abs()))
+                .fold(0.0, f64::max);
+            (j, peak)
+        })
+        .collect();
+    peaks.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut largest: Vec<usize> = peaks[..3].iter().map(|&(j, _)| j).collect();
+    largest.sort_unstable();
+    assert_eq!(shown, largest, "{peaks:?}");
+    svg(&out.join("frequencies.svg"));
 }

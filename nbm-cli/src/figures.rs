@@ -1,0 +1,87 @@
+//! The SVG figures the commands write: a run's branches and frequencies (`simulate --plot`), the
+//! resonance curve of a sweep.
+
+use std::path::{Path, PathBuf};
+
+use nbm_runtime::analysis::modes_over_revolution;
+use nbm_runtime::integrate::Integrator;
+use nbm_runtime::nalgebra::Dyn;
+use nbm_runtime::plot::{
+    branch_figure, branches_figure, frequencies_figure, resonance_figure, PlotError,
+};
+use nbm_runtime::simulate::Simulation;
+use nbm_runtime::sweep::Sweep;
+use nbm_runtime::DynamicModel;
+
+use crate::Failure;
+
+/// Branches compared in `branches.svg`.
+const COMPARED: usize = 3;
+/// Frozen cam angles over the revolution, and frequencies drawn, in `frequencies.svg`.
+const ANGLES: usize = 72;
+const FREQUENCIES: usize = 6;
+
+fn failed(path: &Path, error: PlotError) -> Failure {
+    Failure::Runtime(format!("cannot write {}: {error}", path.display()))
+}
+
+pub fn resonance(sweep: &Sweep, path: &Path) -> Result<(), Failure> {
+    resonance_figure(sweep, path).map_err(|e| failed(path, e))
+}
+
+/// `branch<j>.svg` for every branch, `branches.svg` comparing the (up to) three branches with
+/// the largest follower peaks, and `frequencies.svg`: the lowest frequencies over the cam angle at
+/// `speed` (rad/s). Returns the paths written.
+pub fn simulation<I: Integrator<Dyn>>(
+    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    model: &DynamicModel,
+    speed: f64,
+    out: &Path,
+) -> Result<Vec<PathBuf>, Failure> {
+    let mut written = Vec::new();
+    let branches = model.layout().branch_count();
+    for branch in 1..=branches {
+        let path = out.join(format!("branch{branch}.svg"));
+        branch_figure(simulation, branch, &path).map_err(|e| failed(&path, e))?;
+        written.push(path);
+    }
+    let path = out.join("branches.svg");
+    branches_figure(simulation, &compared(simulation, branches), &path)
+        .map_err(|e| failed(&path, e))?;
+    written.push(path);
+    let path = out.join("frequencies.svg");
+    let frequencies = modes_over_revolution(model, speed, ANGLES)
+        .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", path.display())))?;
+    frequencies_figure(&frequencies, FREQUENCIES, &path).map_err(|e| failed(&path, e))?;
+    written.push(path);
+    Ok(written)
+}
+
+/// Every branch when there are at most three, else the three whose followers move most (by
+/// their peak perturbation in the summary's window, relative to the lift where there is one),
+/// in branch order; the first three when no branch has a follower.
+fn compared<I: Integrator<Dyn>>(
+    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    branches: usize,
+) -> Vec<usize> {
+    if branches <= COMPARED {
+        return (1..=branches).collect();
+    }
+    let mut peaks: Vec<(usize, f64)> = simulation
+        .summary()
+        .branches
+        .iter()
+        .filter_map(|b| {
+            b.peak_follower
+                .map(|p| (b.branch, p.normalized.unwrap_or(p.value).abs()))
+                .filter(|(_, p)| p.is_finite())
+        })
+        .collect();
+    if peaks.is_empty() {
+        return (1..=COMPARED).collect();
+    }
+    peaks.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut chosen: Vec<usize> = peaks.iter().take(COMPARED).map(|&(b, _)| b).collect();
+    chosen.sort_unstable();
+    chosen
+}

@@ -1,0 +1,49 @@
+//! Reading a descriptor file: the model for the numeric commands, the structure alone for the
+//! symbolic one; every error with the file in front of its position.
+
+use std::fs;
+
+use nbm_core::yaml::SourceError;
+use nbm_runtime::{DynamicModel, LoadError};
+
+use crate::Failure;
+
+/// The text of the descriptor at `path`.
+pub fn read(path: &str) -> Result<String, Failure> {
+    fs::read_to_string(path).map_err(|e| Failure::Usage(format!("cannot read {path}: {e}")))
+}
+
+/// The whole model (every parameter given) of the descriptor at `path`.
+pub fn load(path: &str) -> Result<DynamicModel, Failure> {
+    DynamicModel::from_yaml(&read(path)?).map_err(|e| load_error(path, e))
+}
+
+/// A descriptor's errors with the file in front of each position.
+pub fn load_error(path: &str, error: LoadError) -> Failure {
+    match error {
+        LoadError::Source(errors) => source_errors(path, &errors),
+        other => Failure::Usage(format!("{path}: {other}")),
+    }
+}
+
+pub fn source_errors(path: &str, errors: &[SourceError]) -> Failure {
+    Failure::Usage(
+        errors
+            .iter()
+            .map(|e| format!("{path}:{e}"))
+            .collect::<Vec<_>>()
+            .join("; "),
+    )
+}
+
+/// rpm to rad/s.
+pub fn rad_per_s(rpm: f64) -> f64 {
+    rpm * std::f64::consts::TAU / 60.0
+}
+
+/// The model run at `rpm`: a linear drive characteristic gets `rpm` as its nominal speed (its
+/// torque and slope kept), so that the motor settles near the speed asked for rather than the
+/// descriptor's; a constant drive is kept as it is.
+pub fn at_rpm(model: &DynamicModel, rpm: f64) -> DynamicModel {
+    model.with_drive(model.drive().at_speed(rad_per_s(rpm)))
+}
