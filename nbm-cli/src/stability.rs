@@ -67,7 +67,7 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
             force,
         } => format!(
             "does not apply: the follower of branch {branch} leaves its cam (its contact force \
-             falls to {force:.1} N at {:.2}°), and the model's contact does not open",
+             falls to {force:.1} N at {:.2}°)",
             degrees_in_revolution(angle)
         ),
     };
