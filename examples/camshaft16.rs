@@ -153,9 +153,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     simulation.write_states_csv(BufWriter::new(File::create(out.join("states.csv"))?))?;
     simulation
         .write_perturbations_csv(BufWriter::new(File::create(out.join("perturbations.csv"))?))?;
-    plot::branch_figure(&simulation, 1, &out.join("branch1.svg"))?;
-    plot::branches_figure(&simulation, &[1, 8, 16], &out.join("branches.svg"))?;
-    plot::frequencies_figure(&over_revolution, 6, &out.join("frequencies.svg"))?;
+    plot::branch_figure(&simulation, 1, out.join("branch1.svg"))?;
+    plot::branches_figure(&simulation, &[1, 8, 16], out.join("branches.svg"))?;
+    plot::frequencies_figure(&over_revolution, 6, out.join("frequencies.svg"))?;
     println!(
         "\nwrote states.csv, perturbations.csv, branch1.svg, branches.svg, frequencies.svg to {} in {:.2} s",
         out.display(),

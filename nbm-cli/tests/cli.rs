@@ -145,16 +145,12 @@ fn simulate_reports_where_the_follower_leaves_its_cam() {
 #[test]
 fn a_steady_run_ends_on_whole_revolutions() {
     let out = scratch("steady");
-    // The weak spring's shaft twists by some 1e-7 rad only: DOPRI5 must resolve that on top of
-    // the shaft's whole angle for two revolutions to agree.
     let output = nbm(&[
         "simulate",
         WEAK_SPRING,
         "--rpm",
         "300",
         "--steady",
-        "--rtol",
-        "1e-11",
         "--samples-per-rev",
         "36",
         "--out",
@@ -499,19 +495,8 @@ fn modes_of_a_free_free_torsional_chain_match_the_closed_form() {
 
 #[test]
 fn stability_gives_a_verdict_while_contact_holds_and_says_when_it_does_not() {
-    // The weak spring's shaft twists by some 1e-7 rad only: DOPRI5 must resolve that on top of
-    // the shaft's whole angle to find the steady state.
     let run = |rpm: &str| {
-        let output = nbm(&[
-            "stability",
-            WEAK_SPRING,
-            "--rpm",
-            rpm,
-            "--rtol",
-            "1e-11",
-            "--max-revs",
-            "20",
-        ]);
+        let output = nbm(&["stability", WEAK_SPRING, "--rpm", rpm, "--max-revs", "20"]);
         assert!(output.status.success(), "{rpm} rpm: {}", stderr(&output));
         stdout(&output)
     };
@@ -549,12 +534,12 @@ fn stability_gives_a_verdict_while_contact_holds_and_says_when_it_does_not() {
     assert!(!fast.contains("verdict: stable") && !fast.contains("verdict: unstable"));
 
     // Without a steady state there is no analysis: exit status 1, one line, and a hint.
-    let output = nbm(&["stability", WEAK_SPRING, "--rpm", "300", "--max-revs", "3"]);
+    let output = nbm(&["stability", WEAK_SPRING, "--rpm", "300", "--max-revs", "2"]);
     let message = stderr(&output);
     assert_eq!(output.status.code(), Some(1), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
     assert!(
-        message.contains("no steady state after 3 revolutions") && message.contains("--rtol"),
+        message.contains("no steady state after 2 revolutions") && message.contains("--rtol"),
         "{message}"
     );
 }

@@ -50,9 +50,10 @@ pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, V
 pub enum Duration {
     /// This many revolutions of the motor (fractions allowed).
     Revolutions(f64),
-    /// Revolution after revolution until one repeats the previous: every coordinate's
-    /// perturbation and rate, sample by sample, within `tolerance` of its range over the
-    /// revolution. Gives up after `max_revolutions` (and says so in [`Finish::NotSteady`]).
+    /// Revolution after revolution until one repeats the previous: the motor speed and every
+    /// other coordinate's perturbation, sample by sample, within `tolerance` of its range over
+    /// the revolution (or of its noise floor, [`STEADY_FLOOR`] and [`ANGLE_RESOLUTION`]). Gives
+    /// up after `max_revolutions` (and says so in [`Finish::NotSteady`]).
     SteadyState {
         tolerance: f64,
         max_revolutions: usize,
@@ -285,9 +286,14 @@ impl fmt::Display for SimulationError {
 
 impl core::error::Error for SimulationError {}
 
-/// Revolution-to-revolution differences of a perturbation below this (m or rad; times the
-/// motor speed for rates) count as none in the steady-state test: a nanometre, a nanoradian.
+/// Revolution-to-revolution differences of a perturbation below this (m or rad) count as none
+/// in the steady-state test: a nanometre, a nanoradian.
 pub const STEADY_FLOOR: f64 = 1e-9;
+
+/// How finely the steady-state test takes the integration to resolve a quantity, relative to
+/// the absolute value it is computed from (a station's angle for its twist, the motor speed for
+/// itself): runs to rtol 1e-8 or tighter resolve it.
+pub const ANGLE_RESOLUTION: f64 = 1e-7;
 
 /// The revolution check of a steady-state run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -750,58 +756,52 @@ where
         }
     }
 
-    /// How far revolution `now` departs from `before`, sample by sample: for each coordinate's
-    /// perturbation and rate (the motor's speed), the largest difference over the range the
-    /// quantity sweeps in `now` (or over [`STEADY_FLOOR`] / `tolerance`); the worst over all.
+    /// How far revolution `now` departs from `before`, sample by sample: the motor's speed,
+    /// and every other coordinate's perturbation (the positions at every sampled angle; their
+    /// rates then repeat to the sampling's resolution, and a stiff mode's rate amplifies the
+    /// integration noise of a position beyond any useful tolerance). Each quantity's largest
+    /// difference counts against the range it sweeps in `now`, or against its noise floor over
+    /// `tolerance` where that is larger; the worst over all.
     fn repetition(&self, before: &[Sample<D>], now: &[Sample<D>], tolerance: f64) -> Repetition {
-        let speed = now.iter().map(|s| libm::fabs(s.qd[0])).fold(0.0, f64::max);
         let mut worst = Repetition {
             deviation: 0.0,
             coordinate: 0,
         };
-        let series = |samples: &'_ [Sample<D>], i: usize, rate: bool| -> Vec<f64> {
-            samples
-                .iter()
-                .map(|sample| {
-                    let x = if rate { &sample.qd } else { &sample.q };
-                    perturbation(&self.coordinates, i, x).unwrap_or(x[i])
-                })
-                .collect()
-        };
         for i in 0..self.coordinates.len() {
-            for rate in [false, true] {
-                if i == 0 && !rate {
-                    // The motor angle is the sampling variable itself.
-                    continue;
-                }
-                let (old, new) = (series(before, i, rate), series(now, i, rate));
-                let (lo, hi, big) = new.iter().fold(
-                    (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64),
-                    |(lo, hi, big), &x| (lo.min(x), hi.max(x), big.max(libm::fabs(x))),
-                );
-                // Differences below the floor count as none, whatever the range: a motion that
-                // settles to a constant has no range to compare with.
-                let floor = if rate {
-                    STEADY_FLOOR * speed
-                } else {
-                    STEADY_FLOOR
-                };
-                let scale = (hi - lo)
-                    .max(1e-6 * big)
-                    .max(floor / tolerance)
-                    .max(f64::MIN_POSITIVE);
-                let difference = old
+            // (value, the absolute quantity it is resolved against)
+            let series = |samples: &[Sample<D>]| -> Vec<(f64, f64)> {
+                samples
                     .iter()
-                    .zip(&new)
-                    .map(|(a, b)| libm::fabs(a - b))
-                    .fold(0.0, f64::max);
-                let deviation = difference / scale;
-                if deviation > worst.deviation || deviation.is_nan() {
-                    worst = Repetition {
-                        deviation,
-                        coordinate: i,
-                    };
-                }
+                    .map(|s| match perturbation(&self.coordinates, i, &s.q) {
+                        Some(p) => (p, s.q[i]),
+                        None => (s.qd[0], s.qd[0]),
+                    })
+                    .collect()
+            };
+            let (old, new) = (series(before), series(now));
+            let (lo, hi, big) = new.iter().fold(
+                (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64),
+                |(lo, hi, big), &(x, absolute)| {
+                    (lo.min(x), hi.max(x), big.max(libm::fabs(absolute)))
+                },
+            );
+            // A twist is the difference of two absolute angles that the integration resolves to
+            // about their size times its tolerance; a deflection to a nanometre. Differences
+            // below that floor count as none, whatever the range (a motion settling to a
+            // constant has no range to compare with).
+            let floor = STEADY_FLOOR.max(ANGLE_RESOLUTION * big);
+            let scale = (hi - lo).max(floor / tolerance).max(f64::MIN_POSITIVE);
+            let difference = old
+                .iter()
+                .zip(&new)
+                .map(|(a, b)| libm::fabs(a.0 - b.0))
+                .fold(0.0, f64::max);
+            let deviation = difference / scale;
+            if deviation > worst.deviation || deviation.is_nan() {
+                worst = Repetition {
+                    deviation,
+                    coordinate: i,
+                };
             }
         }
         worst
