@@ -348,7 +348,7 @@ fn bad_options_and_starts_are_errors() {
 #[test]
 fn a_stalled_motor_is_an_error() {
     let model = DynamicModel::from_yaml(&CAMSHAFT16.replace(
-        "drive: { linear: { torque: 45.0, speed: 62.832, slope: 10.0 } }",
+        "drive: { linear: { torque: 0.15, speed: 62.832, slope: 10.0 } }",
         "drive: { constant: -2000.0 }",
     ))
     .unwrap();
@@ -373,7 +373,7 @@ fn a_stalled_motor_is_an_error() {
 fn free_undamped_16bm() -> String {
     let text = CAMSHAFT16
         .replace(
-            "drive: { linear: { torque: 45.0, speed: 62.832, slope: 10.0 } }",
+            "drive: { linear: { torque: 0.15, speed: 62.832, slope: 10.0 } }",
             "drive: { constant: 0.0 }",
         )
         .replace("zeta: 0.02", "zeta: 0.0")

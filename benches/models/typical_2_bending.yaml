@@ -3,7 +3,7 @@
 # the shaft bending under every cam (S4).
 #
 # The values of examples/models/camshaft16.yaml (a 30 mm steel camshaft at 600 rpm), with the
-# motor scaled to the number of branches (inertia 0.05 kg m^2, torque 2.8125 N m, slope 0.625 per
+# motor scaled to the number of branches (inertia 0.05 kg m^2, torque 0.009375 N m, slope 0.625 per
 # branch: the 16-BM's motor at n = 16). Phases follow a firing order spread evenly over the
 # revolution (branch j at 360 * bitreverse(j - 1) / n degrees).
 # The shaft: 1 span of 0.225 m between pinned bearings, two cams in each span (one for n = 1)
@@ -15,7 +15,7 @@ de:
   - [0, 1, 1]
   - [0, 1, 1]
 params:
-  motor: { inertia: 0.1, drive: { linear: { torque: 5.625, speed: 62.832, slope: 1.25 } } }
+  motor: { inertia: 0.1, drive: { linear: { torque: 0.01875, speed: 62.832, slope: 1.25 } } }
   branch:
     shaft: { inertia: 1.8e-3, stiffness: 6.0e4, zeta: 0.02 }
     cam:
