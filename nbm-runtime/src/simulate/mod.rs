@@ -315,6 +315,8 @@ where
     events: Vec<Event<'a, D>>,
     /// The event functions at `state`: one per cam, then one per user event.
     values: Vec<f64>,
+    /// The buffer the next step's event values go into (swapped with `values`).
+    next_values: Vec<f64>,
     samples: Vec<Sample<D>>,
     crossings: Vec<Crossing>,
     /// φ0 at the start: sample k is taken at `angle0 + 2π k / S`.
@@ -380,6 +382,7 @@ where
             coordinates,
             events: Vec::new(),
             values: Vec::new(),
+            next_values: Vec::new(),
             samples: Vec::new(),
             crossings: Vec::new(),
             revolutions: 0,
@@ -479,7 +482,8 @@ where
                 .step(self.model, &mut self.state, time_limit)
                 .map_err(|error| self.integration_error(error))?;
             self.check_bounds()?;
-            let values = self.event_values(&self.state);
+            let mut values = core::mem::take(&mut self.next_values);
+            self.fill_event_values(&self.state, &mut values);
             if let Some(finish) = self.after_step(t0, phi0_start, values) {
                 self.finish = Some(finish);
                 return Ok(finish);
@@ -549,15 +553,24 @@ where
     }
 
     fn event_values(&self, state: &State<D>) -> Vec<f64> {
+        let mut values = Vec::new();
+        self.fill_event_values(state, &mut values);
+        values
+    }
+
+    /// The event functions at `state` into `values`, reusing its storage.
+    fn fill_event_values(&self, state: &State<D>, values: &mut Vec<f64>) {
         let cams = self.model.cams().len();
-        (0..cams)
-            .map(|cam| self.model.contact_force(cam, &state.q, &state.qd))
-            .chain(
-                self.events
-                    .iter()
-                    .map(|event| (event.function)(state.t, &state.q, &state.qd)),
-            )
-            .collect()
+        values.clear();
+        values.extend(
+            (0..cams)
+                .map(|cam| self.model.contact_force(cam, &state.q, &state.qd))
+                .chain(
+                    self.events
+                        .iter()
+                        .map(|event| (event.function)(state.t, &state.q, &state.qd)),
+                ),
+        );
     }
 
     fn event_value(&self, index: usize, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64 {
@@ -660,7 +673,7 @@ where
         let t_end = finish.map_or(f64::INFINITY, |(t, _)| t);
         crossings.retain(|c| c.t <= t_end);
         self.crossings.extend(crossings);
-        self.values = values;
+        self.next_values = core::mem::replace(&mut self.values, values);
         if t_end < t1 {
             if let Some(at) = self.dense_state(t_end) {
                 self.state = at;
