@@ -65,10 +65,12 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
             branch,
             angle,
             force,
+            force_angle,
         } => format!(
-            "does not apply: the follower of branch {branch} leaves its cam (its contact force \
-             falls to {force:.1} N at {:.2}°)",
-            degrees_in_revolution(angle)
+            "does not apply: the follower of branch {branch} leaves its cam at {:.2}° (its \
+             contact force falls to {force:.1} N at {:.2}°)",
+            degrees_in_revolution(angle),
+            degrees_in_revolution(force_angle)
         ),
     };
     println!("verdict: {verdict}");

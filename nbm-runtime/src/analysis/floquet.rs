@@ -45,13 +45,16 @@ pub enum Stability {
     /// Every multiplier but the trivial one lies inside the unit circle (up to the margin).
     Stable,
     Unstable,
-    /// A follower leaves its cam during the revolution (its contact force turns negative, at
-    /// the least `force` at motor angle `angle`): the model's contact is bilateral, so the
-    /// linear analysis of its motion says nothing about the real mechanism.
+    /// A follower leaves its cam during the revolution, at motor angle `angle` (where its
+    /// contact force first crosses zero; the sample of the smallest force when the crossing lies
+    /// outside the revolution), its contact force falling to `force` at `force_angle`: the
+    /// model's contact is bilateral, so the linear analysis of its motion says nothing about the
+    /// real mechanism.
     NotApplicable {
         branch: usize,
         angle: f64,
         force: f64,
+        force_angle: f64,
     },
 }
 
@@ -148,9 +151,10 @@ where
     let (t0, t1) = simulation.window_span();
     let period = t1 - t0;
     let open_contact = simulation.summary().branches.iter().find_map(|b| {
-        b.min_contact_force
-            .filter(|f| f.value < 0.0)
-            .map(|f| (b.branch, f.angle, f.value))
+        b.min_contact_force.filter(|f| f.value < 0.0).map(|f| {
+            let angle = b.contact_loss.map_or(f.angle, |loss| loss.angle);
+            (b.branch, angle, f.value, f.angle)
+        })
     });
     let x0 = State {
         t: t0,
@@ -174,10 +178,11 @@ where
         .map(|(_, m)| modulus(m))
         .fold(0.0, f64::max);
     let stability = match open_contact {
-        Some((branch, angle, force)) => Stability::NotApplicable {
+        Some((branch, angle, force, force_angle)) => Stability::NotApplicable {
             branch,
             angle,
             force,
+            force_angle,
         },
         None if spectral_radius <= 1.0 + options.margin => Stability::Stable,
         None => Stability::Unstable,
