@@ -15,10 +15,8 @@ use std::time::Duration as Time;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nbm::models::{Camshaft16, Camshaft16Params};
-use nbm_runtime::analysis::{floquet, floquet_of_steady, FloquetOptions};
-use nbm_runtime::integrate::{Dopri5, Dopri5Options};
-use nbm_runtime::nalgebra::Const;
-use nbm_runtime::simulate::{rigid_rotation, Duration, Simulation, SimulationOptions};
+use nbm_runtime::analysis::{floquet, floquet_of_steady, steady_run, FloquetOptions};
+use nbm_runtime::simulate::Duration;
 use nbm_runtime::sweep::{speed_sweep, SweepOptions};
 
 fn model() -> Camshaft16 {
@@ -57,27 +55,7 @@ fn stability(c: &mut Criterion) {
     let model = model();
     let speed = 600.0 * TAU / 60.0;
     let options = FloquetOptions::default();
-    let integrator = Dopri5::new(
-        Const,
-        Dopri5Options {
-            rtol: options.rtol,
-            atol: 1e-3 * options.rtol,
-            max_steps: usize::MAX,
-            ..Default::default()
-        },
-    )
-    .expect("valid options");
-    let run = SimulationOptions {
-        duration: Duration::SteadyState {
-            tolerance: options.steady_tolerance,
-            max_revolutions: options.max_revolutions,
-        },
-        samples_per_revolution: 90,
-        ..Default::default()
-    };
-    let mut steady = Simulation::new(&model, integrator, rigid_rotation(&model, speed), run)
-        .expect("valid simulation");
-    steady.run().expect("a steady state");
+    let steady = steady_run(&model, speed, &options).expect("a steady state");
     let mut group = c.benchmark_group("floquet_600rpm");
     group.sample_size(10);
     group.bench_function("of_steady_revolution", |b| {

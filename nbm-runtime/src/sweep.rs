@@ -87,15 +87,7 @@ where
     B: Fn(f64) -> Result<M, String> + Sync,
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let rows = parallel(rpms, options, |&rpm| SweepRow {
-        rpm,
-        value: rpm,
-        result: model_at(rpm).and_then(|model| run_variant(&model, rpm, options)),
-    })?;
-    Ok(Sweep {
-        parameter: "rpm".to_string(),
-        rows,
-    })
+    sweep("rpm", rpms, |rpm| rpm, model_at, options)
 }
 
 /// Runs the model `build(value)` makes for each value, at `rpm`. A value whose model cannot be
@@ -111,10 +103,28 @@ where
     B: Fn(f64) -> Result<M, String> + Sync,
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let rows = parallel(values, options, |&value| SweepRow {
-        rpm,
-        value,
-        result: build(value).and_then(|model| run_variant(&model, rpm, options)),
+    sweep(parameter, values, |_| rpm, build, options)
+}
+
+/// One row per value: the model `build(value)` run at `rpm_of(value)`.
+fn sweep<D: Dim, M: System<D>, B>(
+    parameter: &str,
+    values: &[f64],
+    rpm_of: impl Fn(f64) -> f64 + Sync,
+    build: B,
+    options: &SweepOptions,
+) -> Result<Sweep, String>
+where
+    B: Fn(f64) -> Result<M, String> + Sync,
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let rows = parallel(values, options, |&value| {
+        let rpm = rpm_of(value);
+        SweepRow {
+            rpm,
+            value,
+            result: build(value).and_then(|model| run_variant(&model, rpm, options)),
+        }
     })?;
     Ok(Sweep {
         parameter: parameter.to_string(),

@@ -91,6 +91,20 @@ where
             "min_steps must be positive and margin non-negative",
         ));
     }
+    let simulation = steady_run(model, speed, &options)?;
+    floquet_of_steady(&simulation, options)
+}
+
+/// The run [`floquet`] analyses: DOPRI5 at the options' rtol from the rigid rotation at `speed`
+/// (rad/s) to the steady state.
+pub fn steady_run<'a, D: Dim, M: System<D> + ?Sized>(
+    model: &'a M,
+    speed: f64,
+    options: &FloquetOptions,
+) -> Result<Simulation<'a, D, M, Dopri5<D>>, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     let dopri = Dopri5Options {
         rtol: options.rtol,
         atol: 1e-3 * options.rtol,
@@ -113,7 +127,7 @@ where
     simulation
         .run()
         .map_err(|e| AnalysisError::Simulation(format!("{e}")))?;
-    floquet_of_steady(&simulation, options)
+    Ok(simulation)
 }
 
 /// The Floquet multipliers of the last revolution of a simulation that has reached its steady

@@ -24,7 +24,9 @@ use crate::integrate::State;
 use crate::model::{JacobiansOf, System};
 use crate::simulate::{coordinates_of, rigid_rotation};
 
-pub use floquet::{floquet, floquet_of_steady, monodromy, Floquet, FloquetOptions, Stability};
+pub use floquet::{
+    floquet, floquet_of_steady, monodromy, steady_run, Floquet, FloquetOptions, Stability,
+};
 
 /// Why an analysis could not be done.
 #[derive(Clone, Debug, PartialEq)]
