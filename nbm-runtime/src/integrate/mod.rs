@@ -237,7 +237,22 @@ fn first_non_finite<D: Dim>(v: &OVector<f64, D>) -> Option<usize>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    v.iter().position(|x| !x.is_finite())
+    // `x − x` is 0 for every finite x and NaN otherwise. Summed in four independent lanes, it
+    // says without a branch per element (the check runs on every stage) whether to look.
+    let values = v.as_slice();
+    let mut lanes = [0.0; 4];
+    let mut chunks = values.chunks_exact(4);
+    for chunk in &mut chunks {
+        for (lane, x) in lanes.iter_mut().zip(chunk) {
+            *lane += x - x;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|x| x - x).sum();
+    if lanes.iter().sum::<f64>() + rest == 0.0 {
+        None
+    } else {
+        values.iter().position(|x| !x.is_finite())
+    }
 }
 
 /// Checks the times; `Ok(false)` when the state is already at `t_end` and nothing is to be done.
