@@ -237,17 +237,17 @@ fn first_non_finite<D: Dim>(v: &OVector<f64, D>) -> Option<usize>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    // `x − x` is 0 for every finite x and NaN otherwise. Summed in four independent lanes, it
+    // `0 · x` is ±0 for every finite x and NaN otherwise. Summed in four independent lanes, it
     // says without a branch per element (the check runs on every stage) whether to look.
     let values = v.as_slice();
     let mut lanes = [0.0; 4];
     let mut chunks = values.chunks_exact(4);
     for chunk in &mut chunks {
         for (lane, x) in lanes.iter_mut().zip(chunk) {
-            *lane += x - x;
+            *lane += 0.0 * x;
         }
     }
-    let rest: f64 = chunks.remainder().iter().map(|x| x - x).sum();
+    let rest: f64 = chunks.remainder().iter().map(|x| 0.0 * x).sum();
     if lanes.iter().sum::<f64>() + rest == 0.0 {
         None
     } else {
