@@ -4,6 +4,8 @@
 use std::collections::BTreeMap;
 use std::str::FromStr;
 
+use nbm_runtime::simulate::Duration;
+
 /// The arguments of one subcommand, checked against what it accepts.
 pub struct Args {
     positional: Vec<String>,
@@ -94,6 +96,16 @@ impl Args {
                 Err(format!("--{name} must be positive and finite, not {x}"))
             }
             x => Ok(x),
+        }
+    }
+
+    /// `--revs K` or `--steady` (not both); `default_revolutions` without either.
+    pub fn duration(&self, default_revolutions: f64) -> Result<Duration, String> {
+        match (self.positive("revs")?, self.switch("steady")) {
+            (Some(_), true) => Err("--revs and --steady exclude each other".to_string()),
+            (Some(k), false) => Ok(Duration::Revolutions(k)),
+            (None, true) => Ok(Duration::steady_state()),
+            (None, false) => Ok(Duration::Revolutions(default_revolutions)),
         }
     }
 }

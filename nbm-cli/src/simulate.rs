@@ -98,12 +98,7 @@ fn parse(raw: &[String]) -> Result<Request, Failure> {
         .to_string();
     let rpm = args.positive("rpm")?.ok_or("--rpm R is required")?;
     let out = args.text("out").ok_or("--out DIR is required")?.to_string();
-    let duration = match (args.positive("revs")?, args.switch("steady")) {
-        (Some(_), true) => return Err("--revs and --steady exclude each other".into()),
-        (Some(k), false) => Duration::Revolutions(k),
-        (None, true) => Duration::steady_state(),
-        (None, false) => Duration::Revolutions(1.0),
-    };
+    let duration = args.duration(1.0)?;
     let samples_per_revolution = match args.value::<usize>("samples-per-rev")? {
         Some(0) => return Err("--samples-per-rev must be at least 1".into()),
         Some(s) => s,

@@ -19,12 +19,7 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
     let path = args.single_positional("the model file MODEL.yaml")?;
     let rpms = speeds(args.text("rpm").ok_or("--rpm FROM:TO:STEP is required")?)?;
     let out = args.text("out").ok_or("--out DIR is required")?;
-    let duration = match (args.positive("revs")?, args.switch("steady")) {
-        (Some(_), true) => return Err("--revs and --steady exclude each other".into()),
-        (Some(k), false) => Duration::Revolutions(k),
-        (None, true) => Duration::steady_state(),
-        (None, false) => Duration::Revolutions(5.0),
-    };
+    let duration = args.duration(5.0)?;
     let threads = match args.value::<usize>("threads")? {
         Some(0) => return Err("--threads must be at least 1".into()),
         t => t,

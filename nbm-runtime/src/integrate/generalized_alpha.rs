@@ -6,9 +6,9 @@ use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 use super::lu::Lu;
 use super::{
-    begin, check_state, clamp, first_non_finite, initial_step, positive, start_acceleration,
-    step_bound, tolerances, too_small, IntegrationError, Integrator, State, Stats, StepEnds,
-    StepOutcome, Stepping, ADAPTIVE_STRETCH, FIXED_STRETCH,
+    begin, clamp, first_non_finite, initial_step, positive, step_bound, step_start, tolerances,
+    too_small, IntegrationError, Integrator, State, Stats, StepEnds, StepOutcome, Stepping,
+    ADAPTIVE_STRETCH, FIXED_STRETCH,
 };
 use crate::model::{JacobiansOf, System};
 
@@ -505,15 +505,11 @@ where
         if !begin(state, t_end)? {
             return Ok(StepOutcome::ReachedEnd);
         }
-        let a0 = match self.last.take() {
-            Some(ends) if ends.ends_at(state) => ends.a1,
-            _ => {
-                check_state(state)?;
-                // A new start: whatever the Jacobians were evaluated at is gone.
-                self.jacobians_current = false;
-                start_acceleration(model, &mut self.stats, state)?
-            }
-        };
+        let (a0, restarted) = step_start(self.last.take(), model, &mut self.stats, state)?;
+        if restarted {
+            // Whatever the Jacobians were evaluated at is gone.
+            self.jacobians_current = false;
+        }
         let GeneralizedAlphaOptions {
             stepping,
             rtol,

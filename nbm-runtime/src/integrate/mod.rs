@@ -321,6 +321,27 @@ where
     Ok(a)
 }
 
+/// The acceleration a step starts from: the last step's end value when `state` is where that
+/// step ended, else (a new start: the caller changed the state) computed afresh after checking
+/// the state, with `true`.
+fn step_start<M: System<D> + ?Sized, D: Dim>(
+    last: Option<StepEnds<D>>,
+    model: &M,
+    stats: &mut Stats,
+    state: &State<D>,
+) -> Result<(OVector<f64, D>, bool), IntegrationError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    match last {
+        Some(ends) if ends.ends_at(state) => Ok((ends.a1, false)),
+        _ => {
+            check_state(state)?;
+            Ok((start_acceleration(model, stats, state)?, true))
+        }
+    }
+}
+
 /// The step to take from `t` with proposal `h` and whether it lands on `t_end`.
 fn clamp(t: f64, h: f64, t_end: f64, stretch: f64) -> (f64, bool) {
     if t + stretch * h >= t_end {

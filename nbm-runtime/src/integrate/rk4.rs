@@ -4,8 +4,8 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 use super::{
-    accelerate, begin, check_state, clamp, first_non_finite, positive, start_acceleration,
-    IntegrationError, Integrator, State, Stats, StepEnds, StepOutcome, FIXED_STRETCH,
+    accelerate, begin, clamp, first_non_finite, positive, step_start, IntegrationError, Integrator,
+    State, Stats, StepEnds, StepOutcome, FIXED_STRETCH,
 };
 use crate::model::System;
 
@@ -58,13 +58,7 @@ where
         if !begin(state, t_end)? {
             return Ok(StepOutcome::ReachedEnd);
         }
-        let a0 = match self.last.take() {
-            Some(ends) if ends.ends_at(state) => ends.a1,
-            _ => {
-                check_state(state)?;
-                start_acceleration(model, &mut self.stats, state)?
-            }
-        };
+        let (a0, _) = step_start(self.last.take(), model, &mut self.stats, state)?;
         self.stats.steps += 1;
         let t0 = state.t;
         let (q0, v0) = (&state.q, &state.qd);
