@@ -1,4 +1,4 @@
-//! The analyses of issue 5 on the 16-BM (`examples/models/camshaft16.yaml`, generated model):
+//! The analyses on the 16-BM (`examples/models/camshaft16.yaml`, generated model):
 //!
 //! - a sweep of 100 speeds (300 to 1290 rpm, the drive's nominal speed moved along) × 5
 //!   revolutions from the rigid rotation, on one thread and on two, measured in the same run

@@ -1,7 +1,7 @@
-//! Issue 4's simulation benchmarks on the 16-BM (`examples/models/camshaft16.yaml`, 65 DOF) at
+//! The simulation benchmarks on the 16-BM (`examples/models/camshaft16.yaml`, 65 DOF) at
 //! 600 rpm, from the rigid rotation.
 //!
-//! `cargo bench --bench simulate` (BENCHMARKS.md, "Simulation (issue 4)"):
+//! `cargo bench --bench simulate` (BENCHMARKS.md, "Simulation"):
 //!
 //! 1. Criterion times one revolution (the `Simulation` driver, 360 samples, contact forces and
 //!    contact events included) to rtol 1e-6, atol 1e-9 with Dormand–Prince and adaptive

@@ -1,7 +1,7 @@
 #!/bin/sh
 # The tables of BENCHMARKS.md from the estimates of `cargo bench --bench typical`: for each
 # method and shaft, per n, the median time per call of every contender, the generated model's
-# time per degree of freedom, and the ratios the targets are stated in.
+# time per degree of freedom, and the ratios the targets are stated in.
 #
 #   sh benches/table.sh [criterion directory ...]
 #

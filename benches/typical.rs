@@ -1,4 +1,4 @@
-//! The benchmark suite of issue 3: `acceleration`, `residual` and `jacobians` of typical n-BMs
+//! The run-time benchmark suite: `acceleration`, `residual` and `jacobians` of typical n-BMs
 //! (`benches/models/typical_{n}[_bending].yaml`, n = 1 … 64), each against up to four contenders:
 //!
 //! - `generated`: the model `nbm_model!` compiles from the file;

@@ -1,12 +1,12 @@
 //! The study case's 16-BM with bending written by hand in nalgebra, as an expert would without
-//! nbm: plain arrays of coefficients, the equations of SPEC §4 derived on paper for this one
-//! structure (16 typical branches: a cam station, a follower, a valve, bending under the cam), and
-//! loops over the branches. It is the fourth contender of the benchmarks (the issue asks the
-//! generated code to be no slower) and, derived without the IR, one more check of the generated
-//! code (`tests/handwritten.rs`).
+//! nbm: plain arrays of coefficients, the equations of docs/model.md, "Equations of motion",
+//! derived on paper for this one structure (16 typical branches: a cam station, a follower, a
+//! valve, bending under the cam), and loops over the branches. It is the fourth contender of the
+//! benchmarks (the generated code should be no slower) and, derived without the IR, one more
+//! check of the generated code (`tests/handwritten.rs`).
 //!
-//! Coordinates in the order of SPEC §2.3: `phi0`, `phi1..16`, `y1..16`, `z1..16`, `w1..16`. The
-//! shaft stations are in series, motor first; cam j sits on station j.
+//! Coordinates in the order of docs/model.md, "Coordinates": `phi0`, `phi1..16`, `y1..16`,
+//! `z1..16`, `w1..16`. The shaft stations are in series, motor first; cam j sits on station j.
 
 use nbm_runtime::drive::Drive;
 use nbm_runtime::nalgebra::{SMatrix, SVector};
@@ -71,7 +71,8 @@ pub struct Handwritten16 {
     bending_damping: SMatrix<f64, B, B>,
 }
 
-/// The damping coefficient of an element of `stiffness` on `inertia` (SPEC §3: b = 2ζ√(m c)).
+/// The damping coefficient of an element of `stiffness` on `inertia`: b = 2ζ√(m c)
+/// (docs/model.md, "Parameters").
 fn coefficient(damping: Damping, stiffness: f64, inertia: f64) -> f64 {
     match damping {
         Damping::Coefficient(b) => b,
@@ -79,7 +80,8 @@ fn coefficient(damping: Damping, stiffness: f64, inertia: f64) -> f64 {
     }
 }
 
-/// The element forces of SPEC §4, positive in compression, with the bending restoring force.
+/// The element forces of docs/model.md, "Equations of motion", positive in compression, with the
+/// bending restoring force.
 struct Forces {
     /// T_j of the segment into station j; `shaft[B]` = 0 ends the series.
     shaft: [f64; B + 1],
@@ -233,9 +235,9 @@ impl Model<N> for Handwritten16 {
         }
     }
 
-    /// The canonical split of SPEC §4: Mb holds the quadratic term as (m P″ φ̇)·φ̇, Mc the terms
-    /// linear in q with coefficients through P′, Feq the drive, lift and preload of the closing
-    /// springs.
+    /// The canonical split of docs/model.md, "Matrix form": Mb holds the quadratic term as
+    /// (m P″ φ̇)·φ̇, Mc the terms linear in q with coefficients through P′, Feq the drive, lift and
+    /// preload of the closing springs.
     fn matrices(&self, t: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>, out: &mut Matrices<N>) {
         let lifts = self.lifts(q);
         let (mj, mb, mc, feq) = (&mut out.mj, &mut out.mb, &mut out.mc, &mut out.feq);

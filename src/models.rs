@@ -2,7 +2,7 @@
 
 use nbm_runtime::nbm_model;
 
-// The paper's Table 1 (SPEC §2.3).
+// The paper's Table 1 (docs/model.md, "Descriptor").
 nbm_model! { pub struct TableA { de: [[1, 1, 1], [0, 1, 1], [0, 0, 0]] } }
 nbm_model! { pub struct TableB { de: [[1, 1, 1], [0, 1, 1], [0, 0, 0], [0, 1, 1]] } }
 nbm_model! { pub struct TableC { de: [[1, 1, 1], [0, 1, 1], [0, 1, 1]] } }

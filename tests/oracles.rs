@@ -159,7 +159,8 @@ impl Contact {
         }
     }
 
-    /// The damping coefficient b (SPEC §3: b = 2ζ√(m c) where a ratio is given).
+    /// The damping coefficient b: b = 2ζ√(m c) where a ratio is given (docs/model.md,
+    /// "Parameters").
     fn coefficient(&self, j: usize) -> f64 {
         if j % 2 == 1 {
             self.damping

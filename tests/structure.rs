@@ -53,7 +53,8 @@ fn irregular_models_name_chains_and_skip_missing_elements() {
     assert_eq!(ThreeSupports::DOF, 1 + 3 + 4 + 3 + 3);
 }
 
-/// The symbolic form of Table 1 (a), checked by hand against SPEC §4.
+/// The symbolic form of Table 1 (a), checked by hand against docs/model.md, "Equations of
+/// motion".
 #[test]
 fn table1_a_symbolic_model() {
     assert_eq!(

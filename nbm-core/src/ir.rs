@@ -61,7 +61,8 @@ pub struct Term {
     pub var: Var,
 }
 
-/// Which of the matrices `Mj q̈ + Mb q̇ + Mc q = Feq` a term belongs to (SPEC §4, canonical split).
+/// Which of the matrices `Mj q̈ + Mb q̇ + Mc q = Feq` a term belongs to (the canonical split of
+/// docs/model.md, "Matrix form").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Block {
     Mj,
@@ -82,7 +83,7 @@ impl Term {
     }
 }
 
-/// An element force, positive in compression (SPEC §4).
+/// An element force, positive in compression (docs/model.md, "Equations of motion").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Force {
     /// M0, acting on the motor.

@@ -1,7 +1,8 @@
 //! The structure of a valid n-BM: which elements exist, their coordinates and how they connect.
 //!
-//! Coordinates follow SPEC §2.3: `q = [φ0 | S1 stations | S2 main masses | S3 additional masses |
-//! S4 bending]`, each block by branch, then by position in the branch's chain from the cam outwards.
+//! Coordinates follow docs/model.md, "Coordinates": `q = [φ0 | S1 stations | S2 main masses |
+//! S3 additional masses | S4 bending]`, each block by branch, then by position in the branch's
+//! chain from the cam outwards.
 
 /// What one branch column of DE (and MVE) asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,7 +74,7 @@ pub struct Layout {
     pub branches: Vec<BranchLayout>,
     /// Whether DE has the fourth (S4) row.
     pub four_rows: bool,
-    /// Coordinate names in order (SPEC §2.3).
+    /// Coordinate names in order (docs/model.md, "Coordinates").
     pub coordinates: Vec<String>,
     /// S1 stations, in series order (coordinates 1..=stations.len()).
     pub stations: Vec<Station>,

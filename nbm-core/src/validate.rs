@@ -1,4 +1,5 @@
-//! The DE and MVE rules of SPEC §2.1–2.2, and the [`Layout`] of a descriptor that keeps them.
+//! The DE and MVE rules (docs/model.md, "Descriptor"), and the [`Layout`] of a descriptor that
+//! keeps them.
 //!
 //! Every broken rule is collected (not only the first), each at the most precise [`Site`], with a
 //! message that names the entry as the user wrote it (`DE[2][3]`, 0-based like the matrix) and in
@@ -7,9 +8,9 @@
 use crate::descriptor::{DescriptorError, Site};
 use crate::layout::{BranchLayout, Layout};
 
-/// Checks every DE and MVE rule of SPEC §2.1–2.2 and builds the layout. Collects ALL errors, each
-/// with the most precise [`Site`]: `DeEntry` for an entry, `DeRow` for a ragged row, `De` for a
-/// wrong number of rows or no branch column; `MveEntry`, `MveRow`, `Mve` likewise.
+/// Checks every DE and MVE rule (docs/model.md, "Descriptor") and builds the layout. Collects ALL
+/// errors, each with the most precise [`Site`]: `DeEntry` for an entry, `DeRow` for a ragged row,
+/// `De` for a wrong number of rows or no branch column; `MveEntry`, `MveRow`, `Mve` likewise.
 pub fn validate(de: &[Vec<i64>], mve: Option<&[Vec<i64>]>) -> Result<Layout, Vec<DescriptorError>> {
     let mut errors = Vec::new();
     let shape_ok = check_de(de, &mut errors);

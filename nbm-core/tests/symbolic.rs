@@ -12,7 +12,7 @@ fn ir(descriptor: &str) -> Ir {
 }
 
 /// Table 1 (e) with bending under branch 1: two main masses, an additional mass, a bending
-/// station. Checked by hand against SPEC §4.
+/// station. Checked by hand against docs/model.md, "Equations of motion".
 #[test]
 fn mathematica_form_of_a_branched_model() {
     let model = ir("de: [[1, 1, 1], [0, 2, 1], [0, 0, 1], [0, 1, 0]]\n");

@@ -10,8 +10,8 @@ use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SVector, U1}
 
 use crate::position::Cam;
 
-/// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state (SPEC §4, canonical split), in
-/// dimension `D`.
+/// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state (the canonical split of
+/// docs/model.md, "Matrix form"), in dimension `D`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MatricesOf<D: Dim>
 where
@@ -115,7 +115,7 @@ impl<const N: usize> Default for Jacobians<N> {
 /// a system without cams, so that any second-order system can be integrated; generated models
 /// always provide them.
 pub trait Model<const N: usize> {
-    /// Coordinate names in order (SPEC §2.3).
+    /// Coordinate names in order (docs/model.md, "Coordinates").
     fn coordinates(&self) -> [&'static str; N];
     /// The residual: each equation of motion as left side minus right side.
     fn residual(
@@ -145,7 +145,7 @@ pub trait Model<const N: usize> {
         qdd: &SVector<f64, N>,
         out: &mut Jacobians<N>,
     );
-    /// Total mechanical energy (kinetic plus potential, SPEC §4).
+    /// Total mechanical energy, kinetic plus potential (docs/model.md, "Energy").
     fn energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64;
 
     /// The position function of each cam, in branch order.
@@ -173,7 +173,7 @@ where
 {
     /// The number of degrees of freedom, as a dimension.
     fn dim(&self) -> D;
-    /// The name of coordinate `i` (SPEC §2.3).
+    /// The name of coordinate `i` (docs/model.md, "Coordinates").
     fn coordinate(&self, i: usize) -> &str;
     fn residual(
         &self,

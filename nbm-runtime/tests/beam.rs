@@ -1,5 +1,5 @@
 //! Beam influence coefficients against closed forms and an independent compatibility solution
-//! (SPEC §6).
+//! (docs/model.md, "Bending").
 
 use nbm_runtime::nalgebra::DMatrix;
 use nbm_runtime::{Beam, BeamError, Support, SupportKind};

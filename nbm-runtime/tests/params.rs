@@ -1,5 +1,5 @@
-//! Parameter validation (SPEC §3): every bad value is an error naming the element, never a panic;
-//! bending data and modal damping.
+//! Parameter validation (docs/model.md, "Parameters"): every bad value is an error naming the
+//! element, never a panic; bending data and modal damping.
 
 use nbm_runtime::beam::modal_damping;
 use nbm_runtime::nalgebra::{DMatrix, SMatrix, SymmetricEigen};

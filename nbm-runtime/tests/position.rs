@@ -1,5 +1,5 @@
-//! Position functions against SPEC §5: the laws' formulas and peaks, profiles, tables, Fourier
-//! series, linear ratios and user functions.
+//! Position functions against docs/model.md, "Position functions": the laws' formulas and
+//! peaks, profiles, tables, Fourier series, linear ratios and user functions.
 
 use nbm_runtime::{Cam, Law, Lift, PositionFunction, PositionLaw, ProfileError, Segment};
 use std::f64::consts::{PI, TAU};
@@ -89,7 +89,8 @@ fn law_derivatives_match_finite_differences() {
 
 #[test]
 fn law_peaks_match_the_spec() {
-    // (law, [(peak, tolerance) for |s'|, |s''|, |s'''|]): the spec's digits, or exact values.
+    // (law, [(peak, tolerance) for |s'|, |s''|, |s'''|]): the digits of docs/model.md, "Position
+    // functions", or exact values.
     let table: [(Law, [(f64, f64); 3]); 5] = [
         (
             Law::Cycloidal,
@@ -169,7 +170,8 @@ fn piecewise_laws_are_c2_at_their_joints() {
 
 #[test]
 fn modified_sine_and_trapezoid_follow_the_spec_formulas() {
-    // Spot values straight from the SPEC §5 table, one point per piece.
+    // Spot values straight from the table of docs/model.md, "Position functions", one point per
+    // piece.
     let k = 1.0 / (4.0 + PI);
     let sine = |u: f64| -> f64 {
         if u <= 0.125 {

@@ -1,5 +1,5 @@
 //! Linear analysis of a model at a state: the state matrix, natural frequencies, damping ratios
-//! and mode shapes (issue 5).
+//! and mode shapes.
 //!
 //! The state matrix is built from the analytic Jacobians at the actual acceleration: with
 //! `x = (q, q̇)` and `q̈ = a(t, q, q̇)` defined by `r(t, q, q̇, q̈) = 0`,

@@ -1,4 +1,4 @@
-//! Time integrators for second-order models `r(t, q, q̇, q̈) = 0` (issue 4, the integrator core).
+//! Time integrators for second-order models `r(t, q, q̇, q̈) = 0`.
 //!
 //! Every integrator advances a [`State`] by one accepted step per call to [`Integrator::step`],
 //! never past the `t_end` it is given (the last step is clamped onto it), keeps its stage storage

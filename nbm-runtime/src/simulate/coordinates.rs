@@ -1,5 +1,5 @@
-//! What each coordinate is, read from its name (SPEC §2.3 makes the names normative), and the
-//! outputs of SPEC §4 derived from it.
+//! What each coordinate is, read from its name (the names are fixed by docs/model.md,
+//! "Coordinates"), and the outputs of docs/model.md, "Outputs", derived from it.
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -37,8 +37,8 @@ pub struct Coordinate {
 }
 
 impl Coordinate {
-    /// Reads a SPEC §2.3 name; `None` for a name that follows no rule (a model that is not an
-    /// n-BM, such as a test system).
+    /// Reads a name of docs/model.md, "Coordinates"; `None` for a name that follows no rule (a
+    /// model that is not an n-BM, such as a test system).
     pub fn parse(name: &str) -> Option<(Kind, usize)> {
         let (kind, rest) = if let Some(rest) = name.strip_prefix("phi") {
             (Kind::Station, rest)
@@ -99,9 +99,9 @@ where
         .collect()
 }
 
-/// The dynamic perturbation of coordinate `i` (SPEC §4): `φ_s − φ0` for a station, the value
-/// itself for y, z and w; `None` for the motor, whose angle is the reference. Given `q̇` instead
-/// of `q`, the rate of the perturbation.
+/// The dynamic perturbation of coordinate `i` (docs/model.md, "Outputs"): `φ_s − φ0` for a
+/// station, the value itself for y, z and w; `None` for the motor, whose angle is the reference.
+/// Given `q̇` instead of `q`, the rate of the perturbation.
 pub fn perturbation<D: Dim>(
     coordinates: &[Coordinate],
     i: usize,

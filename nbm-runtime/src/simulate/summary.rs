@@ -1,5 +1,5 @@
 //! What a run amounts to, per branch: peak perturbations, the smallest contact force, where a
-//! follower leaves its cam, and the motor's speed fluctuation (SPEC §4 outputs).
+//! follower leaves its cam, and the motor's speed fluctuation (docs/model.md, "Outputs").
 
 use alloc::string::String;
 use alloc::vec::Vec;
