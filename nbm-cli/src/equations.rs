@@ -3,20 +3,41 @@
 use nbm_core::ir::Ir;
 use nbm_core::symbolic::{self, Format};
 
-use crate::args::Args;
 use crate::{model, Failure};
 
-pub fn run(raw: &[String]) -> Result<(), Failure> {
-    let args = Args::parse(raw, &["format"], &[])?;
-    let path = args.single_positional("the model file MODEL.yaml")?;
-    let format = match args.text("format").unwrap_or("text") {
-        "text" => Format::Text,
-        "latex" => Format::Latex,
-        "mathematica" => Format::Mathematica,
-        other => {
-            return Err(format!("unknown format {other:?}: use text, latex or mathematica").into())
-        }
+pub const USAGE: &str = "nbm equations MODEL.yaml [--format text|latex|mathematica]";
+
+/// Prints the symbolic model: element forces, the residual and Mj, Mb, Mc, Feq entry by entry.
+///
+/// Needs the structure only: parameters may be missing.
+#[derive(clap::Args)]
+#[command(override_usage = USAGE)]
+pub struct Args {
+    /// The descriptor
+    #[arg(value_name = "MODEL.yaml")]
+    model: String,
+    /// How the equations are written
+    #[arg(long, value_enum, default_value_t = Notation::Text)]
+    format: Notation,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Notation {
+    /// Plain text
+    Text,
+    /// LaTeX, in aligned environments
+    Latex,
+    /// Mathematica input
+    Mathematica,
+}
+
+pub fn run(args: Args) -> Result<(), Failure> {
+    let format = match args.format {
+        Notation::Text => Format::Text,
+        Notation::Latex => Format::Latex,
+        Notation::Mathematica => Format::Mathematica,
     };
+    let path = &args.model;
     // The equations depend on the structure only: parameters may be missing.
     let loaded = nbm_core::yaml::load(&model::read(path)?)
         .map_err(|errors| model::source_errors(path, &errors))?;

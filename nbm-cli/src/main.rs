@@ -4,7 +4,6 @@
 //! fails on the way (a diverging simulation, an analysis without a steady state, an unwritable
 //! file) keeps what it computed, says why on stderr and exits with 1.
 
-mod args;
 mod equations;
 mod figures;
 mod model;
@@ -12,46 +11,43 @@ mod modes;
 mod simulate;
 mod stability;
 mod sweep;
+mod values;
 
 use std::ffi::OsString;
 use std::process::ExitCode;
 
-const USAGE: &str = "\
-usage: nbm <command> ...
+use clap::error::ErrorKind;
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
-Every command that runs the model at R rpm moves a linear drive characteristic's nominal
-speed to R (its torque and slope kept); a constant drive torque is kept as it is.
+#[derive(Parser)]
+#[command(name = "nbm", version, about, after_help = model::AT_RPM)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-commands:
-  equations MODEL.yaml [--format text|latex|mathematica]
-      Prints the symbolic model: element forces, the residual and Mj, Mb, Mc, Feq entry by
-      entry (default text). Needs the structure only: parameters may be missing.
-  modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]
-      Linearizes the model with every shaft station at angle A (default 0) turning at R rpm
-      (default 0), every deflection 0, and prints its modes: frequency, damping ratio, kind
-      and the coordinate that moves most; rigid-body rotations are listed as such. --csv
-      prints only `f_hz,zeta` and one row per oscillatory mode, ascending.
-  stability MODEL.yaml --rpm R [--rtol X] [--steady-tol X] [--max-revs K]
-      Runs from the rigid rotation at R rpm to the steady motion (DOPRI5 at --rtol, default
-      1e-8, until two revolutions agree within --steady-tol of each range, default 1e-4, in
-      at most K revolutions, default 400) and prints the Floquet multipliers of one
-      revolution: the trivial one of the free shaft rotation, the spectral radius of the
-      others and the verdict, which applies only while every follower stays on its cam.
-  sweep MODEL.yaml --rpm FROM:TO:STEP [--revs K | --steady] [--threads T] --out DIR
-      Runs the model from the rigid rotation at each speed from FROM to TO rpm (TO included,
-      at most 100000 speeds) for K revolutions (default 5) or to a steady state, on T threads
-      (default one per core); writes DIR/sweep.csv and the resonance curve DIR/resonance.svg
-      and prints the speed at which each follower leaves its cam.
-  simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha|rk4]
-           [--rtol X] [--atol X] [--step H] [--rho-inf P] [--samples-per-rev S] [--plot]
-           --out DIR
-      Runs the model from the rigid rotation at R rpm for K revolutions (default 1, fractions
-      allowed) or to a steady state, and writes DIR/states.csv and DIR/perturbations.csv.
-      dopri5 (default) and gen-alpha adapt their step to --rtol (default 1e-6) and --atol
-      (default rtol/1000) unless --step H fixes it; rk4 needs --step. --rho-inf is
-      generalized-α's spectral radius at infinite frequency (default 0.9). --plot also writes
-      DIR/branch<j>.svg for every branch, DIR/branches.svg (the three branches with the
-      largest peaks) and DIR/frequencies.svg (the frequencies against the cam angle).";
+#[derive(Subcommand)]
+enum Command {
+    Equations(equations::Args),
+    Modes(modes::Args),
+    Stability(stability::Args),
+    Sweep(sweep::Args),
+    Simulate(simulate::Args),
+}
+
+/// The command line: every command's own usage (kept beside its options) listed in one.
+fn command_line() -> clap::Command {
+    let usage = [
+        equations::USAGE,
+        modes::USAGE,
+        stability::USAGE,
+        sweep::USAGE,
+        simulate::USAGE,
+    ]
+    // "Usage: " is as wide as the indent, so continuation lines stay aligned.
+    .join("\n       ");
+    Cli::command().override_usage(usage)
+}
 
 /// Why a command failed, and so the exit status.
 pub enum Failure {
@@ -74,7 +70,19 @@ impl From<&str> for Failure {
 }
 
 fn main() -> ExitCode {
-    match run(std::env::args_os().skip(1).collect()) {
+    let raw: Vec<OsString> = std::env::args_os().collect();
+    let command = match parse(&raw) {
+        Ok(cli) => cli.command,
+        Err(status) => return status,
+    };
+    let outcome = match command {
+        Command::Equations(args) => equations::run(args),
+        Command::Modes(args) => modes::run(args),
+        Command::Stability(args) => stability::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Simulate(args) => simulate::run(args),
+    };
+    match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Usage(message)) => {
             eprintln!("nbm: {}", one_line(&message));
@@ -87,30 +95,79 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(raw: Vec<OsString>) -> Result<(), Failure> {
-    let raw: Vec<String> = raw
-        .into_iter()
-        .map(|arg| {
-            arg.into_string()
-                .map_err(|arg| format!("argument {arg:?} is not valid UTF-8"))
-        })
-        .collect::<Result<_, _>>()?;
-    match raw.first().map(String::as_str) {
-        Some("equations") => equations::run(&raw[1..]),
-        Some("modes") => modes::run(&raw[1..]),
-        Some("stability") => stability::run(&raw[1..]),
-        Some("sweep") => sweep::run(&raw[1..]),
-        Some("simulate") => simulate::run(&raw[1..]),
-        Some("help" | "--help" | "-h") => {
-            println!("{USAGE}");
-            Ok(())
+/// The command `raw` asks for; or the help or version printed (status 0), or a one-line
+/// error (status 2).
+fn parse(raw: &[OsString]) -> Result<Cli, ExitCode> {
+    let mut command_line = command_line();
+    let error = match command_line
+        .try_get_matches_from_mut(raw)
+        .and_then(|mut matches| Cli::from_arg_matches_mut(&mut matches))
+    {
+        Ok(cli) => return Ok(cli),
+        Err(error) => error,
+    };
+    match error.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            // Nothing to do when stdout is closed (`nbm --help | head`).
+            let _ = error.print();
+            Err(ExitCode::SUCCESS)
         }
-        Some(other) => Err(format!("unknown command {other:?} (try `nbm help`)").into()),
-        None => Err("no command given (try `nbm help`)".into()),
+        // Alone, `nbm` says so rather than printing the whole help to stderr.
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            eprintln!("nbm: no command given (try 'nbm --help')");
+            Err(ExitCode::from(2))
+        }
+        _ => {
+            let help = help_hint(&command_line, raw);
+            eprintln!("nbm: {} (try '{help}')", clap_one_line(&error));
+            Err(ExitCode::from(2))
+        }
     }
+}
+
+/// Where the options of the command in `raw` are described: its own help when it names one.
+fn help_hint(command_line: &clap::Command, raw: &[OsString]) -> String {
+    match raw.get(1).and_then(|name| name.to_str()) {
+        Some(name) if name != "help" && command_line.find_subcommand(name).is_some() => {
+            format!("nbm {name} --help")
+        }
+        _ => "nbm --help".to_string(),
+    }
+}
+
+/// clap's message on one line: the error with its list (the missing arguments, the possible
+/// values) and its tips ("a similar argument exists"), without the usage and the pointer to
+/// the help, which the caller replaces by its own.
+fn clap_one_line(error: &clap::Error) -> String {
+    let rendered = error.render().to_string();
+    rendered
+        .trim_start_matches("error: ")
+        .split("\n\n")
+        .take_while(|part| !part.starts_with("Usage:") && !part.starts_with("For more information"))
+        .map(|part| {
+            let mut lines = part.lines().map(str::trim).filter(|line| !line.is_empty());
+            let head = lines.next().unwrap_or_default();
+            let list: Vec<&str> = lines.collect();
+            if list.is_empty() {
+                head.to_string()
+            } else {
+                format!("{head} {}", list.join(", "))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Messages with several lines (every error of a descriptor) joined into one.
 fn one_line(message: &str) -> String {
     message.lines().collect::<Vec<_>>().join("; ")
+}
+
+#[cfg(test)]
+mod tests {
+    /// clap's own consistency checks of every command and option.
+    #[test]
+    fn the_command_line_is_consistent() {
+        super::command_line().debug_assert();
+    }
 }

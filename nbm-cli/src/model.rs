@@ -4,6 +4,7 @@
 use std::fs;
 
 use nbm_core::yaml::SourceError;
+use nbm_runtime::simulate::Duration;
 use nbm_runtime::{DynamicModel, LoadError};
 
 use crate::Failure;
@@ -36,6 +37,11 @@ pub fn source_errors(path: &str, errors: &[SourceError]) -> Failure {
     )
 }
 
+/// What [`at_rpm`] means for the user, in the help of every command that runs at a speed.
+pub const AT_RPM: &str = "A command that runs the model at R rpm moves a linear drive \
+                          characteristic's nominal speed to R (its torque and slope kept); a \
+                          constant drive torque is kept as it is.";
+
 /// rpm to rad/s.
 pub fn rad_per_s(rpm: f64) -> f64 {
     rpm * std::f64::consts::TAU / 60.0
@@ -46,4 +52,13 @@ pub fn rad_per_s(rpm: f64) -> f64 {
 /// descriptor's; a constant drive is kept as it is.
 pub fn at_rpm(model: &DynamicModel, rpm: f64) -> DynamicModel {
     model.with_drive(model.drive().at_speed(rad_per_s(rpm)))
+}
+
+/// `--revs K`, or `--steady` (which clap keeps from coming with an explicit `--revs`).
+pub fn duration(revolutions: f64, steady: bool) -> Duration {
+    if steady {
+        Duration::steady_state()
+    } else {
+        Duration::Revolutions(revolutions)
+    }
 }

@@ -3,26 +3,42 @@
 
 use nbm_runtime::analysis::{frozen_state, modes, modulus, Mode, ModeKind};
 
-use crate::args::Args;
-use crate::{model, Failure};
+use crate::{model, values, Failure};
 
-pub fn run(raw: &[String]) -> Result<(), Failure> {
-    let args = Args::parse(raw, &["rpm", "angle-deg"], &["csv"])?;
-    let path = args.single_positional("the model file MODEL.yaml")?;
-    let rpm = match args.value::<f64>("rpm")? {
-        Some(r) if !(r >= 0.0 && r.is_finite()) => {
-            return Err(format!("--rpm must be non-negative and finite, not {r}").into())
-        }
-        r => r.unwrap_or(0.0),
-    };
-    let angle_deg = match args.value::<f64>("angle-deg")? {
-        Some(a) if !a.is_finite() => {
-            return Err(format!("--angle-deg must be finite, not {a}").into())
-        }
-        a => a.unwrap_or(0.0),
-    };
-    let csv = args.switch("csv");
-    let model = model::at_rpm(&model::load(path)?, rpm);
+pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]";
+
+/// Prints the modes of the model linearized at a frozen cam angle.
+///
+/// Linearizes the model with every shaft station at angle A turning at R rpm, every deflection
+/// 0, and prints its modes: frequency, damping ratio, kind and the coordinate that moves most;
+/// rigid-body rotations are listed as such.
+#[derive(clap::Args)]
+#[command(override_usage = USAGE, after_help = model::AT_RPM)]
+pub struct Args {
+    /// The descriptor, every parameter given
+    #[arg(value_name = "MODEL.yaml")]
+    model: String,
+    /// Speed of every shaft station, rpm
+    #[arg(long, value_name = "R", default_value_t = 0.0, value_parser = values::non_negative,
+          allow_negative_numbers = true)]
+    rpm: f64,
+    /// Angle of every shaft station, degrees
+    #[arg(long, value_name = "A", default_value_t = 0.0,
+          value_parser = values::finite, allow_negative_numbers = true)]
+    angle_deg: f64,
+    /// Prints only `f_hz,zeta` and one row per oscillatory mode, ascending
+    #[arg(long)]
+    csv: bool,
+}
+
+pub fn run(args: Args) -> Result<(), Failure> {
+    let Args {
+        model: path,
+        rpm,
+        angle_deg,
+        csv,
+    } = args;
+    let model = model::at_rpm(&model::load(&path)?, rpm);
     let state = frozen_state(&model, angle_deg.to_radians(), model::rad_per_s(rpm));
     let found = modes(&model, 0.0, &state.q, &state.qd)
         .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;

@@ -15,8 +15,75 @@ use nbm_runtime::simulate::{
 };
 use nbm_runtime::{DynamicModel, System};
 
-use crate::args::Args;
-use crate::{figures, model, Failure};
+use crate::{figures, model, values, Failure};
+
+pub const USAGE: &str = "\
+nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha|rk4]
+                    [--rtol X] [--atol X] [--step H] [--rho-inf P] [--samples-per-rev S] [--plot]
+                    --out DIR";
+
+/// Runs the model from the rigid rotation at R rpm and writes the states and perturbations.
+///
+/// The run lasts K revolutions or until a steady state; it writes DIR/states.csv and
+/// DIR/perturbations.csv and prints a summary. dopri5 and gen-alpha adapt their step to --rtol
+/// and --atol unless --step fixes it; rk4 needs --step.
+#[derive(clap::Args)]
+#[command(override_usage = USAGE, after_help = model::AT_RPM)]
+pub struct Args {
+    /// The descriptor, every parameter given
+    #[arg(value_name = "MODEL.yaml")]
+    model: String,
+    /// Speed of the rigid rotation the run starts from, rpm
+    #[arg(long, value_name = "R", value_parser = values::positive, allow_negative_numbers = true)]
+    rpm: f64,
+    /// Revolutions, fractions allowed
+    #[arg(long, value_name = "K", default_value_t = 1.0, value_parser = values::positive,
+          allow_negative_numbers = true, conflicts_with = "steady")]
+    revs: f64,
+    /// Runs to a steady state instead
+    #[arg(long)]
+    steady: bool,
+    /// The integrator
+    #[arg(long, value_enum, default_value_t = MethodName::Dopri5)]
+    method: MethodName,
+    /// Relative tolerance of an adaptive step
+    #[arg(long, value_name = "X", default_value = "1e-6", value_parser = values::positive,
+          allow_negative_numbers = true)]
+    rtol: f64,
+    /// Absolute tolerance of an adaptive step [default: rtol/1000]
+    #[arg(long, value_name = "X", value_parser = values::positive, allow_negative_numbers = true)]
+    atol: Option<f64>,
+    /// A fixed step, s; rk4 needs one
+    #[arg(long, value_name = "H", value_parser = values::positive, allow_negative_numbers = true,
+          required_if_eq("method", "rk4"))]
+    step: Option<f64>,
+    /// Generalized-α's spectral radius at infinite frequency, in [0, 1] [default: 0.9]
+    #[arg(long, value_name = "P", value_parser = values::finite,
+          allow_negative_numbers = true)]
+    rho_inf: Option<f64>,
+    /// Samples written per revolution
+    #[arg(long = "samples-per-rev", value_name = "S", default_value_t = 360,
+          value_parser = values::at_least(1), allow_negative_numbers = true)]
+    samples_per_revolution: usize,
+    /// Also writes the figures: DIR/branch<j>.svg for every branch, DIR/branches.svg (the three
+    /// branches with the largest peaks) and DIR/frequencies.svg (the frequencies against the cam
+    /// angle)
+    #[arg(long)]
+    plot: bool,
+    /// The folder for states.csv, perturbations.csv and the figures, made if missing
+    #[arg(long, value_name = "DIR")]
+    out: String,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum MethodName {
+    /// Dormand–Prince 5(4), explicit
+    Dopri5,
+    /// Generalized-α (Chung–Hulbert), implicit
+    GenAlpha,
+    /// Classical Runge–Kutta 4, explicit, at a fixed step only
+    Rk4,
+}
 
 /// What the user asked for, checked.
 struct Request {
@@ -54,8 +121,8 @@ impl Method {
     }
 }
 
-pub fn run(raw: &[String]) -> Result<(), Failure> {
-    let request = parse(raw)?;
+pub fn run(args: Args) -> Result<(), Failure> {
+    let request = request(args)?;
     let model = model::at_rpm(&model::load(&request.model_path)?, request.rpm);
     fs::create_dir_all(&request.out)
         .map_err(|e| format!("cannot create the output folder {}: {e}", request.out))?;
@@ -77,47 +144,24 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
     }
 }
 
-fn parse(raw: &[String]) -> Result<Request, Failure> {
-    let args = Args::parse(
-        raw,
-        &[
-            "rpm",
-            "revs",
-            "method",
-            "rtol",
-            "atol",
-            "step",
-            "rho-inf",
-            "samples-per-rev",
-            "out",
-        ],
-        &["steady", "plot"],
-    )?;
-    let model_path = args
-        .single_positional("the model file MODEL.yaml")?
-        .to_string();
-    let rpm = args.positive("rpm")?.ok_or("--rpm R is required")?;
-    let out = args.text("out").ok_or("--out DIR is required")?.to_string();
-    let duration = args.duration(1.0)?;
-    let samples_per_revolution = match args.value::<usize>("samples-per-rev")? {
-        Some(0) => return Err("--samples-per-rev must be at least 1".into()),
-        Some(s) => s,
-        None => 360,
-    };
-    let rtol = args.positive("rtol")?.unwrap_or(1e-6);
-    let atol = args.positive("atol")?.unwrap_or(1e-3 * rtol);
-    let step = args.positive("step")?;
-    let stepping = step.map_or(Stepping::default(), Stepping::Fixed);
-    let method = match args.text("method").unwrap_or("dopri5") {
-        "dopri5" => Method::Dopri5(Dopri5Options {
+/// The checks that span several options.
+fn request(args: Args) -> Result<Request, Failure> {
+    if args.rho_inf.is_some() && args.method != MethodName::GenAlpha {
+        return Err("--rho-inf applies to --method gen-alpha only".into());
+    }
+    let rtol = args.rtol;
+    let atol = args.atol.unwrap_or(1e-3 * rtol);
+    let stepping = args.step.map_or(Stepping::default(), Stepping::Fixed);
+    let method = match args.method {
+        MethodName::Dopri5 => Method::Dopri5(Dopri5Options {
             stepping,
             rtol,
             atol,
             max_steps: usize::MAX,
             ..Default::default()
         }),
-        "gen-alpha" => {
-            let rho_inf = args.value::<f64>("rho-inf")?.unwrap_or(0.9);
+        MethodName::GenAlpha => {
+            let rho_inf = args.rho_inf.unwrap_or(0.9);
             let coefficients = AlphaCoefficients::chung_hulbert(rho_inf)
                 .map_err(|_| format!("--rho-inf must lie in [0, 1], not {rho_inf}"))?;
             Method::GeneralizedAlpha(
@@ -131,22 +175,16 @@ fn parse(raw: &[String]) -> Result<Request, Failure> {
                 },
             )
         }
-        "rk4" => Method::Rk4(step.ok_or("--method rk4 needs --step H")?),
-        other => {
-            return Err(format!("unknown method {other:?}: use dopri5, gen-alpha or rk4").into())
-        }
+        MethodName::Rk4 => Method::Rk4(args.step.ok_or("--method rk4 needs --step H")?),
     };
-    if args.text("rho-inf").is_some() && !matches!(method, Method::GeneralizedAlpha(..)) {
-        return Err("--rho-inf applies to --method gen-alpha only".into());
-    }
     Ok(Request {
-        model_path,
-        rpm,
-        duration,
+        model_path: args.model,
+        rpm: args.rpm,
+        duration: model::duration(args.revs, args.steady),
         method,
-        out,
-        samples_per_revolution,
-        plot: args.switch("plot"),
+        out: args.out,
+        samples_per_revolution: args.samples_per_revolution,
+        plot: args.plot,
     })
 }
 

@@ -4,32 +4,66 @@ use nbm_runtime::analysis::{floquet, modulus, AnalysisError, FloquetOptions, Sta
 use nbm_runtime::nalgebra::Complex;
 use nbm_runtime::simulate::degrees_in_revolution;
 
-use crate::args::Args;
-use crate::{model, Failure};
+use crate::{model, values, Failure};
 
 /// How many multipliers are listed.
 const LISTED: usize = 6;
 
-pub fn run(raw: &[String]) -> Result<(), Failure> {
-    let args = Args::parse(raw, &["rpm", "rtol", "steady-tol", "max-revs"], &[])?;
-    let path = args.single_positional("the model file MODEL.yaml")?;
-    let rpm = args.positive("rpm")?.ok_or("--rpm R is required")?;
-    let defaults = FloquetOptions::default();
-    let steady_tolerance = match args.positive("steady-tol")? {
-        Some(x) if x >= 1.0 => return Err(format!("--steady-tol must be below 1, not {x}").into()),
-        x => x.unwrap_or(defaults.steady_tolerance),
-    };
-    let max_revolutions = match args.value::<usize>("max-revs")? {
-        Some(k) if k < 2 => return Err(format!("--max-revs must be at least 2, not {k}").into()),
-        k => k.unwrap_or(defaults.max_revolutions),
-    };
-    let options = FloquetOptions {
-        rtol: args.positive("rtol")?.unwrap_or(defaults.rtol),
+pub const USAGE: &str =
+    "nbm stability MODEL.yaml --rpm R [--rtol X] [--steady-tol X] [--max-revs K]";
+
+/// Prints the Floquet multipliers of the steady motion at a speed.
+///
+/// Runs from the rigid rotation at R rpm to the steady motion (DOPRI5 at --rtol, until two
+/// revolutions agree within --steady-tol of each range, in at most --max-revs revolutions) and
+/// prints the Floquet multipliers of one revolution: the trivial one of the free shaft
+/// rotation, the spectral radius of the others and the verdict, which applies only while every
+/// follower stays on its cam.
+#[derive(clap::Args)]
+#[command(override_usage = USAGE, after_help = model::AT_RPM)]
+pub struct Args {
+    /// The descriptor, every parameter given
+    #[arg(value_name = "MODEL.yaml")]
+    model: String,
+    /// Speed of the rigid rotation the run starts from, rpm
+    #[arg(long, value_name = "R", value_parser = values::positive, allow_negative_numbers = true)]
+    rpm: f64,
+    /// Relative tolerance of the run to the steady motion
+    #[arg(long, value_name = "X", value_parser = values::positive, allow_negative_numbers = true,
+          default_value = exponent(FloquetOptions::default().rtol))]
+    rtol: f64,
+    /// Steady once two revolutions agree within this fraction of each coordinate's range
+    #[arg(long = "steady-tol", value_name = "X", value_parser = values::fraction,
+          allow_negative_numbers = true,
+          default_value = exponent(FloquetOptions::default().steady_tolerance))]
+    steady_tolerance: f64,
+    /// Revolutions at most on the way to the steady motion
+    #[arg(long = "max-revs", value_name = "K", value_parser = values::at_least(2),
+          allow_negative_numbers = true,
+          default_value_t = FloquetOptions::default().max_revolutions)]
+    max_revolutions: usize,
+}
+
+/// A tolerance as the help shows its default: `1e-8`, not `0.00000001`.
+fn exponent(x: f64) -> String {
+    format!("{x:e}")
+}
+
+pub fn run(args: Args) -> Result<(), Failure> {
+    let Args {
+        model: path,
+        rpm,
+        rtol,
         steady_tolerance,
         max_revolutions,
-        ..defaults
+    } = args;
+    let options = FloquetOptions {
+        rtol,
+        steady_tolerance,
+        max_revolutions,
+        ..Default::default()
     };
-    let model = model::at_rpm(&model::load(path)?, rpm);
+    let model = model::at_rpm(&model::load(&path)?, rpm);
     let result = floquet(&model, model::rad_per_s(rpm), options).map_err(|e| {
         let hint = match &e {
             AnalysisError::Simulation(why) if why.starts_with("no steady state") => {

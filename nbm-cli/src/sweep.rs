@@ -8,24 +8,61 @@ use std::path::Path;
 use nbm_runtime::simulate::{Duration, Finish};
 use nbm_runtime::sweep::{speed_sweep, SweepOptions, SweepRow};
 
-use crate::args::Args;
-use crate::{figures, model, Failure};
+use crate::{figures, model, values, Failure};
 
 /// The most speeds one sweep takes.
 const MAX_SPEEDS: usize = 100_000;
 
-pub fn run(raw: &[String]) -> Result<(), Failure> {
-    let args = Args::parse(raw, &["rpm", "revs", "threads", "out"], &["steady"])?;
-    let path = args.single_positional("the model file MODEL.yaml")?;
-    let rpms = speeds(args.text("rpm").ok_or("--rpm FROM:TO:STEP is required")?)?;
-    let out = args.text("out").ok_or("--out DIR is required")?;
-    let duration = args.duration(5.0)?;
-    let threads = match args.value::<usize>("threads")? {
-        Some(0) => return Err("--threads must be at least 1".into()),
-        t => t,
-    };
-    let model = model::load(path)?;
-    fs::create_dir_all(out).map_err(|e| format!("cannot create the output folder {out}: {e}"))?;
+pub const USAGE: &str =
+    "nbm sweep MODEL.yaml --rpm FROM:TO:STEP [--revs K | --steady] [--threads T] --out DIR";
+
+/// Runs the model at every speed of a range, in parallel, and finds where each follower leaves
+/// its cam.
+///
+/// Each run starts from the rigid rotation and lasts K revolutions or until a steady state. The
+/// sweep writes DIR/sweep.csv (one row per speed) and the resonance curve DIR/resonance.svg, and
+/// prints the speed at which each follower leaves its cam.
+#[derive(clap::Args)]
+#[command(override_usage = USAGE, after_help = model::AT_RPM)]
+pub struct Args {
+    /// The descriptor, every parameter given
+    #[arg(value_name = "MODEL.yaml")]
+    model: String,
+    /// The speeds, rpm: FROM to TO (included) by STEP, at most 100000 of them
+    #[arg(long, value_name = "FROM:TO:STEP", value_parser = speeds, allow_hyphen_values = true)]
+    rpm: Speeds,
+    /// Revolutions at each speed, fractions allowed
+    #[arg(long, value_name = "K", default_value_t = 5.0, value_parser = values::positive,
+          allow_negative_numbers = true, conflicts_with = "steady")]
+    revs: f64,
+    /// Runs each speed to a steady state instead
+    #[arg(long)]
+    steady: bool,
+    /// Threads [default: one per core]
+    #[arg(long, value_name = "T", value_parser = values::at_least(1),
+          allow_negative_numbers = true)]
+    threads: Option<usize>,
+    /// The folder for sweep.csv and resonance.svg, made if missing
+    #[arg(long, value_name = "DIR")]
+    out: String,
+}
+
+/// The speeds of a sweep, in rpm, ascending.
+#[derive(Clone)]
+struct Speeds(Vec<f64>);
+
+pub fn run(args: Args) -> Result<(), Failure> {
+    let Args {
+        model: path,
+        rpm: Speeds(rpms),
+        revs,
+        steady,
+        threads,
+        out,
+    } = args;
+    let duration = model::duration(revs, steady);
+    let model = model::load(&path)?;
+    fs::create_dir_all(&out).map_err(|e| format!("cannot create the output folder {out}: {e}"))?;
     let options = SweepOptions {
         duration,
         threads,
@@ -48,12 +85,12 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
     let sweep = speed_sweep(&rpms, |rpm| Ok(model::at_rpm(&model, rpm)), &options)
         .map_err(Failure::Runtime)?;
 
-    let csv = Path::new(out).join("sweep.csv");
+    let csv = Path::new(&out).join("sweep.csv");
     File::create(&csv)
         .map(BufWriter::new)
         .and_then(|file| sweep.write_csv(file))
         .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", csv.display())))?;
-    let svg = Path::new(out).join("resonance.svg");
+    let svg = Path::new(&out).join("resonance.svg");
     figures::resonance(&sweep, &svg)?;
 
     println!(
@@ -84,17 +121,17 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
 
 /// The speeds of `FROM:TO:STEP`, TO included when it is a whole number of steps from FROM
 /// within rounding.
-fn speeds(text: &str) -> Result<Vec<f64>, Failure> {
+fn speeds(text: &str) -> Result<Speeds, String> {
     let parts: Vec<&str> = text.split(':').collect();
     let [from, to, step] = parts[..] else {
-        return Err(format!("--rpm: expected FROM:TO:STEP, not {text:?}").into());
+        return Err("expected FROM:TO:STEP".to_string());
     };
     let number = |what: &str, s: &str| {
         s.trim()
             .parse::<f64>()
             .ok()
             .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("--rpm: cannot read {what} {s:?} as a number"))
+            .ok_or_else(|| format!("cannot read {what} {s:?} as a number"))
     };
     let (from, to, step) = (
         number("FROM", from)?,
@@ -102,33 +139,34 @@ fn speeds(text: &str) -> Result<Vec<f64>, Failure> {
         number("STEP", step)?,
     );
     if from <= 0.0 {
-        return Err(format!("--rpm: FROM must be positive, not {from}").into());
+        return Err(format!("FROM must be positive, not {from}"));
     }
     if step <= 0.0 {
-        return Err(format!("--rpm: STEP must be positive, not {step}").into());
+        return Err(format!("STEP must be positive, not {step}"));
     }
     if from > to {
-        return Err(format!("--rpm: FROM ({from}) is above TO ({to})").into());
+        return Err(format!("FROM ({from}) is above TO ({to})"));
     }
     let intervals = ((to - from) / step * (1.0 + 1e-12) + 1e-9).floor();
     if intervals >= MAX_SPEEDS as f64 {
         return Err(format!(
-            "--rpm: {text} makes more than {MAX_SPEEDS} speeds; take a larger STEP"
-        )
-        .into());
+            "makes more than {MAX_SPEEDS} speeds; take a larger STEP"
+        ));
     }
     let count = intervals as usize + 1;
-    Ok((0..count)
-        .map(|k| {
-            let rpm = from + k as f64 * step;
-            // The last speed is TO itself when it is TO within rounding.
-            if (rpm - to).abs() <= 1e-9 * step {
-                to
-            } else {
-                rpm
-            }
-        })
-        .collect())
+    Ok(Speeds(
+        (0..count)
+            .map(|k| {
+                let rpm = from + k as f64 * step;
+                // The last speed is TO itself when it is TO within rounding.
+                if (rpm - to).abs() <= 1e-9 * step {
+                    to
+                } else {
+                    rpm
+                }
+            })
+            .collect(),
+    ))
 }
 
 /// One line of the short table: the worst branch's peak and contact force.
@@ -173,14 +211,14 @@ mod tests {
     #[test]
     fn ranges_include_their_end_within_rounding() {
         assert_eq!(
-            speeds("200:1000:200").ok().unwrap(),
+            speeds("200:1000:200").ok().unwrap().0,
             [200.0, 400.0, 600.0, 800.0, 1000.0]
         );
-        let tenths = speeds("0.1:0.7:0.1").ok().unwrap();
+        let tenths = speeds("0.1:0.7:0.1").ok().unwrap().0;
         assert_eq!(tenths.len(), 7);
         assert_eq!(tenths[6], 0.7);
-        assert_eq!(speeds("300:300:10").ok().unwrap(), [300.0]);
-        assert_eq!(speeds("100:250:100").ok().unwrap(), [100.0, 200.0]);
+        assert_eq!(speeds("300:300:10").ok().unwrap().0, [300.0]);
+        assert_eq!(speeds("100:250:100").ok().unwrap().0, [100.0, 200.0]);
         for bad in [
             "1:2",
             "1:2:3:4",

@@ -182,7 +182,7 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
     // filled in.
     let cases = [
         ("", "no command"),
-        ("frobnicate", "unknown command"),
+        ("frobnicate", "unrecognized subcommand 'frobnicate'"),
         ("simulate {model} --out {dir}", "--rpm"),
         ("simulate {model} --rpm 600", "--out"),
         ("simulate --rpm 600 --out {dir}", "MODEL.yaml"),
@@ -192,15 +192,21 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
         ),
         ("simulate {model} --rpm -600 --out {dir}", "positive"),
         ("simulate {model} --rpm fast --out {dir}", "number"),
-        ("simulate {model} --rpm", "needs a value"),
-        ("simulate {model} --rpm 600 --rpm 700 --out {dir}", "twice"),
+        (
+            "simulate {model} --rpm",
+            "a value is required for '--rpm <R>'",
+        ),
+        (
+            "simulate {model} --rpm 600 --rpm 700 --out {dir}",
+            "'--rpm <R>' cannot be used multiple times",
+        ),
         (
             "simulate {model} --rpm 600 --revs 2 --steady --out {dir}",
-            "exclude",
+            "'--revs <K>' cannot be used with '--steady'",
         ),
         (
             "simulate {model} --rpm 600 --method euler --out {dir}",
-            "unknown method",
+            "invalid value 'euler' for '--method <METHOD>'",
         ),
         (
             "simulate {model} --rpm 600 --method rk4 --out {dir}",
@@ -220,7 +226,7 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
         ),
         (
             "simulate {model} --rpm 600 --verbose --out {dir}",
-            "unknown option",
+            "unexpected argument '--verbose'",
         ),
         (
             "simulate no/such/model.yaml --rpm 600 --out {dir}",
@@ -230,15 +236,18 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
         ("simulate {structure} --rpm 600 --out {dir}", "params"),
         (
             "simulate {model} --rpm 600 --plot=yes --out {dir}",
-            "no value",
+            "unexpected value 'yes' for '--plot'",
         ),
         ("equations", "MODEL.yaml"),
-        ("equations {model} --format pdf", "unknown format"),
+        (
+            "equations {model} --format pdf",
+            "invalid value 'pdf' for '--format <FORMAT>'",
+        ),
         ("equations {broken}", "broken.yaml:4:"),
-        ("equations {model} --rpm 600", "unknown option"),
+        ("equations {model} --rpm 600", "unexpected argument '--rpm'"),
         ("modes {model} --rpm -5", "non-negative"),
         ("modes {model} --angle-deg east", "number"),
-        ("modes {model} --csv --csv", "twice"),
+        ("modes {model} --csv --csv", "cannot be used multiple times"),
         ("modes {structure}", "params"),
         ("modes {broken} --csv", "broken.yaml:4:"),
         ("stability {model}", "--rpm"),
@@ -272,7 +281,7 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
         ),
         (
             "sweep {model} --rpm 100:200:10 --revs 2 --steady --out {dir}",
-            "exclude",
+            "cannot be used with '--steady'",
         ),
         ("sweep {structure} --rpm 100:200:10 --out {dir}", "params"),
     ];
@@ -338,6 +347,151 @@ fn help_lists_every_command() {
         "[--plot]",
     ] {
         assert!(text.contains(usage), "{usage}: {text}");
+    }
+}
+
+#[test]
+fn help_and_help_subcommand_print_the_same_on_stdout() {
+    let help = nbm(&["--help"]);
+    assert!(help.status.success(), "{}", stderr(&help));
+    assert!(help.stderr.is_empty(), "{}", stderr(&help));
+    assert_eq!(stdout(&nbm(&["help"])), stdout(&help));
+    let text = stdout(&help);
+    for command in [
+        "equations",
+        "modes",
+        "stability",
+        "sweep",
+        "simulate",
+        "help",
+    ] {
+        assert!(
+            text.lines()
+                .any(|line| line.trim_start().starts_with(command)),
+            "{command}: {text}"
+        );
+    }
+    assert!(text.contains("nominal speed to R"), "{text}");
+}
+
+#[test]
+fn every_command_has_its_help_with_the_defaults() {
+    let cases: [(&str, &[&str]); 5] = [
+        (
+            "equations",
+            &[
+                "MODEL.yaml",
+                "--format <FORMAT>",
+                "[default: text]",
+                "mathematica",
+            ],
+        ),
+        (
+            "modes",
+            &["--rpm <R>", "--angle-deg <A>", "[default: 0]", "--csv"],
+        ),
+        (
+            "stability",
+            &[
+                "--rpm <R>",
+                "[default: 1e-8]",
+                "--steady-tol <X>",
+                "[default: 1e-4]",
+                "--max-revs <K>",
+                "[default: 400]",
+            ],
+        ),
+        (
+            "sweep",
+            &[
+                "--rpm <FROM:TO:STEP>",
+                "[default: 5]",
+                "--steady",
+                "--threads <T>",
+                "--out <DIR>",
+            ],
+        ),
+        (
+            "simulate",
+            &[
+                "--revs <K>",
+                "[default: 1]",
+                "[default: dopri5]",
+                "gen-alpha",
+                "[default: 1e-6]",
+                "rtol/1000",
+                "--step <H>",
+                "--rho-inf <P>",
+                "[default: 360]",
+                "--plot",
+                "--out <DIR>",
+            ],
+        ),
+    ];
+    for (command, expected) in cases {
+        let output = nbm(&[command, "--help"]);
+        assert!(output.status.success(), "{command}: {}", stderr(&output));
+        assert!(output.stderr.is_empty(), "{command}: {}", stderr(&output));
+        let text = stdout(&output);
+        assert!(
+            text.contains(&format!("Usage: nbm {command} MODEL.yaml")),
+            "{command}: {text}"
+        );
+        for option in expected {
+            assert!(text.contains(option), "{command}, {option}: {text}");
+        }
+        assert_eq!(stdout(&nbm(&["help", command])), text, "{command}");
+        // -h: the same options, in short.
+        let short = nbm(&[command, "-h"]);
+        assert!(short.status.success(), "{command}: {}", stderr(&short));
+        assert!(stdout(&short).contains("--help"), "{command}");
+    }
+}
+
+#[test]
+fn version_is_the_workspace_version() {
+    let output = nbm(&["--version"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(
+        stdout(&output).trim_end(),
+        format!("nbm {}", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
+fn a_mistyped_flag_or_command_gets_a_suggestion_on_one_line() {
+    for (args, suggestion) in [
+        (
+            &[
+                "simulate", CAMSHAFT16, "--rpm", "600", "--stedy", "--out", "x",
+            ][..],
+            "a similar argument exists: '--steady'",
+        ),
+        (
+            &["modes", CAMSHAFT16, "--angle", "30"],
+            "a similar argument exists: '--angle-deg'",
+        ),
+        (
+            &["simulat", CAMSHAFT16],
+            "a similar subcommand exists: 'simulate'",
+        ),
+        (
+            &[
+                "simulate", CAMSHAFT16, "--rpm", "600", "--method", "rk5", "--out", "x",
+            ],
+            "a similar value exists: 'rk4'",
+        ),
+    ] {
+        let output = nbm(args);
+        let message = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(message.lines().count(), 1, "{args:?}: {message}");
+        assert!(
+            message.starts_with("nbm: ") && message.contains(suggestion),
+            "{args:?}: {message}"
+        );
+        assert!(message.contains("--help'"), "{args:?}: {message}");
+        assert!(output.stdout.is_empty(), "{args:?}");
     }
 }
 

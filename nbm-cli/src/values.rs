@@ -1,0 +1,41 @@
+//! The checks of option values, run by clap as it parses: each message says what the value
+//! must be, and clap puts the option and the value in front of it.
+
+fn number(text: &str) -> Result<f64, String> {
+    text.parse().map_err(|_| "not a number".to_string())
+}
+
+pub fn finite(text: &str) -> Result<f64, String> {
+    Some(number(text)?)
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| "must be finite".to_string())
+}
+
+pub fn positive(text: &str) -> Result<f64, String> {
+    Some(number(text)?)
+        .filter(|&x| x > 0.0 && x.is_finite())
+        .ok_or_else(|| "must be positive and finite".to_string())
+}
+
+pub fn non_negative(text: &str) -> Result<f64, String> {
+    Some(number(text)?)
+        .filter(|&x| x >= 0.0 && x.is_finite())
+        .ok_or_else(|| "must be non-negative and finite".to_string())
+}
+
+/// A tolerance relative to a range: above 0, below 1.
+pub fn fraction(text: &str) -> Result<f64, String> {
+    Some(number(text)?)
+        .filter(|&x| x > 0.0 && x < 1.0)
+        .ok_or_else(|| "must be positive and below 1".to_string())
+}
+
+/// A count of at least `min`.
+pub fn at_least(min: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync {
+    move |text| {
+        let count: usize = text.parse().map_err(|_| "not a whole number".to_string())?;
+        Some(count)
+            .filter(|&count| count >= min)
+            .ok_or_else(|| format!("must be at least {min}"))
+    }
+}
