@@ -1,17 +1,18 @@
-//! `nbm_model!`: compiles an n-BM descriptor (SPEC §7) into a specialized, allocation-free model.
+//! `nbm_model!`: compiles an n-BM descriptor (docs/model.md, "YAML schema") into a specialized,
+//! allocation-free model.
 //!
-//! The crate stays thin: `input` parses the macro tokens, `front` lowers either form (inline
-//! tokens or a YAML file) into nbm-core's descriptor and IR, `expand` emits the model, and
-//! `fallback` emits a stub next to the errors so user code does not drown in secondary errors.
-//! Use it through `nbm_runtime::nbm_model!`; generated code names only `::nbm_runtime` paths.
+//! A shim over nbm-codegen, which holds the code generator as a plain library: this crate only
+//! converts between `proc_macro` and `proc_macro2` tokens and tells the generator where descriptor
+//! paths start. Use it through `nbm_runtime::nbm_model!`; generated code names only
+//! `::nbm_runtime` paths.
 
-mod expand;
-mod fallback;
-mod front;
-mod input;
-mod values;
+use std::path::PathBuf;
 
 use proc_macro::TokenStream;
+
+/// Tests run the macro from a copied crate (trybuild); this variable, when set, replaces
+/// CARGO_MANIFEST_DIR as the base of descriptor paths.
+const MANIFEST_DIR_OVERRIDE: &str = "NBM_MANIFEST_DIR";
 
 /// Compiles a descriptor into a model struct implementing `nbm_runtime::Model<N>`.
 ///
@@ -21,10 +22,9 @@ use proc_macro::TokenStream;
 /// ```
 #[proc_macro]
 pub fn nbm_model(tokens: TokenStream) -> TokenStream {
-    let input = syn::parse_macro_input!(tokens as input::Input);
-    match front::lower(&input) {
-        Ok(model) => expand::expand(&input, &model),
-        Err(failure) => fallback::expand(&input, &failure),
-    }
-    .into()
+    let manifest_dir = std::env::var_os(MANIFEST_DIR_OVERRIDE)
+        .or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
+        .map(PathBuf::from)
+        .unwrap_or_default();
+    nbm_codegen::expand(tokens.into(), &manifest_dir).into()
 }

@@ -11,10 +11,6 @@ use syn::Error;
 
 use crate::input::{Inline, Input, Source, SpannedMatrix};
 
-/// Tests run the macro from a copied crate (trybuild); this variable, when set, replaces
-/// CARGO_MANIFEST_DIR as the base of descriptor paths.
-const MANIFEST_DIR_OVERRIDE: &str = "NBM_MANIFEST_DIR";
-
 pub struct Lowered {
     pub ir: Ir,
     /// The descriptor's own params, when they give every value.
@@ -28,12 +24,13 @@ pub struct Failure {
     pub file: Option<PathBuf>,
 }
 
-pub fn lower(input: &Input) -> Result<Lowered, Failure> {
+/// Lowers `input`; a descriptor file's path is relative to `manifest_dir`.
+pub fn lower(input: &Input, manifest_dir: &Path) -> Result<Lowered, Failure> {
     match &input.source {
         Source::Inline(inline) => {
             lower_inline(input, inline).map_err(|errors| Failure { errors, file: None })
         }
-        Source::File(path) => lower_file(path),
+        Source::File(path) => lower_file(path, manifest_dir),
     }
 }
 
@@ -79,7 +76,7 @@ fn site_span(error: &DescriptorError, de: &SpannedMatrix, inline: &Inline) -> Sp
     }
 }
 
-fn lower_file(literal: &syn::LitStr) -> Result<Lowered, Failure> {
+fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Failure> {
     let relative = literal.value();
     let fail = |message: String, file: Option<PathBuf>| Failure {
         errors: vec![Error::new(literal.span(), message)],
@@ -91,11 +88,7 @@ fn lower_file(literal: &syn::LitStr) -> Result<Lowered, Failure> {
             None,
         ));
     }
-    let base = std::env::var_os(MANIFEST_DIR_OVERRIDE)
-        .or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
-        .map(PathBuf::from)
-        .unwrap_or_default();
-    let path = base.join(&relative);
+    let path = manifest_dir.join(&relative);
     let source = match std::fs::read_to_string(&path) {
         Ok(source) => source,
         Err(e) => {

@@ -18,6 +18,8 @@ use quote::{format_ident, quote};
 use crate::front::Lowered;
 use crate::input::Input;
 
+mod values;
+
 /// `include_bytes!` of the descriptor file, so that cargo rebuilds the user crate when it changes.
 pub fn track_file(file: Option<&Path>) -> TokenStream {
     match file.and_then(Path::to_str) {
@@ -54,11 +56,11 @@ pub fn expand(input: &Input, model: &Lowered) -> TokenStream {
     });
     let new = constructor(ir, &params_name);
     let model_impl = Emitter::new(ir).model_impl(name);
-    let from_values = crate::values::from_values(ir, name, &params_name);
+    let from_values = values::from_values(ir, name, &params_name);
     let default = model
         .params
         .as_ref()
-        .map(|p| crate::values::default_impl(ir, &params_name, p));
+        .map(|p| values::default_impl(ir, &params_name, p));
     let params_doc =
         format!("Every parameter of [`{name}`], element by element in coordinate order (SPEC §3).");
     let model_doc = format!(
