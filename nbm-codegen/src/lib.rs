@@ -25,7 +25,7 @@ pub fn expand(tokens: TokenStream, manifest_dir: &Path) -> TokenStream {
         Err(error) => return error.to_compile_error(),
     };
     match front::lower(&input, manifest_dir) {
-        Ok(model) => emit::expand(&input, &model),
+        Ok(model) => emit::expand(&input.vis, &input.name, &model),
         Err(failure) => fallback::expand(&input, &failure),
     }
 }

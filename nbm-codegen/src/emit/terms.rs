@@ -1,0 +1,216 @@
+//! The pieces of expressions every method is made of: literals, sums and products, the model's
+//! parameters, the variables, and the kinematic factors with the bindings they need.
+
+use std::collections::BTreeSet;
+
+use nbm_core::ir::{Factor, Force, Inertial, Param, Row, Term, Var};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use super::Emitter;
+
+/// An index or a size, unsuffixed as a user would write it.
+pub fn index(i: usize) -> Literal {
+    Literal::usize_unsuffixed(i)
+}
+
+/// A signed sum `a - b + c` (`0.0` when empty).
+pub fn signed_sum(items: &[(bool, TokenStream)]) -> TokenStream {
+    let mut out = TokenStream::new();
+    for (k, (negative, item)) in items.iter().enumerate() {
+        out.extend(match (k, negative) {
+            (0, false) => quote! { #item },
+            (0, true) => quote! { -#item },
+            (_, false) => quote! { + #item },
+            (_, true) => quote! { - #item },
+        });
+    }
+    if out.is_empty() {
+        quote! { 0.0 }
+    } else {
+        out
+    }
+}
+
+/// A product of the non-unit factors (`1.0` when all are unit).
+pub fn product(parts: impl IntoIterator<Item = Option<TokenStream>>) -> TokenStream {
+    parts
+        .into_iter()
+        .flatten()
+        .reduce(|product, part| quote! { #product * #part })
+        .unwrap_or_else(|| quote! { 1.0 })
+}
+
+/// The cam of a kinematic factor.
+pub fn factor_cam(factor: Factor) -> Option<usize> {
+    match factor {
+        Factor::Lift(c) | Factor::Slope(c) | Factor::CurvatureRate(c) => Some(c),
+        Factor::One | Factor::Drive => None,
+    }
+}
+
+/// The cams of the follower rows among `rows`.
+pub fn follower_cams(rows: &[&Row]) -> BTreeSet<usize> {
+    rows.iter()
+        .filter_map(|row| match row.inertial {
+            Inertial::Follower { cam } => Some(cam),
+            Inertial::Plain => None,
+        })
+        .collect()
+}
+
+/// `camK`: the position function of cam K evaluated at its station's angle.
+pub fn cam(cam: usize) -> Ident {
+    format_ident!("cam{cam}")
+}
+
+/// `lift_accK`: the acceleration P̈ of cam K's lift.
+pub fn lift_acc(cam: usize) -> Ident {
+    format_ident!("lift_acc{cam}")
+}
+
+/// `drive`: the motor's torque and its partials at the motor's angle and speed.
+pub fn drive_binding() -> TokenStream {
+    quote! { let drive = self.drive.torque(t, q[0], qd[0]); }
+}
+
+/// `q[k]`, `qd[k]` or `qdd[k]` (nothing for a constant term).
+pub fn var(var: Var) -> Option<TokenStream> {
+    match var {
+        Var::Acc(k) => {
+            let k = index(k);
+            Some(quote! { qdd[#k] })
+        }
+        Var::Vel(k) => {
+            let k = index(k);
+            Some(quote! { qd[#k] })
+        }
+        Var::Pos(k) => {
+            let k = index(k);
+            Some(quote! { q[#k] })
+        }
+        Var::One => None,
+    }
+}
+
+impl Emitter<'_> {
+    /// The field of the model holding a parameter.
+    pub(super) fn param(&self, param: Param) -> TokenStream {
+        let (field, i) = match param {
+            Param::Inertia(k) => ("inertia", k),
+            Param::ShaftStiffness(s) => ("shaft_stiffness", s),
+            Param::ShaftDamping(s) => ("shaft_damping", s),
+            Param::ChainStiffness(i) => ("chain_stiffness", i),
+            Param::ChainDamping(i) => ("chain_damping", i),
+            Param::ClosingStiffness(i) => ("closing_stiffness", i),
+            Param::ClosingDamping(i) => ("closing_damping", i),
+            Param::ClosingForce(i) => ("closing_force", i),
+            Param::AdditionalStiffness(a) => ("additional_stiffness", a),
+            Param::AdditionalDamping(a) => ("additional_damping", a),
+            // K and B are stored by column (nalgebra's layout): entry (a, b) is `[b][a]`.
+            Param::BendingStiffness(a, b) => {
+                let (a, b) = (index(a), index(b));
+                return quote! { self.bending_stiffness[#b][#a] };
+            }
+            Param::BendingDamping(a, b) => {
+                let (a, b) = (index(a), index(b));
+                return quote! { self.bending_damping[#b][#a] };
+            }
+        };
+        let field = format_ident!("{field}");
+        let i = index(i);
+        quote! { self.#field[#i] }
+    }
+
+    /// The terms of a row, without those of the bending forces where the loop writes them.
+    pub(super) fn row_terms(&self, row: &Row) -> Vec<Term> {
+        if self.bending_loop.is_none() {
+            return self.ir.row_terms(row);
+        }
+        let unrolled = Row {
+            forces: row
+                .forces
+                .iter()
+                .filter(|usage| !matches!(usage.force, Force::Bending(_)))
+                .copied()
+                .collect(),
+            ..row.clone()
+        };
+        self.ir.row_terms(&unrolled)
+    }
+
+    /// The terms of `rows`, each with the coordinate of its row, row after row.
+    pub(super) fn terms_of(&self, rows: &[&Row]) -> Vec<(usize, Term)> {
+        rows.iter()
+            .flat_map(|row| self.row_terms(row).into_iter().map(|t| (row.coord, t)))
+            .collect()
+    }
+
+    /// The speed of cam `cam`'s station.
+    pub(super) fn cam_rate(&self, cam: usize) -> TokenStream {
+        let phi = index(self.ir.cam_coord(cam));
+        quote! { qd[#phi] }
+    }
+
+    /// A kinematic factor (nothing for a unit one).
+    pub(super) fn factor(&self, factor: Factor) -> Option<TokenStream> {
+        match factor {
+            Factor::One => None,
+            Factor::Lift(c) => {
+                let cam = cam(c);
+                Some(quote! { #cam.value })
+            }
+            Factor::Slope(c) => {
+                let cam = cam(c);
+                Some(quote! { #cam.d1 })
+            }
+            Factor::CurvatureRate(c) => {
+                let (cam, rate) = (cam(c), self.cam_rate(c));
+                Some(quote! { (#cam.d2 * #rate) })
+            }
+            Factor::Drive => Some(quote! { drive.value }),
+        }
+    }
+
+    /// The coefficient of a term's variable: its parameter times its kinematic factor.
+    pub(super) fn coefficient(&self, t: &Term) -> TokenStream {
+        product([t.param.map(|p| self.param(p)), self.factor(t.factor)])
+    }
+
+    /// Bindings `camK` for the cams in `cams`: each position function evaluated once per call.
+    pub(super) fn cam_bindings(&self, cams: &BTreeSet<usize>) -> TokenStream {
+        let bindings = cams.iter().map(|&c| {
+            let (ident, ci, phi) = (cam(c), index(c), index(self.ir.cam_coord(c)));
+            quote! { let #ident = self.cams[#ci].eval(q[#phi]); }
+        });
+        quote! { #(#bindings)* }
+    }
+
+    /// The bindings the kinematic factors of `terms` need: their cams, then the drive.
+    pub(super) fn factor_bindings<'t>(
+        &self,
+        terms: impl IntoIterator<Item = &'t Term>,
+    ) -> TokenStream {
+        let mut cams = BTreeSet::new();
+        let mut drive = false;
+        for t in terms {
+            cams.extend(factor_cam(t.factor));
+            drive |= t.factor == Factor::Drive;
+        }
+        let cams = self.cam_bindings(&cams);
+        let drive = drive.then(drive_binding);
+        quote! {
+            #cams
+            #drive
+        }
+    }
+
+    /// `lift_accK`, the acceleration P̈ of the lift of each cam in `cams`, from `qdd`.
+    pub(super) fn cam_accelerations(&self, cams: &BTreeSet<usize>) -> TokenStream {
+        let bindings = cams.iter().map(|&c| {
+            let (ident, pdd, phi) = (cam(c), lift_acc(c), index(self.ir.cam_coord(c)));
+            quote! { let #pdd = #ident.d1 * qdd[#phi] + #ident.d2 * qd[#phi] * qd[#phi]; }
+        });
+        quote! { #(#bindings)* }
+    }
+}
