@@ -88,7 +88,8 @@ impl Blocks {
     }
 }
 
-/// The first coordinate of a block of elements, whose coordinates are consecutive (SPEC §2.3).
+/// The first coordinate of a block of elements, whose coordinates are consecutive
+/// (docs/model.md, "Coordinates").
 fn first_coord(coords: impl IntoIterator<Item = usize>, after: usize) -> usize {
     let coords: Vec<usize> = coords.into_iter().collect();
     let first = coords.first().copied().unwrap_or(after);

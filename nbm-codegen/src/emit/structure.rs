@@ -40,8 +40,10 @@ pub fn params_struct(ir: &Ir, vis: &Visibility, name: &Ident, params_name: &Iden
     let bending_field = (!ir.layout.bendings.is_empty()).then(|| {
         quote! { pub bending: ::nbm_runtime::params::BendingParams<#b>, }
     });
-    let params_doc =
-        format!("Every parameter of [`{name}`], element by element in coordinate order (SPEC §3).");
+    let params_doc = format!(
+        "Every parameter of [`{name}`], element by element in coordinate order \
+         (docs/model.md, \"Parameters\")."
+    );
     quote! {
         #[doc = #params_doc]
         #[derive(Clone, Debug)]
@@ -103,7 +105,7 @@ pub fn constants(ir: &Ir) -> TokenStream {
     quote! {
         /// Degrees of freedom, N.
         pub const DOF: usize = #n;
-        /// Coordinate names in order (SPEC §2.3).
+        /// Coordinate names in order (docs/model.md, "Coordinates").
         pub const COORDINATES: [&'static str; #n] = [#(#coordinates),*];
         /// The symbolic model (element forces, residual, Mj, Mb, Mc, Feq) as plain text.
         pub const EQUATIONS_TEXT: &'static str = #text;
@@ -114,7 +116,8 @@ pub fn constants(ir: &Ir) -> TokenStream {
         /// The structure (DE and MVE) this model was compiled from, as YAML.
         pub const DESCRIPTOR: &'static str = #descriptor;
 
-        /// The branch (1-based) of each cam, in the order of `Model::cams` (SPEC §2.1).
+        /// The branch (1-based) of each cam, in the order of `Model::cams` (docs/model.md,
+        /// "Descriptor").
         pub const CAM_BRANCHES: [usize; #c] = [#(#cam_branches),*];
     }
 }
