@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use nbm_core::ir::Ir;
-use nbm_core::yaml::{self, ParamsState};
+use nbm_core::yaml::{self, ParamsState, SourceError};
 use nbm_core::{DescriptorError, ResolvedParams, Site};
 use proc_macro2::Span;
 use syn::Error;
@@ -98,14 +98,10 @@ fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Fai
             ))
         }
     };
-    match yaml::load(&source) {
-        Ok(loaded) => Ok(Lowered {
-            ir: Ir::new(loaded.layout),
-            params: match loaded.params {
-                ParamsState::Complete(params) => Some(params),
-                ParamsState::Absent | ParamsState::Incomplete(_) => None,
-            },
+    match lower_yaml(&source) {
+        Ok(lowered) => Ok(Lowered {
             file: Some(path),
+            ..lowered
         }),
         Err(errors) => Err(Failure {
             errors: errors
@@ -115,4 +111,17 @@ fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Fai
             file: Some(path),
         }),
     }
+}
+
+/// Lowers the source of a YAML descriptor (with no file to track).
+pub fn lower_yaml(source: &str) -> Result<Lowered, Vec<SourceError>> {
+    let loaded = yaml::load(source)?;
+    Ok(Lowered {
+        ir: Ir::new(loaded.layout),
+        params: match loaded.params {
+            ParamsState::Complete(params) => Some(params),
+            ParamsState::Absent | ParamsState::Incomplete(_) => None,
+        },
+        file: None,
+    })
 }
