@@ -4,16 +4,12 @@
 use std::path::{Path, PathBuf};
 
 use nbm_core::ir::Ir;
-use nbm_core::yaml::{self, ParamsState};
+use nbm_core::yaml::{self, ParamsState, SourceError};
 use nbm_core::{DescriptorError, ResolvedParams, Site};
 use proc_macro2::Span;
 use syn::Error;
 
 use crate::input::{Inline, Input, Source, SpannedMatrix};
-
-/// Tests run the macro from a copied crate (trybuild); this variable, when set, replaces
-/// CARGO_MANIFEST_DIR as the base of descriptor paths.
-const MANIFEST_DIR_OVERRIDE: &str = "NBM_MANIFEST_DIR";
 
 pub struct Lowered {
     pub ir: Ir,
@@ -28,12 +24,13 @@ pub struct Failure {
     pub file: Option<PathBuf>,
 }
 
-pub fn lower(input: &Input) -> Result<Lowered, Failure> {
+/// Lowers `input`; a descriptor file's path is relative to `manifest_dir`.
+pub fn lower(input: &Input, manifest_dir: &Path) -> Result<Lowered, Failure> {
     match &input.source {
         Source::Inline(inline) => {
             lower_inline(input, inline).map_err(|errors| Failure { errors, file: None })
         }
-        Source::File(path) => lower_file(path),
+        Source::File(path) => lower_file(path, manifest_dir),
     }
 }
 
@@ -79,7 +76,7 @@ fn site_span(error: &DescriptorError, de: &SpannedMatrix, inline: &Inline) -> Sp
     }
 }
 
-fn lower_file(literal: &syn::LitStr) -> Result<Lowered, Failure> {
+fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Failure> {
     let relative = literal.value();
     let fail = |message: String, file: Option<PathBuf>| Failure {
         errors: vec![Error::new(literal.span(), message)],
@@ -91,11 +88,7 @@ fn lower_file(literal: &syn::LitStr) -> Result<Lowered, Failure> {
             None,
         ));
     }
-    let base = std::env::var_os(MANIFEST_DIR_OVERRIDE)
-        .or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
-        .map(PathBuf::from)
-        .unwrap_or_default();
-    let path = base.join(&relative);
+    let path = manifest_dir.join(&relative);
     let source = match std::fs::read_to_string(&path) {
         Ok(source) => source,
         Err(e) => {
@@ -105,14 +98,10 @@ fn lower_file(literal: &syn::LitStr) -> Result<Lowered, Failure> {
             ))
         }
     };
-    match yaml::load(&source) {
-        Ok(loaded) => Ok(Lowered {
-            ir: Ir::new(loaded.layout),
-            params: match loaded.params {
-                ParamsState::Complete(params) => Some(params),
-                ParamsState::Absent | ParamsState::Incomplete(_) => None,
-            },
+    match lower_yaml(&source) {
+        Ok(lowered) => Ok(Lowered {
             file: Some(path),
+            ..lowered
         }),
         Err(errors) => Err(Failure {
             errors: errors
@@ -122,4 +111,17 @@ fn lower_file(literal: &syn::LitStr) -> Result<Lowered, Failure> {
             file: Some(path),
         }),
     }
+}
+
+/// Lowers the source of a YAML descriptor (with no file to track).
+pub fn lower_yaml(source: &str) -> Result<Lowered, Vec<SourceError>> {
+    let loaded = yaml::load(source)?;
+    Ok(Lowered {
+        ir: Ir::new(loaded.layout),
+        params: match loaded.params {
+            ParamsState::Complete(params) => Some(params),
+            ParamsState::Absent | ParamsState::Incomplete(_) => None,
+        },
+        file: None,
+    })
 }
