@@ -49,10 +49,13 @@ fn a_no_std_crate_builds_with_the_macro_and_runtime() {
         .filter(|l| l.contains("feature \"std\""))
         .collect();
     assert!(with_std.is_empty(), "std is enabled by: {with_std:?}");
-    assert!(
-        !tree.contains("nbm-core"),
-        "nbm-core (std only) is linked:\n{tree}"
-    );
+    // nbm-core is linked for its parameter records only: none of its descriptor machinery.
+    for std_only in ["serde", "yaml"] {
+        assert!(
+            !tree.contains(std_only),
+            "{std_only} (nbm-core's std part) is linked:\n{tree}"
+        );
+    }
 }
 
 #[test]

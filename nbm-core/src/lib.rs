@@ -5,16 +5,37 @@
 //! `params` (the `params` schema → [`ResolvedParams`]) → `ir` (the equations as sparse terms) →
 //! `symbolic` (plain text and LaTeX). The macro and the runtime's `DynamicModel` both start from
 //! here, so the rules and the equations exist once.
+//!
+//! [`values`] holds the parameter records, the one definition of every element's parameters;
+//! without the `std` feature it is all there is (with the cam laws and the beam it names), for the
+//! no_std runtime.
+#![cfg_attr(not(feature = "std"), no_std)]
 
-pub mod descriptor;
-pub mod ir;
-pub mod layout;
-pub mod params;
-pub mod symbolic;
-pub mod validate;
+extern crate alloc;
+
+pub mod beam;
+pub mod law;
+#[cfg(feature = "tokens")]
+pub mod literal;
 pub mod values;
+
+#[cfg(feature = "std")]
+pub mod descriptor;
+#[cfg(feature = "std")]
+pub mod ir;
+#[cfg(feature = "std")]
+pub mod layout;
+#[cfg(feature = "std")]
+pub mod params;
+#[cfg(feature = "std")]
+pub mod symbolic;
+#[cfg(feature = "std")]
+pub mod validate;
+#[cfg(feature = "std")]
 pub mod yaml;
 
+#[cfg(feature = "std")]
 pub use descriptor::{Descriptor, DescriptorError, Site};
+#[cfg(feature = "std")]
 pub use layout::{BranchLayout, Layout};
 pub use values::ResolvedParams;

@@ -1,4 +1,4 @@
-//! The `params` schema of SPEC §7 (serde types) and its resolution into [`ResolvedParams`].
+//! The `params` schema of docs/model.md, "YAML schema" (serde types) and its resolution into [`ResolvedParams`].
 //!
 //! The schema types mirror the YAML as written: every value is optional, so that a value left
 //! unset is reported by [`resolve`] as *missing* (naming the element) rather than failing to parse,
@@ -17,15 +17,16 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::marker::PhantomData;
 
+use nalgebra::DMatrix;
 use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
 use serde::de::{self, Deserialize, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
 
 use crate::descriptor::{DescriptorError, Site};
 use crate::layout::Layout;
 use crate::values::{
-    AdditionalValues, BendingStationValues, BendingValues, CamValues, ClosingValues, DampingValue,
-    DriveValue, LawName, MainValues, MotorValues, PositionValue, ResolvedParams, SegmentValue,
-    ShaftValue, StationValues, SupportKindValue, SupportValue,
+    AdditionalParams, Beam, BendingParams, BendingStation, CamParams, ClosingParams, Damping,
+    Drive, Law, MainParams, MotorParams, PositionLaw, ResolvedParams, Segment, Shaft,
+    StationParams, Support, SupportKind,
 };
 
 /// The `params` mapping as written.
@@ -255,7 +256,7 @@ pub struct DwellSpec {
     expecting = "a `rise` mapping (keys `law`, `angle` or `angle_deg`, `lift`)"
 )]
 pub struct RiseSpec {
-    /// A name of [`LawName::as_str`].
+    /// A name of [`Law::as_str`].
     pub law: Option<String>,
     pub angle: Option<f64>,
     pub angle_deg: Option<f64>,
@@ -543,11 +544,11 @@ impl<'a> Resolver<'a> {
         &mut self,
         layers: &Layers<'a, T>,
         pair: impl Fn(&'a T) -> (Option<f64>, Option<f64>),
-    ) -> Option<DampingValue> {
+    ) -> Option<Damping> {
         for (entry, path) in &layers.found {
             match pair(*entry) {
-                (Some(zeta), None) => return Some(DampingValue::Zeta(zeta)),
-                (None, Some(b)) => return Some(DampingValue::Coefficient(b)),
+                (Some(zeta), None) => return Some(Damping::Zeta(zeta)),
+                (None, Some(b)) => return Some(Damping::Coefficient(b)),
                 (Some(_), Some(_)) => {
                     self.invalid(
                         join(path, &["b"]),
@@ -562,7 +563,7 @@ impl<'a> Resolver<'a> {
                 (None, None) => {}
             }
         }
-        Some(DampingValue::Zeta(0.0))
+        Some(Damping::Zeta(0.0))
     }
 
     /// `key` in radians or `key_deg` in degrees, not both (a conflict names no element, as in
@@ -697,7 +698,7 @@ impl<'a> Resolver<'a> {
         }
     }
 
-    fn motor(&mut self) -> Option<MotorValues> {
+    fn motor(&mut self) -> Option<MotorParams> {
         const ELEMENT: &str = "phi0 (motor)";
         let motor = self.spec.motor.as_ref();
         let inertia = self.need(
@@ -711,7 +712,7 @@ impl<'a> Resolver<'a> {
             Some(DriveSpec {
                 constant: Some(torque),
                 linear: None,
-            }) => Some(DriveValue::Constant(*torque)),
+            }) => Some(Drive::Constant(*torque)),
             Some(DriveSpec {
                 constant: None,
                 linear: Some(linear),
@@ -728,7 +729,7 @@ impl<'a> Resolver<'a> {
                 let torque = key(self, linear.torque, "torque");
                 let speed = key(self, linear.speed, "speed");
                 let slope = key(self, linear.slope, "slope");
-                Some(DriveValue::Linear {
+                Some(Drive::Linear {
                     torque: torque?,
                     speed: speed?,
                     slope: slope?,
@@ -757,7 +758,7 @@ impl<'a> Resolver<'a> {
                 None
             }
         };
-        Some(MotorValues {
+        Some(MotorParams {
             inertia: inertia?,
             drive: drive?,
         })
@@ -770,7 +771,7 @@ impl<'a> Resolver<'a> {
             .map_or("?", String::as_str)
     }
 
-    fn station(&mut self, branch: usize, index: usize, coord: usize) -> Option<StationValues> {
+    fn station(&mut self, branch: usize, index: usize, coord: usize) -> Option<StationParams> {
         let element = format!(
             "{} (branch {branch}, station {index})",
             self.coordinate(coord)
@@ -779,14 +780,14 @@ impl<'a> Resolver<'a> {
         let inertia = self.required(&layers, &element, "inertia", |s| s.inertia);
         let stiffness = self.required(&layers, &element, "stiffness", |s| s.stiffness);
         let damping = self.damping(&layers, |s| (s.zeta, s.b));
-        Some(StationValues {
+        Some(StationParams {
             inertia: inertia?,
             stiffness: stiffness?,
             damping: damping?,
         })
     }
 
-    fn main(&mut self, branch: usize, index: usize, coord: usize) -> Option<MainValues> {
+    fn main(&mut self, branch: usize, index: usize, coord: usize) -> Option<MainParams> {
         let element = format!(
             "{} (branch {branch}, main mass {index})",
             self.coordinate(coord)
@@ -811,22 +812,22 @@ impl<'a> Resolver<'a> {
             label: "closing.",
         };
         let closing = if closing.is_empty() {
-            Some(ClosingValues {
+            Some(ClosingParams {
                 stiffness: 0.0,
-                damping: DampingValue::Zeta(0.0),
+                damping: Damping::Zeta(0.0),
                 force: 0.0,
             })
         } else {
             let stiffness = self.required(&closing, &element, "stiffness", |c| c.stiffness);
             let damping = self.damping(&closing, |c| (c.zeta, c.b));
             let force = closing.get(|c| c.force).unwrap_or(0.0);
-            Some(ClosingValues {
+            Some(ClosingParams {
                 stiffness: stiffness?,
                 damping: damping?,
                 force,
             })
         };
-        Some(MainValues {
+        Some(MainParams {
             mass: mass?,
             stiffness: stiffness?,
             damping: damping?,
@@ -839,7 +840,7 @@ impl<'a> Resolver<'a> {
         branch: usize,
         index: usize,
         coord: usize,
-    ) -> Option<AdditionalValues> {
+    ) -> Option<AdditionalParams> {
         let element = format!(
             "{} (branch {branch}, additional mass {index})",
             self.coordinate(coord)
@@ -848,14 +849,14 @@ impl<'a> Resolver<'a> {
         let mass = self.required(&layers, &element, "mass", |a| a.mass);
         let stiffness = self.required(&layers, &element, "stiffness", |a| a.stiffness);
         let damping = self.damping(&layers, |a| (a.zeta, a.b));
-        Some(AdditionalValues {
+        Some(AdditionalParams {
             mass: mass?,
             stiffness: stiffness?,
             damping: damping?,
         })
     }
 
-    fn cam(&mut self, branch: usize) -> Option<CamValues> {
+    fn cam(&mut self, branch: usize) -> Option<CamParams> {
         let default_path = join(&[], &["branch", "cam"]);
         let sources = [
             (
@@ -898,14 +899,14 @@ impl<'a> Resolver<'a> {
             Angle::Given(phase) => Some(phase),
             Angle::Absent | Angle::Invalid => None,
         };
-        Some(CamValues {
+        Some(CamParams {
             position: position?,
             phase: phase?,
         })
     }
 
     /// The position function of a cam mapping that names at least one.
-    fn position(&mut self, cam: &CamSpec, path: &[String]) -> Option<PositionValue> {
+    fn position(&mut self, cam: &CamSpec, path: &[String]) -> Option<PositionLaw> {
         let laws = laws_of(cam);
         if let [first, second, ..] = laws[..] {
             self.invalid(
@@ -926,13 +927,13 @@ impl<'a> Resolver<'a> {
             return segments
                 .into_iter()
                 .collect::<Option<_>>()
-                .map(PositionValue::Profile);
+                .map(PositionLaw::Profile);
         }
         if let Some(table) = &cam.table {
-            return Some(PositionValue::Table(table.clone()));
+            return Some(PositionLaw::Table(table.clone()));
         }
         if let Some(fourier) = &cam.fourier {
-            return Some(PositionValue::Fourier {
+            return Some(PositionLaw::Fourier {
                 a0: fourier.a0.unwrap_or(0.0),
                 a: fourier.a.clone(),
                 b: fourier.b.clone(),
@@ -945,10 +946,10 @@ impl<'a> Resolver<'a> {
             "linear cam",
             "ratio",
         );
-        Some(PositionValue::Linear { ratio: ratio? })
+        Some(PositionLaw::Linear { ratio: ratio? })
     }
 
-    fn segment(&mut self, segment: &SegmentSpec, path: &Path, k: usize) -> Option<SegmentValue> {
+    fn segment(&mut self, segment: &SegmentSpec, path: &Path, k: usize) -> Option<Segment> {
         let label = format!("cam profile segment {}", k + 1);
         let kinds: Vec<&str> = [
             ("dwell", segment.dwell.is_some()),
@@ -988,12 +989,12 @@ impl<'a> Resolver<'a> {
         };
         if let Some(dwell) = &segment.dwell {
             let angle = angle(self, dwell.angle, dwell.angle_deg)?;
-            Some(SegmentValue::Dwell { angle })
+            Some(Segment::Dwell { angle })
         } else if let Some(rise) = &segment.rise {
             let law = self.law(rise.law.as_deref(), &path, &element);
             let angle = angle(self, rise.angle, rise.angle_deg);
             let lift = self.need(rise.lift, join(&path, &["lift"]), &element, "lift");
-            Some(SegmentValue::Rise {
+            Some(Segment::Rise {
                 law: law?,
                 angle: angle?,
                 lift: lift?,
@@ -1002,22 +1003,22 @@ impl<'a> Resolver<'a> {
             let back = segment.r#return.as_ref()?;
             let law = self.law(back.law.as_deref(), &path, &element);
             let angle = angle(self, back.angle, back.angle_deg);
-            Some(SegmentValue::Return {
+            Some(Segment::Return {
                 law: law?,
                 angle: angle?,
             })
         }
     }
 
-    fn law(&mut self, name: Option<&str>, path: &[String], element: &str) -> Option<LawName> {
+    fn law(&mut self, name: Option<&str>, path: &[String], element: &str) -> Option<Law> {
         let path = join(path, &["law"]);
         let Some(name) = name else {
             self.missing(path, format!("{element}: `law` is not given"));
             return None;
         };
-        let law = LawName::ALL.into_iter().find(|law| law.as_str() == name);
+        let law = Law::ALL.into_iter().find(|law| law.as_str() == name);
         if law.is_none() {
-            let names: Vec<&str> = LawName::ALL.iter().map(|law| law.as_str()).collect();
+            let names: Vec<&str> = Law::ALL.iter().map(|law| law.as_str()).collect();
             self.invalid(
                 path,
                 format!(
@@ -1030,7 +1031,7 @@ impl<'a> Resolver<'a> {
     }
 
     /// `Some(None)` without bending; `None` when a bending value is missing or invalid.
-    fn bending(&mut self) -> Option<Option<BendingValues>> {
+    fn bending(&mut self) -> Option<Option<BendingParams<Vec<BendingStation>>>> {
         const ELEMENT: &str = "bending (S4)";
         let base = join(&[], &["bending"]);
         let spec = self.spec.bending.as_ref();
@@ -1124,16 +1125,16 @@ impl<'a> Resolver<'a> {
         let stations = at?
             .into_iter()
             .zip(masses?)
-            .map(|(at, mass)| BendingStationValues { mass, at })
+            .map(|(at, mass)| BendingStation { mass, at })
             .collect();
-        Some(Some(BendingValues {
+        Some(Some(BendingParams {
             zeta: spec.zeta.unwrap_or(0.0),
             stations,
             shaft: shaft?,
         }))
     }
 
-    fn beam(&mut self, beam: &BeamSpec, path: &[String]) -> Option<ShaftValue> {
+    fn beam(&mut self, beam: &BeamSpec, path: &[String]) -> Option<Shaft> {
         const ELEMENT: &str = "bending (S4) beam";
         let length = self.need(beam.length, join(path, &["length"]), ELEMENT, "length");
         let ei = self.need(beam.ei, join(path, &["EI"]), ELEMENT, "EI");
@@ -1152,25 +1153,20 @@ impl<'a> Resolver<'a> {
                 resolved.into_iter().collect::<Option<Vec<_>>>()
             }
         };
-        Some(ShaftValue::Beam {
+        Some(Shaft::Beam(Beam {
             length: length?,
             ei: ei?,
             supports: supports?,
-        })
+        }))
     }
 
-    fn support(
-        &mut self,
-        support: &SupportSpec,
-        path: &[String],
-        k: usize,
-    ) -> Option<SupportValue> {
+    fn support(&mut self, support: &SupportSpec, path: &[String], k: usize) -> Option<Support> {
         let element = format!("bending (S4) beam support {}", k + 1);
         let at = self.need(support.at, join(path, &["at"]), &element, "at");
         let kind_path = join(path, &["kind"]);
         let kind = match support.kind.as_deref() {
-            Some("pinned") => Some(SupportKindValue::Pinned),
-            Some("clamped") => Some(SupportKindValue::Clamped),
+            Some("pinned") => Some(SupportKind::Pinned),
+            Some("clamped") => Some(SupportKind::Clamped),
             Some(other) => {
                 self.invalid(
                     kind_path,
@@ -1183,18 +1179,13 @@ impl<'a> Resolver<'a> {
                 None
             }
         };
-        Some(SupportValue {
+        Some(Support {
             at: at?,
             kind: kind?,
         })
     }
 
-    fn flexibility(
-        &mut self,
-        alpha: &[Vec<f64>],
-        path: &[String],
-        count: usize,
-    ) -> Option<ShaftValue> {
+    fn flexibility(&mut self, alpha: &[Vec<f64>], path: &[String], count: usize) -> Option<Shaft> {
         if alpha.len() != count {
             self.invalid(
                 path.to_vec(),
@@ -1220,7 +1211,7 @@ impl<'a> Resolver<'a> {
                 );
             }
         }
-        ok.then(|| ShaftValue::Flexibility(alpha.to_vec()))
+        ok.then(|| Shaft::Flexibility(DMatrix::from_row_slice(count, count, &alpha.concat())))
     }
 }
 
@@ -1309,12 +1300,12 @@ mod tests {
         let resolved = resolve(&complete(), &two_branches()).unwrap();
         let masses: Vec<f64> = resolved.mains.iter().map(|m| m.mass).collect();
         assert_eq!(masses, [0.3, 0.2, 0.2, 0.3]);
-        assert_eq!(resolved.mains[0].damping, DampingValue::Zeta(0.0));
+        assert_eq!(resolved.mains[0].damping, Damping::Zeta(0.0));
         assert_eq!(
             resolved.mains[0].closing,
-            ClosingValues {
+            ClosingParams {
                 stiffness: 0.0,
-                damping: DampingValue::Zeta(0.0),
+                damping: Damping::Zeta(0.0),
                 force: 0.0
             }
         );
@@ -1363,25 +1354,25 @@ mod tests {
         );
         let resolved = resolve(&spec, &two_branches()).unwrap();
         let main = &resolved.mains;
-        assert_eq!(main[0].damping, DampingValue::Zeta(0.05));
+        assert_eq!(main[0].damping, Damping::Zeta(0.05));
         // The override's `b` replaces the default's damping, its closing force only the force.
         for m in &main[1..3] {
             assert_eq!(m.mass, 0.2);
-            assert_eq!(m.damping, DampingValue::Coefficient(7.0));
+            assert_eq!(m.damping, Damping::Coefficient(7.0));
             assert_eq!(m.closing.stiffness, 2.0e4);
-            assert_eq!(m.closing.damping, DampingValue::Zeta(0.02));
+            assert_eq!(m.closing.damping, Damping::Zeta(0.02));
             assert_eq!(m.closing.force, 100.0);
         }
         assert_eq!(main[3].closing.force, 0.0);
         // A phase keeps the default's law; a law replaces it.
         assert_eq!(
             resolved.cams[0].position,
-            PositionValue::Linear { ratio: 0.5 }
+            PositionLaw::Linear { ratio: 0.5 }
         );
         assert!((resolved.cams[0].phase - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         assert_eq!(
             resolved.cams[1].position,
-            PositionValue::Linear { ratio: 2.0 }
+            PositionLaw::Linear { ratio: 2.0 }
         );
     }
 
@@ -1502,8 +1493,8 @@ mod tests {
         assert_eq!(
             bending.stations,
             [
-                BendingStationValues { mass: 1.0, at: 0.5 },
-                BendingStationValues { mass: 1.0, at: 1.0 }
+                BendingStation { mass: 1.0, at: 0.5 },
+                BendingStation { mass: 1.0, at: 1.0 }
             ]
         );
 

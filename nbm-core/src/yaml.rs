@@ -577,7 +577,7 @@ fn sorted(mut errors: Vec<SourceError>) -> Vec<SourceError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::values::{DampingValue, PositionValue};
+    use crate::values::{Damping, PositionLaw};
 
     /// Every error of `load`, as `line:column: message`.
     fn errors(src: &str) -> Vec<String> {
@@ -831,11 +831,8 @@ params:
         assert_eq!(masses, [0.3, 0.2, 0.2, 0.5]);
         assert_eq!(stiffnesses, [5.0e6, 4.0e6, 4.0e6, 5.0e6]);
         assert_eq!(forces, [0.0, 300.0, 300.0, 0.0]);
-        assert_eq!(params.stations[0].damping, DampingValue::Coefficient(3.0));
-        assert_eq!(
-            params.cams[0].position,
-            PositionValue::Linear { ratio: 1.0 }
-        );
+        assert_eq!(params.stations[0].damping, Damping::Coefficient(3.0));
+        assert_eq!(params.cams[0].position, PositionLaw::Linear { ratio: 1.0 });
         assert_eq!(params.cams[0].phase, 0.0);
         assert!((params.cams[1].phase - std::f64::consts::PI).abs() < 1e-15);
     }
@@ -902,12 +899,12 @@ params:
         let table = complete(&cam("{ table: [0, 0.01, 0.005] }"));
         assert_eq!(
             table.cams[0].position,
-            PositionValue::Table(vec![0.0, 0.01, 0.005])
+            PositionLaw::Table(vec![0.0, 0.01, 0.005])
         );
         let fourier = complete(&cam("{ fourier: { a: [0.01] } }"));
         assert_eq!(
             fourier.cams[1].position,
-            PositionValue::Fourier {
+            PositionLaw::Fourier {
                 a0: 0.0,
                 a: vec![0.01],
                 b: vec![]

@@ -2,9 +2,7 @@
 
 use std::f64::consts::PI;
 
-use nbm_core::values::{
-    DampingValue, DriveValue, LawName, PositionValue, SegmentValue, ShaftValue,
-};
+use nbm_core::values::{Beam, Damping, Drive, Law, PositionLaw, Segment, Shaft};
 use nbm_core::yaml::{load, load_params, ParamsState};
 
 /// The 16-BM as first specified, a fixed fixture whose line numbers the tests rely on (the
@@ -62,7 +60,7 @@ fn camshaft16_has_65_dof_and_complete_params() {
     assert_eq!(params.motor.inertia, 0.8);
     assert_eq!(
         params.motor.drive,
-        DriveValue::Linear {
+        Drive::Linear {
             torque: 45.0,
             speed: 62.832,
             slope: 10.0
@@ -76,27 +74,27 @@ fn camshaft16_has_65_dof_and_complete_params() {
     assert!((params.cams[15].phase - 337.5f64.to_radians()).abs() < 1e-15);
     assert_eq!(
         params.cams[0].position,
-        PositionValue::Profile(vec![
-            SegmentValue::Rise {
-                law: LawName::Cycloidal,
+        PositionLaw::Profile(vec![
+            Segment::Rise {
+                law: Law::Cycloidal,
                 angle: 80f64.to_radians(),
                 lift: 0.010
             },
-            SegmentValue::Dwell {
+            Segment::Dwell {
                 angle: 40f64.to_radians()
             },
-            SegmentValue::Return {
-                law: LawName::Cycloidal,
+            Segment::Return {
+                law: Law::Cycloidal,
                 angle: 80f64.to_radians()
             },
-            SegmentValue::Dwell {
+            Segment::Dwell {
                 angle: 160f64.to_radians()
             },
         ])
     );
     let main = params.mains[7];
     assert_eq!(main.mass, 0.35);
-    assert_eq!(main.damping, DampingValue::Zeta(0.05));
+    assert_eq!(main.damping, Damping::Zeta(0.05));
     assert_eq!(main.closing.force, 280.0);
     assert_eq!(main.closing.stiffness, 2.5e4);
     assert_eq!(params.additionals[3].mass, 0.12);
@@ -106,11 +104,11 @@ fn camshaft16_has_65_dof_and_complete_params() {
     assert_eq!(bending.stations.len(), 16);
     assert!(bending.stations.iter().all(|s| s.mass == 1.1));
     assert_eq!(bending.stations[15].at, 1.6);
-    let ShaftValue::Beam {
+    let Shaft::Beam(Beam {
         length,
         ei,
         supports,
-    } = &bending.shaft
+    }) = &bending.shaft
     else {
         panic!("{:?}", bending.shaft);
     };

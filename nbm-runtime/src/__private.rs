@@ -1,16 +1,11 @@
 //! What generated code reaches the runtime through. Not a public API: it changes with the macro.
 
 pub use alloc::vec::Vec;
+pub use nbm_core::values;
 
-use crate::drive::Drive;
-use crate::params::ParamError;
 pub use crate::params::{
-    bending, cam, damping_coefficient, finite, non_negative, positive, Bending,
+    bending, cam, damping_coefficient, finite, non_negative, positive, validate_drive, Bending,
 };
-
-pub fn validate_drive(drive: &Drive, element: &str) -> Result<(), ParamError> {
-    drive.validate(element)
-}
 
 #[cfg(feature = "std")]
 pub use crate::load::{array, bending_params, load_params, resolve_params};

@@ -19,10 +19,7 @@ use nbm_core::Layout;
 use crate::drive::{Drive, Torque};
 use crate::load::LoadError;
 use crate::model::{DynamicJacobians, DynamicMatrices, System};
-use crate::params::{
-    self, AdditionalParams, BendingStation, CamParams, MainParams, MotorParams, ParamError, Shaft,
-    StationParams,
-};
+use crate::params::{self, validate_drive, ParamError};
 use crate::position::{Cam, Lift};
 
 /// One force of a row: sign, index into the model's forces, and the cam it acts through.
@@ -113,8 +110,8 @@ impl DynamicModel {
             }
         }
 
-        let motor = MotorParams::from(&values.motor);
-        motor.drive.validate("phi0")?;
+        let motor = &values.motor;
+        validate_drive(&motor.drive, "phi0")?;
         let mut inertia = vec![params::positive(motor.inertia, "phi0", "inertia")?];
         for (station, v) in l.stations.iter().zip(&values.stations) {
             inertia.push(params::positive(v.inertia, name(station.coord), "inertia")?);
@@ -140,11 +137,9 @@ impl DynamicModel {
                     bending.stations.len(),
                 ));
             }
-            let stations: Vec<BendingStation> =
-                bending.stations.iter().map(BendingStation::from).collect();
-            let shaft = Shaft::try_from(&bending.shaft)?;
             let names: Vec<&str> = l.bendings.iter().map(|w| name(w.coord)).collect();
-            let matrices = params::bending_matrices(&stations, &shaft, bending.zeta, &names)?;
+            let matrices =
+                params::bending_matrices(&bending.stations, &bending.shaft, bending.zeta, &names)?;
             inertia.extend(&matrices.masses);
             bending_stiffness = matrices.stiffness;
             bending_damping = matrices.damping;
@@ -161,13 +156,11 @@ impl DynamicModel {
         };
         let plain = ("stiffness", "damping");
         let mut shaft = Vec::new();
-        for (station, v) in l.stations.iter().zip(&values.stations) {
-            let p = StationParams::from(v);
+        for (station, p) in l.stations.iter().zip(&values.stations) {
             shaft.push(spring(p.stiffness, p.damping, station.coord, plain)?);
         }
         let (mut chain, mut closing) = (Vec::new(), Vec::new());
-        for (main, v) in l.mains.iter().zip(&values.mains) {
-            let p = MainParams::from(v);
+        for (main, p) in l.mains.iter().zip(&values.mains) {
             chain.push(spring(p.stiffness, p.damping, main.coord, plain)?);
             let labels = ("closing.stiffness", "closing.damping");
             let (c, b) = spring(p.closing.stiffness, p.closing.damping, main.coord, labels)?;
@@ -175,16 +168,12 @@ impl DynamicModel {
             closing.push((c, b, g));
         }
         let mut additional = Vec::new();
-        for (a, v) in l.additionals.iter().zip(&values.additionals) {
-            let p = AdditionalParams::from(v);
+        for (a, p) in l.additionals.iter().zip(&values.additionals) {
             additional.push(spring(p.stiffness, p.damping, a.coord, plain)?);
         }
         let mut cams = Vec::new();
-        for (cam, v) in l.cams.iter().zip(&values.cams) {
-            cams.push(params::cam(
-                &CamParams::from(v),
-                &format!("cam{}", cam.branch),
-            )?);
+        for (cam, p) in l.cams.iter().zip(&values.cams) {
+            cams.push(params::cam(p, &format!("cam{}", cam.branch))?);
         }
 
         let forces = ir.forces();
@@ -224,7 +213,7 @@ impl DynamicModel {
             cams,
             cam_branches,
             contacts,
-            drive: motor.drive,
+            drive: motor.drive.clone(),
             forces,
             force_terms,
             row_forces,
@@ -238,7 +227,7 @@ impl DynamicModel {
         self.ir.dof()
     }
 
-    /// Coordinate names in order (SPEC §2.3).
+    /// Coordinate names in order (docs/model.md, "Coordinates").
     pub fn coordinates(&self) -> &[String] {
         &self.ir.layout.coordinates
     }
@@ -511,7 +500,7 @@ impl DynamicModel {
         }
     }
 
-    /// Total mechanical energy (kinetic plus potential, SPEC §4).
+    /// Total mechanical energy (kinetic plus potential; docs/model.md, "Energy").
     pub fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         let k = self.kinematics(0.0, q, qd);
         let l = &self.ir.layout;

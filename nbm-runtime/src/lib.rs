@@ -9,7 +9,8 @@ extern crate alloc;
 extern crate std;
 
 pub mod analysis;
-pub mod beam;
+/// Shaft bending: influence coefficients of a beam on supports, and modal damping.
+pub use nbm_core::beam;
 pub mod drive;
 #[cfg(feature = "std")]
 mod dynamic;

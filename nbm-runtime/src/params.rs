@@ -1,88 +1,24 @@
-//! Parameter records (plain data, what users fill in) and their validation (SPEC §3).
+//! Parameter records (plain data, what users fill in: nbm-core's, re-exported) and their
+//! validation (docs/model.md, "Parameters").
 //!
 //! Validation never panics: every unusable value comes back as a [`ParamError`] naming the
 //! element by its coordinate and the parameter. The helpers allocate only to build an error.
 
-use crate::beam::{modal_damping, Beam, BeamError};
+use crate::beam::{modal_damping, BeamError};
 use crate::drive::Drive;
-use crate::position::{Cam, PositionLaw, ProfileError};
+use crate::position::{Cam, ProfileError};
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 use core::fmt;
 use nalgebra::{DMatrix, SMatrix};
 
-/// How an element's damping is given: a damping factor ζ or the coefficient b itself.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Damping {
-    Zeta(f64),
-    Coefficient(f64),
-}
+pub use nbm_core::values::{
+    AdditionalParams, BendingStation, CamParams, ClosingParams, Damping, MainParams, MotorParams,
+    Shaft, StationParams,
+};
 
-#[derive(Clone, Debug)]
-pub struct MotorParams {
-    pub inertia: f64,
-    pub drive: Drive,
-}
-
-/// An S1 station and the shaft segment leading into it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StationParams {
-    pub inertia: f64,
-    pub stiffness: f64,
-    pub damping: Damping,
-}
-
-#[derive(Clone, Debug)]
-pub struct CamParams {
-    pub position: PositionLaw,
-    pub phase: f64,
-}
-
-/// The closing spring of a main mass: stiffness c′, damping, constant force g.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ClosingParams {
-    pub stiffness: f64,
-    pub damping: Damping,
-    pub force: f64,
-}
-
-/// An S2 main mass, the chain element leading to it and its closing spring.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MainParams {
-    pub mass: f64,
-    pub stiffness: f64,
-    pub damping: Damping,
-    pub closing: ClosingParams,
-}
-
-/// An S3 additional mass and the element leading to it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AdditionalParams {
-    pub mass: f64,
-    pub stiffness: f64,
-    pub damping: Damping,
-}
-
-/// An S4 bending station: its mass and its position along the shaft.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BendingStation {
-    pub mass: f64,
-    pub at: f64,
-}
-
-/// The shaft's flexibility: the matrix α [m/N] itself, or a beam to compute it from.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Shaft {
-    Flexibility(DMatrix<f64>),
-    Beam(Beam),
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct BendingParams<const B: usize> {
-    pub zeta: f64,
-    pub stations: [BendingStation; B],
-    pub shaft: Shaft,
-}
+/// The bending subsystem of a model with B bending stations.
+pub type BendingParams<const B: usize> = nbm_core::values::BendingParams<[BendingStation; B]>;
 
 /// What is wrong with a parameter.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,23 +166,21 @@ pub fn damping_coefficient(
     }
 }
 
-impl Drive {
-    /// Every number of the drive is finite (user drives are taken as they are).
-    pub fn validate(&self, element: &str) -> Result<(), ParamError> {
-        match *self {
-            Drive::Constant(torque) => finite(torque, element, "drive").map(drop),
-            Drive::Linear {
-                torque,
-                speed,
-                slope,
-            } => {
-                finite(torque, element, "drive.torque")?;
-                finite(speed, element, "drive.speed")?;
-                finite(slope, element, "drive.slope")?;
-                Ok(())
-            }
-            Drive::User(_) => Ok(()),
+/// Every number of the drive is finite (user drives are taken as they are).
+pub fn validate_drive(drive: &Drive, element: &str) -> Result<(), ParamError> {
+    match *drive {
+        Drive::Constant(torque) => finite(torque, element, "drive").map(drop),
+        Drive::Linear {
+            torque,
+            speed,
+            slope,
+        } => {
+            finite(torque, element, "drive.torque")?;
+            finite(speed, element, "drive.speed")?;
+            finite(slope, element, "drive.slope")?;
+            Ok(())
         }
+        Drive::User(_) => Ok(()),
     }
 }
 

@@ -1,5 +1,6 @@
 //! Drive torques and their partial derivatives.
 
+use nbm_runtime::params::validate_drive;
 use nbm_runtime::{Drive, DriveLaw, Torque};
 use std::sync::Arc;
 
@@ -63,5 +64,5 @@ fn user_drive_gets_time_angle_and_speed() {
     assert_eq!(drive.torque(1.0, 2.0, 3.0).value, 2.0);
     assert_eq!(drive.torque(1.0, 2.0, 3.0).d_angle, 2.0);
     assert_eq!(format!("{drive:?}"), "User(..)");
-    assert!(drive.validate("phi0").is_ok());
+    assert!(validate_drive(&drive, "phi0").is_ok());
 }

@@ -3,7 +3,9 @@
 
 use nbm_runtime::beam::modal_damping;
 use nbm_runtime::nalgebra::{DMatrix, SMatrix, SymmetricEigen};
-use nbm_runtime::params::{bending, cam, damping_coefficient, finite, non_negative, positive};
+use nbm_runtime::params::{
+    bending, cam, damping_coefficient, finite, non_negative, positive, validate_drive,
+};
 use nbm_runtime::{
     Beam, BeamError, BendingParams, BendingStation, CamParams, Damping, Drive, Law, ParamError,
     PositionLaw, Problem, ProfileError, Segment, Shaft, Support, SupportKind,
@@ -99,21 +101,21 @@ fn damping_coefficient_from_zeta_or_given() {
 
 #[test]
 fn drive_validation_names_the_number() {
-    assert!(Drive::Constant(10.0).validate("phi0").is_ok());
-    let error = Drive::Constant(f64::NAN).validate("phi0").unwrap_err();
+    assert!(validate_drive(&Drive::Constant(10.0), "phi0").is_ok());
+    let error = validate_drive(&Drive::Constant(f64::NAN), "phi0").unwrap_err();
     assert_eq!((error.element.as_str(), error.parameter), ("phi0", "drive"));
     let linear = |torque, speed, slope| Drive::Linear {
         torque,
         speed,
         slope,
     };
-    assert!(linear(40.0, 62.832, 5.0).validate("phi0").is_ok());
+    assert!(validate_drive(&linear(40.0, 62.832, 5.0), "phi0").is_ok());
     for (drive, parameter) in [
         (linear(f64::NAN, 62.8, 5.0), "drive.torque"),
         (linear(40.0, f64::INFINITY, 5.0), "drive.speed"),
         (linear(40.0, 62.8, f64::NAN), "drive.slope"),
     ] {
-        let error = drive.validate("phi0").unwrap_err();
+        let error = validate_drive(&drive, "phi0").unwrap_err();
         assert_eq!(error.parameter, parameter);
         assert!(error
             .to_string()

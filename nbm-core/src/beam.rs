@@ -1,10 +1,12 @@
-//! Shaft bending (SPEC §6): influence coefficients of an Euler–Bernoulli beam on supports, and
+//! Shaft bending (docs/model.md, "Bending"): influence coefficients of an Euler–Bernoulli beam on supports, and
 //! the modal damping matrix of the lumped bending masses.
 
 use alloc::vec;
 use alloc::vec::Vec;
 use core::fmt;
 use nalgebra::{Cholesky, DMatrix, SymmetricEigen};
+
+use crate::values::record;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SupportKind {
@@ -14,21 +16,25 @@ pub enum SupportKind {
     Clamped,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Support {
-    /// Position along the shaft [m], in [0, length].
-    pub at: f64,
-    pub kind: SupportKind,
+record! {
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Support {
+        /// Position along the shaft [m], in [0, length].
+        pub at: f64,
+        pub kind: SupportKind,
+    }
 }
 
-/// An Euler–Bernoulli shaft; ends without a support are free.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Beam {
-    /// [m]
-    pub length: f64,
-    /// Bending stiffness [N m²].
-    pub ei: f64,
-    pub supports: Vec<Support>,
+record! {
+    /// An Euler–Bernoulli shaft; ends without a support are free.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct Beam {
+        /// [m]
+        pub length: f64,
+        /// Bending stiffness [N m²].
+        pub ei: f64,
+        pub supports: Vec<Support>,
+    }
 }
 
 /// Why a beam cannot give influence coefficients. Indices are 0-based; the messages count from 1.
