@@ -50,7 +50,7 @@ fn a_bare_params_mapping_loads_and_overrides_per_branch() {
     assert_eq!(params.cams[1].phase, std::f64::consts::PI);
     let model = TableA::new(params).unwrap();
     // The same parameters through serde.
-    let deserialized: TableAParams = serde_yaml::from_str(TABLE_A_PARAMS).unwrap();
+    let deserialized: TableAParams = yaml_serde::from_str(TABLE_A_PARAMS).unwrap();
     residuals_agree(&model, &TableA::new(deserialized).unwrap());
 }
 

@@ -277,17 +277,6 @@ impl Ir {
         }
     }
 
-    /// The coordinate whose inertia turns a damping factor ζ of this element into b = 2ζ√(I c).
-    pub fn damped_inertia(&self, force: Force) -> Option<usize> {
-        let l = &self.layout;
-        match force {
-            Force::Shaft(s) => Some(l.stations[s].coord),
-            Force::Chain(i) | Force::Closing(i) => Some(l.mains[i].coord),
-            Force::Additional(a) => Some(l.additionals[a].coord),
-            Force::Drive | Force::Bending(_) => None,
-        }
-    }
-
     /// An element force as terms.
     pub fn force_terms(&self, force: Force) -> Vec<Term> {
         let term = |negative, param, factor, var| Term {

@@ -238,16 +238,6 @@ impl Layout {
         }
         yaml
     }
-
-    /// The main masses of a cam's branch, from the cam outwards (indices into `mains`).
-    pub fn chain_of(&self, cam: usize) -> impl Iterator<Item = usize> + '_ {
-        (0..self.mains.len()).filter(move |&m| self.mains[m].cam == cam)
-    }
-
-    /// The additional masses of a cam's branch, from the anchor outwards (indices into `additionals`).
-    pub fn additional_chain_of(&self, cam: usize) -> impl Iterator<Item = usize> + '_ {
-        (0..self.additionals.len()).filter(move |&a| self.additionals[a].cam == cam)
-    }
 }
 
 #[cfg(test)]

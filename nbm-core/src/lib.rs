@@ -1,7 +1,7 @@
 //! nbm-core: everything about an n-BM descriptor that does not need a compiler.
 //!
 //! The pipeline is one module per stage:
-//! `yaml` (text → [`Descriptor`]) → `validate` (DE/MVE rules → [`Layout`]) →
+//! `yaml` (text → DE, MVE and the `params` schema) → `validate` (DE/MVE rules → [`Layout`]) →
 //! `params` (the `params` schema → [`ResolvedParams`]) → `ir` (the equations as sparse terms) →
 //! `symbolic` (plain text and LaTeX). The macro and the runtime's `DynamicModel` both start from
 //! here, so the rules and the equations exist once.
@@ -20,7 +20,7 @@ pub mod literal;
 pub mod values;
 
 #[cfg(feature = "std")]
-pub mod descriptor;
+pub mod error;
 #[cfg(feature = "std")]
 pub mod ir;
 #[cfg(feature = "std")]
@@ -35,7 +35,7 @@ pub mod validate;
 pub mod yaml;
 
 #[cfg(feature = "std")]
-pub use descriptor::{Descriptor, DescriptorError, Site};
+pub use error::{DescriptorError, Site};
 #[cfg(feature = "std")]
 pub use layout::{BranchLayout, Layout};
 pub use values::ResolvedParams;

@@ -4,7 +4,7 @@
 //! message that names the entry as the user wrote it (`DE[2][3]`, 0-based like the matrix) and in
 //! model terms (row S3, branch 3), says what is wrong and what is allowed.
 
-use crate::descriptor::{DescriptorError, Site};
+use crate::error::{DescriptorError, Site};
 use crate::layout::{BranchLayout, Layout};
 
 /// Checks every DE and MVE rule of SPEC §2.1–2.2 and builds the layout. Collects ALL errors, each

@@ -1,22 +1,23 @@
-//! YAML front end: text → [`Descriptor`] → [`Layout`] and [`ResolvedParams`], every error with
+//! YAML front end: text → [`Layout`] and [`ResolvedParams`], every error with
 //! its line and column.
 //!
-//! serde_yaml positions syntax and type errors itself. Errors found later (DE rules, parameter
-//! resolution) carry a [`Site`], a path into the document; its position comes from serde_yaml
+//! The YAML crate (yaml_serde, the YAML organization's maintained fork of the archived
+//! serde_yaml) positions syntax and type errors itself. Errors found later (DE rules, parameter
+//! resolution) carry a [`Site`], a path into the document; its position comes from the YAML crate
 //! too: a probe (a `DeserializeSeed`) walks the document along the path and fails at the node it
-//! reaches, and serde_yaml marks a failure inside a `Deserialize` impl with the position of the
+//! reaches, and the YAML crate marks a failure inside a `Deserialize` impl with the position of the
 //! node being read. So there is one parser, and positions agree with those of type errors by construction.
 //!
-//! This is the only module that names the YAML crate: swapping serde_yaml for a fork is the `use`
-//! below.
+//! This is the only module that names the YAML crate: swapping it for another fork of
+//! serde_yaml is the `use` below.
 
 use std::fmt;
 
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer};
-use serde_yaml as yaml;
+use yaml_serde as yaml;
 
-use crate::descriptor::{Descriptor, DescriptorError, Site};
+use crate::error::{DescriptorError, Site};
 use crate::layout::Layout;
 use crate::params::{resolve, ParamsSpec, ResolveError};
 use crate::validate::validate;
@@ -52,7 +53,6 @@ pub enum ParamsState {
 /// A loaded, valid descriptor.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Loaded {
-    pub descriptor: Descriptor,
     pub layout: Layout,
     pub params: ParamsState,
 }
@@ -123,8 +123,7 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
         _ => ParamsState::Absent,
     };
     match (de, layout) {
-        (Some(de), Some(layout)) if errors.is_empty() => Ok(Loaded {
-            descriptor: Descriptor { de, mve, params },
+        (Some(_), Some(layout)) if errors.is_empty() => Ok(Loaded {
             layout,
             params: state,
         }),
@@ -344,7 +343,7 @@ impl<'de> Visitor<'de> for Depth<'_> {
                 map.next_value::<IgnoredAny>()?;
             }
         }
-        // serde_yaml requires a mapping to be read to its end.
+        // The YAML crate requires a mapping to be read to its end.
         while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {}
         Ok(depth)
     }
@@ -537,13 +536,13 @@ fn at_site(src: &str, error: &DescriptorError, params: &[&str]) -> SourceError {
     }
 }
 
-/// A serde_yaml error as a [`SourceError`]: its position, and its message without the position
-/// serde_yaml appends, with Rust type names put in descriptor terms.
+/// A YAML crate error as a [`SourceError`]: its position, and its message without the position
+/// the crate appends, with Rust type names put in descriptor terms.
 fn source_error(error: &yaml::Error) -> SourceError {
     let mut message = error.to_string();
     let (line, column) = match error.location() {
         Some(location) => {
-            // serde_yaml writes a mark at line 1, column 1 as its byte offset.
+            // The YAML crate writes a mark at line 1, column 1 as its byte offset.
             let suffixes = [
                 format!(" at line {} column {}", location.line(), location.column()),
                 format!(" at position {}", location.index()),

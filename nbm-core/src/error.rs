@@ -1,17 +1,5 @@
-//! The descriptor as both front ends (inline tokens, YAML files) deliver it, before validation.
-
-use crate::params::ParamsSpec;
-
-/// A descriptor: the DE matrix, the optional MVE matrix and the optional `params` mapping.
-///
-/// Entries are kept as signed integers so that a negative entry reaches validation and is reported
-/// by the rule it breaks, at its own position.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Descriptor {
-    pub de: Vec<Vec<i64>>,
-    pub mve: Option<Vec<Vec<i64>>>,
-    pub params: Option<ParamsSpec>,
-}
+//! Where a descriptor is wrong, and how: what every stage of the pipeline reports, and what the
+//! front ends turn into a token span (the macro) or a line and column (YAML).
 
 /// Where in a descriptor a problem is. Each front end maps a site to its own notion of location:
 /// the macro to a token span, the YAML loader to a line and column.

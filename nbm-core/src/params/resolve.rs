@@ -1,350 +1,16 @@
-//! The `params` schema of docs/model.md, "YAML schema" (serde types) and its resolution into [`ResolvedParams`].
-//!
-//! The schema types mirror the YAML as written: every value is optional, so that a value left
-//! unset is reported by [`resolve`] as *missing* (naming the element) rather than failing to parse,
-//! and every mapping denies unknown keys. Alternatives that exclude each other (`zeta` | `b`,
-//! `angle` | `angle_deg`, the cam's position functions, …) are separate optional keys, checked by
-//! [`resolve`], so that each is reported at its own key.
-//!
-//! Defaults and overrides: `branch` applies to every branch and `branches.<j>` to branch j. For a
-//! chain (`shaft`, `main`, `additional`), both are expanded to the chain's length (a mapping is
-//! every element's entry; a list gives entry i to element i and repeats its last entry), then
-//! merged entry by entry and key by key, the override winning. Keys that only make sense together
-//! merge as a group: `zeta`/`b`, `angle`/`angle_deg`, `phase`/`phase_deg`, and a cam's position
-//! function (an override naming a law replaces the default's law, one naming only a phase keeps it).
+//! The resolution of a `params` mapping against a model's structure into the parameter records:
+//! defaults, per-branch overrides, the short-list rule, `zeta` or `b`, degrees to radians, and
+//! every value left unset or contradictory reported at its key (see the module docs of
+//! [`crate::params`] for the rules).
 
-use std::collections::BTreeMap;
-use std::fmt;
-use std::marker::PhantomData;
-
-use nalgebra::DMatrix;
-use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
-use serde::de::{self, Deserialize, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
-
-use crate::descriptor::{DescriptorError, Site};
+use crate::error::{DescriptorError, Site};
 use crate::layout::Layout;
 use crate::values::{
-    AdditionalParams, Beam, BendingParams, BendingStation, CamParams, ClosingParams, Damping,
-    Drive, Law, MainParams, MotorParams, PositionLaw, ResolvedParams, Segment, Shaft,
-    StationParams, Support, SupportKind,
+    AdditionalParams, CamParams, ClosingParams, Damping, Drive, Law, MainParams, MotorParams,
+    PositionLaw, ResolvedParams, Segment, StationParams,
 };
 
-/// The `params` mapping as written.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `params` mapping (keys `motor`, `branch`, `branches`, `bending`)"
-)]
-pub struct ParamsSpec {
-    pub motor: Option<MotorSpec>,
-    /// Defaults for every branch.
-    pub branch: Option<BranchSpec>,
-    /// Per-branch overrides by branch number (1..=n). Kept signed so that a key out of range is
-    /// reported by [`resolve`] with the range, rather than as a type error.
-    #[serde(default)]
-    pub branches: BTreeMap<i64, BranchSpec>,
-    /// Only with a 4-row DE.
-    pub bending: Option<BendingSpec>,
-}
-
-/// A value for every element of a chain, or a list with entry i for element i (a list shorter
-/// than the chain repeats its last entry).
-#[derive(Clone, Debug, PartialEq)]
-pub enum OneOrList<T> {
-    One(T),
-    List(Vec<T>),
-}
-
-impl<T> OneOrList<T> {
-    /// The entry for chain element `i` (0-based) and, for a list, its index in the list.
-    fn entry(&self, i: usize) -> Option<(&T, Option<usize>)> {
-        match self {
-            OneOrList::One(value) => Some((value, None)),
-            OneOrList::List(list) => {
-                let k = i.min(list.len().checked_sub(1)?);
-                list.get(k).map(|value| (value, Some(k)))
-            }
-        }
-    }
-}
-
-impl<'de, T: Deserialize<'de>> Deserialize<'de> for OneOrList<T> {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct OneOrListVisitor<T>(PhantomData<T>);
-
-        // The node's own kind decides: a sequence is the list, anything else is the one value
-        // (handed to `T` so that a wrong kind is reported by what `T` expects).
-        impl<'de, T: Deserialize<'de>> Visitor<'de> for OneOrListVisitor<T> {
-            type Value = OneOrList<T>;
-
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a value for every element, or a list of values (one per element)")
-            }
-
-            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
-                Vec::deserialize(SeqAccessDeserializer::new(seq)).map(OneOrList::List)
-            }
-
-            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
-                T::deserialize(MapAccessDeserializer::new(map)).map(OneOrList::One)
-            }
-
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-        }
-
-        deserializer.deserialize_any(OneOrListVisitor(PhantomData))
-    }
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `motor` mapping (keys `inertia`, `drive`)"
-)]
-pub struct MotorSpec {
-    pub inertia: Option<f64>,
-    pub drive: Option<DriveSpec>,
-}
-
-/// `{ constant: M }` or `{ linear: { torque, speed, slope } }`.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `drive` mapping: `{ constant: M }` or `{ linear: { torque, speed, slope } }`"
-)]
-pub struct DriveSpec {
-    pub constant: Option<f64>,
-    pub linear: Option<LinearDriveSpec>,
-}
-
-/// `M = torque + slope (speed − φ̇0)`.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `linear` drive mapping (keys `torque`, `speed`, `slope`)"
-)]
-pub struct LinearDriveSpec {
-    pub torque: Option<f64>,
-    pub speed: Option<f64>,
-    pub slope: Option<f64>,
-}
-
-/// The defaults of every branch (`branch`) or one branch's overrides (`branches.<j>`).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a branch mapping (keys `shaft`, `cam`, `main`, `additional`)"
-)]
-pub struct BranchSpec {
-    pub shaft: Option<OneOrList<ShaftSpec>>,
-    pub cam: Option<CamSpec>,
-    pub main: Option<OneOrList<MainSpec>>,
-    pub additional: Option<OneOrList<AdditionalSpec>>,
-}
-
-/// An S1 station and the shaft segment leading into it.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `shaft` mapping (keys `inertia`, `stiffness`, `zeta` or `b`)"
-)]
-pub struct ShaftSpec {
-    pub inertia: Option<f64>,
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `main` mapping (keys `mass`, `stiffness`, `zeta` or `b`, `closing`)"
-)]
-pub struct MainSpec {
-    pub mass: Option<f64>,
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-    /// Omitted everywhere: no closing spring (stiffness, damping and force 0).
-    pub closing: Option<ClosingSpec>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `closing` mapping (keys `stiffness`, `zeta` or `b`, `force`)"
-)]
-pub struct ClosingSpec {
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-    /// Defaults to 0.
-    pub force: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "an `additional` mapping (keys `mass`, `stiffness`, `zeta` or `b`)"
-)]
-pub struct AdditionalSpec {
-    pub mass: Option<f64>,
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-}
-
-/// A cam: exactly one position function (`profile`, `table`, `fourier`, `linear`) and a phase
-/// (`phase` in radians or `phase_deg`; 0 when neither is given).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `cam` mapping (one of `profile`, `table`, `fourier`, `linear`, and `phase` or \
-                 `phase_deg`)"
-)]
-pub struct CamSpec {
-    pub profile: Option<Vec<SegmentSpec>>,
-    /// Lift samples at uniform angles over one revolution, starting at angle 0, written as a
-    /// plain list: `table: [0.0, 0.001, …]`.
-    pub table: Option<Vec<f64>>,
-    pub fourier: Option<FourierSpec>,
-    pub linear: Option<LinearCamSpec>,
-    pub phase: Option<f64>,
-    pub phase_deg: Option<f64>,
-}
-
-/// One segment of a profile: exactly one of `dwell`, `rise`, `return`.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a profile segment: `{ dwell: { angle_deg } }`, `{ rise: { law, angle_deg, lift } }` \
-                 or `{ return: { law, angle_deg } }`"
-)]
-pub struct SegmentSpec {
-    pub dwell: Option<DwellSpec>,
-    pub rise: Option<RiseSpec>,
-    pub r#return: Option<ReturnSpec>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `dwell` mapping (key `angle` or `angle_deg`)"
-)]
-pub struct DwellSpec {
-    pub angle: Option<f64>,
-    pub angle_deg: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `rise` mapping (keys `law`, `angle` or `angle_deg`, `lift`)"
-)]
-pub struct RiseSpec {
-    /// A name of [`Law::as_str`].
-    pub law: Option<String>,
-    pub angle: Option<f64>,
-    pub angle_deg: Option<f64>,
-    pub lift: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `return` mapping (keys `law`, `angle` or `angle_deg`)"
-)]
-pub struct ReturnSpec {
-    pub law: Option<String>,
-    pub angle: Option<f64>,
-    pub angle_deg: Option<f64>,
-}
-
-/// `a0 + Σ a[k−1] cos kφ + b[k−1] sin kφ`; every key defaults to zero (no terms).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `fourier` mapping (keys `a0`, `a`, `b`)"
-)]
-pub struct FourierSpec {
-    pub a0: Option<f64>,
-    #[serde(default)]
-    pub a: Vec<f64>,
-    #[serde(default)]
-    pub b: Vec<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `linear` cam mapping (key `ratio`)"
-)]
-pub struct LinearCamSpec {
-    pub ratio: Option<f64>,
-}
-
-/// Bending (S4): the stations, the shaft (exactly one of `beam`, `flexibility`) and the modal
-/// damping ratio `zeta` (0 when not given).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `bending` mapping (keys `zeta`, `stations`, and `beam` or `flexibility`)"
-)]
-pub struct BendingSpec {
-    pub zeta: Option<f64>,
-    pub stations: Option<BendingStationsSpec>,
-    pub beam: Option<BeamSpec>,
-    /// n4 × n4, row by row [m/N].
-    pub flexibility: Option<Vec<Vec<f64>>>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `stations` mapping (keys `at`, `mass`)"
-)]
-pub struct BendingStationsSpec {
-    /// One axial position per bending station, in branch order.
-    pub at: Option<Vec<f64>>,
-    pub mass: Option<OneOrList<f64>>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `beam` mapping (keys `length`, `EI`, `supports`)"
-)]
-pub struct BeamSpec {
-    pub length: Option<f64>,
-    #[serde(rename = "EI")]
-    pub ei: Option<f64>,
-    pub supports: Option<Vec<SupportSpec>>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a support mapping (keys `at`, `kind`)"
-)]
-pub struct SupportSpec {
-    pub at: Option<f64>,
-    /// `pinned` or `clamped`.
-    pub kind: Option<String>,
-}
+use super::spec::*;
 
 /// Why a `params` mapping does not resolve: values left unset (the user may still supply them,
 /// e.g. at run time) and values that contradict each other or the layout.
@@ -417,9 +83,9 @@ fn dedup(errors: Vec<DescriptorError>) -> Vec<DescriptorError> {
 }
 
 /// A key path from `params`.
-type Path = Vec<String>;
+pub(super) type Path = Vec<String>;
 
-fn join(base: &[String], keys: &[&str]) -> Path {
+pub(super) fn join(base: &[String], keys: &[&str]) -> Path {
     base.iter()
         .cloned()
         .chain(keys.iter().map(|k| k.to_string()))
@@ -457,26 +123,32 @@ impl<'s, T> Layers<'s, T> {
 /// Accessor of one chain section of a branch mapping.
 type Section<T> = fn(&BranchSpec) -> Option<&OneOrList<T>>;
 
-struct Resolver<'a> {
-    spec: &'a ParamsSpec,
-    layout: &'a Layout,
+pub(super) struct Resolver<'a> {
+    pub(super) spec: &'a ParamsSpec,
+    pub(super) layout: &'a Layout,
     missing: Vec<DescriptorError>,
     invalid: Vec<DescriptorError>,
 }
 
 impl<'a> Resolver<'a> {
-    fn missing(&mut self, path: Path, message: String) {
+    pub(super) fn missing(&mut self, path: Path, message: String) {
         self.missing
             .push(DescriptorError::new(Site::Params(path), message));
     }
 
-    fn invalid(&mut self, path: Path, message: String) {
+    pub(super) fn invalid(&mut self, path: Path, message: String) {
         self.invalid
             .push(DescriptorError::new(Site::Params(path), message));
     }
 
     /// A value that has no default: reported missing at `path` when unset.
-    fn need(&mut self, value: Option<f64>, path: Path, element: &str, key: &str) -> Option<f64> {
+    pub(super) fn need(
+        &mut self,
+        value: Option<f64>,
+        path: Path,
+        element: &str,
+        key: &str,
+    ) -> Option<f64> {
         if value.is_none() {
             self.missing(path, format!("{element}: `{key}` is not given"));
         }
@@ -1029,190 +701,6 @@ impl<'a> Resolver<'a> {
         }
         law
     }
-
-    /// `Some(None)` without bending; `None` when a bending value is missing or invalid.
-    fn bending(&mut self) -> Option<Option<BendingParams<Vec<BendingStation>>>> {
-        const ELEMENT: &str = "bending (S4)";
-        let base = join(&[], &["bending"]);
-        let spec = self.spec.bending.as_ref();
-        if !self.layout.four_rows {
-            if spec.is_some() {
-                self.invalid(
-                    base,
-                    "`bending` is given but DE has 3 rows (no S4 bending); add the S4 row to DE or \
-                     remove `bending`"
-                        .to_string(),
-                );
-                return None;
-            }
-            return Some(None);
-        }
-        let Some(spec) = spec else {
-            self.missing(
-                base,
-                format!("{ELEMENT}: `bending` is not given, and DE has the S4 row"),
-            );
-            return None;
-        };
-        let count = self.layout.bendings.len();
-        let stations_path = join(&base, &["stations"]);
-        let stations = spec.stations.as_ref();
-
-        let at_path = join(&stations_path, &["at"]);
-        let at = match stations.and_then(|s| s.at.as_ref()) {
-            None => {
-                self.missing(at_path, format!("{ELEMENT}: `stations.at` is not given"));
-                None
-            }
-            Some(at) if at.len() != count => {
-                self.invalid(
-                    at_path,
-                    format!(
-                        "{ELEMENT}: `stations.at` lists {} position(s) but DE has {count} bending \
-                         station(s) (the S4 row)",
-                        at.len()
-                    ),
-                );
-                None
-            }
-            Some(at) => Some(at.clone()),
-        };
-
-        let mass_path = join(&stations_path, &["mass"]);
-        let masses = match stations.and_then(|s| s.mass.as_ref()) {
-            None => {
-                self.missing(
-                    mass_path,
-                    format!("{ELEMENT}: `stations.mass` is not given"),
-                );
-                None
-            }
-            Some(OneOrList::List(list)) if list.is_empty() || list.len() > count => {
-                self.invalid(
-                    mass_path,
-                    format!(
-                        "{ELEMENT}: `stations.mass` lists {} mass(es); give one mass for every \
-                         station, or a list of 1 to {count} (a short list repeats its last entry)",
-                        list.len()
-                    ),
-                );
-                None
-            }
-            Some(mass) => (0..count)
-                .map(|i| mass.entry(i).map(|(m, _)| *m))
-                .collect::<Option<Vec<f64>>>(),
-        };
-
-        let shaft = match (&spec.beam, &spec.flexibility) {
-            (Some(beam), None) => self.beam(beam, &join(&base, &["beam"])),
-            (None, Some(alpha)) => self.flexibility(alpha, &join(&base, &["flexibility"]), count),
-            (Some(_), Some(_)) => {
-                self.invalid(
-                    join(&base, &["flexibility"]),
-                    format!("{ELEMENT}: both `beam` and `flexibility` are given; give exactly one"),
-                );
-                None
-            }
-            (None, None) => {
-                self.missing(
-                    base,
-                    format!("{ELEMENT}: the shaft is not given (`beam` or `flexibility`)"),
-                );
-                None
-            }
-        };
-
-        let stations = at?
-            .into_iter()
-            .zip(masses?)
-            .map(|(at, mass)| BendingStation { mass, at })
-            .collect();
-        Some(Some(BendingParams {
-            zeta: spec.zeta.unwrap_or(0.0),
-            stations,
-            shaft: shaft?,
-        }))
-    }
-
-    fn beam(&mut self, beam: &BeamSpec, path: &[String]) -> Option<Shaft> {
-        const ELEMENT: &str = "bending (S4) beam";
-        let length = self.need(beam.length, join(path, &["length"]), ELEMENT, "length");
-        let ei = self.need(beam.ei, join(path, &["EI"]), ELEMENT, "EI");
-        let supports_path = join(path, &["supports"]);
-        let supports = match &beam.supports {
-            None => {
-                self.missing(supports_path, format!("{ELEMENT}: `supports` is not given"));
-                None
-            }
-            Some(supports) => {
-                let resolved: Vec<_> = supports
-                    .iter()
-                    .enumerate()
-                    .map(|(k, s)| self.support(s, &join(&supports_path, &[&k.to_string()]), k))
-                    .collect();
-                resolved.into_iter().collect::<Option<Vec<_>>>()
-            }
-        };
-        Some(Shaft::Beam(Beam {
-            length: length?,
-            ei: ei?,
-            supports: supports?,
-        }))
-    }
-
-    fn support(&mut self, support: &SupportSpec, path: &[String], k: usize) -> Option<Support> {
-        let element = format!("bending (S4) beam support {}", k + 1);
-        let at = self.need(support.at, join(path, &["at"]), &element, "at");
-        let kind_path = join(path, &["kind"]);
-        let kind = match support.kind.as_deref() {
-            Some("pinned") => Some(SupportKind::Pinned),
-            Some("clamped") => Some(SupportKind::Clamped),
-            Some(other) => {
-                self.invalid(
-                    kind_path,
-                    format!("{element}: unknown kind `{other}`; the kinds are pinned, clamped"),
-                );
-                None
-            }
-            None => {
-                self.missing(kind_path, format!("{element}: `kind` is not given"));
-                None
-            }
-        };
-        Some(Support {
-            at: at?,
-            kind: kind?,
-        })
-    }
-
-    fn flexibility(&mut self, alpha: &[Vec<f64>], path: &[String], count: usize) -> Option<Shaft> {
-        if alpha.len() != count {
-            self.invalid(
-                path.to_vec(),
-                format!(
-                    "bending (S4): `flexibility` has {} row(s) but must be {count}×{count} (one \
-                     row and column per bending station)",
-                    alpha.len()
-                ),
-            );
-            return None;
-        }
-        let mut ok = true;
-        for (i, row) in alpha.iter().enumerate() {
-            if row.len() != count {
-                ok = false;
-                self.invalid(
-                    join(path, &[&i.to_string()]),
-                    format!(
-                        "bending (S4): `flexibility` row {i} has {} entries but must have {count} \
-                         (the matrix is {count}×{count}, one row and column per bending station)",
-                        row.len()
-                    ),
-                );
-            }
-        }
-        ok.then(|| Shaft::Flexibility(DMatrix::from_row_slice(count, count, &alpha.concat())))
-    }
 }
 
 /// The position functions a cam mapping names, in schema order.
@@ -1232,6 +720,7 @@ fn laws_of(cam: &CamSpec) -> Vec<&'static str> {
 mod tests {
     use super::*;
     use crate::validate::validate;
+    use crate::values::BendingStation;
 
     fn layout(de: &[&[i64]]) -> Layout {
         let de: Vec<Vec<i64>> = de.iter().map(|r| r.to_vec()).collect();
