@@ -1,349 +1,16 @@
-//! The `params` schema of SPEC §7 (serde types) and its resolution into [`ResolvedParams`].
-//!
-//! The schema types mirror the YAML as written: every value is optional, so that a value left
-//! unset is reported by [`resolve`] as *missing* (naming the element) rather than failing to parse,
-//! and every mapping denies unknown keys. Alternatives that exclude each other (`zeta` | `b`,
-//! `angle` | `angle_deg`, the cam's position functions, …) are separate optional keys, checked by
-//! [`resolve`], so that each is reported at its own key.
-//!
-//! Defaults and overrides: `branch` applies to every branch and `branches.<j>` to branch j. For a
-//! chain (`shaft`, `main`, `additional`), both are expanded to the chain's length (a mapping is
-//! every element's entry; a list gives entry i to element i and repeats its last entry), then
-//! merged entry by entry and key by key, the override winning. Keys that only make sense together
-//! merge as a group: `zeta`/`b`, `angle`/`angle_deg`, `phase`/`phase_deg`, and a cam's position
-//! function (an override naming a law replaces the default's law, one naming only a phase keeps it).
+//! The resolution of a `params` mapping against a model's structure into the parameter records:
+//! defaults, per-branch overrides, the short-list rule, `zeta` or `b`, degrees to radians, and
+//! every value left unset or contradictory reported at its key (see the module docs of
+//! [`crate::params`] for the rules).
 
-use std::collections::BTreeMap;
-use std::fmt;
-use std::marker::PhantomData;
-
-use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
-use serde::de::{self, Deserialize, Deserializer, IntoDeserializer, MapAccess, SeqAccess, Visitor};
-
-use crate::descriptor::{DescriptorError, Site};
+use crate::error::{DescriptorError, Site};
 use crate::layout::Layout;
 use crate::values::{
-    AdditionalValues, BendingStationValues, BendingValues, CamValues, ClosingValues, DampingValue,
-    DriveValue, LawName, MainValues, MotorValues, PositionValue, ResolvedParams, SegmentValue,
-    ShaftValue, StationValues, SupportKindValue, SupportValue,
+    AdditionalParams, CamParams, ClosingParams, Damping, Drive, Law, MainParams, MotorParams,
+    PositionLaw, ResolvedParams, Segment, StationParams,
 };
 
-/// The `params` mapping as written.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `params` mapping (keys `motor`, `branch`, `branches`, `bending`)"
-)]
-pub struct ParamsSpec {
-    pub motor: Option<MotorSpec>,
-    /// Defaults for every branch.
-    pub branch: Option<BranchSpec>,
-    /// Per-branch overrides by branch number (1..=n). Kept signed so that a key out of range is
-    /// reported by [`resolve`] with the range, rather than as a type error.
-    #[serde(default)]
-    pub branches: BTreeMap<i64, BranchSpec>,
-    /// Only with a 4-row DE.
-    pub bending: Option<BendingSpec>,
-}
-
-/// A value for every element of a chain, or a list with entry i for element i (a list shorter
-/// than the chain repeats its last entry).
-#[derive(Clone, Debug, PartialEq)]
-pub enum OneOrList<T> {
-    One(T),
-    List(Vec<T>),
-}
-
-impl<T> OneOrList<T> {
-    /// The entry for chain element `i` (0-based) and, for a list, its index in the list.
-    fn entry(&self, i: usize) -> Option<(&T, Option<usize>)> {
-        match self {
-            OneOrList::One(value) => Some((value, None)),
-            OneOrList::List(list) => {
-                let k = i.min(list.len().checked_sub(1)?);
-                list.get(k).map(|value| (value, Some(k)))
-            }
-        }
-    }
-}
-
-impl<'de, T: Deserialize<'de>> Deserialize<'de> for OneOrList<T> {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct OneOrListVisitor<T>(PhantomData<T>);
-
-        // The node's own kind decides: a sequence is the list, anything else is the one value
-        // (handed to `T` so that a wrong kind is reported by what `T` expects).
-        impl<'de, T: Deserialize<'de>> Visitor<'de> for OneOrListVisitor<T> {
-            type Value = OneOrList<T>;
-
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a value for every element, or a list of values (one per element)")
-            }
-
-            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
-                Vec::deserialize(SeqAccessDeserializer::new(seq)).map(OneOrList::List)
-            }
-
-            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
-                T::deserialize(MapAccessDeserializer::new(map)).map(OneOrList::One)
-            }
-
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
-                T::deserialize(v.into_deserializer()).map(OneOrList::One)
-            }
-        }
-
-        deserializer.deserialize_any(OneOrListVisitor(PhantomData))
-    }
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `motor` mapping (keys `inertia`, `drive`)"
-)]
-pub struct MotorSpec {
-    pub inertia: Option<f64>,
-    pub drive: Option<DriveSpec>,
-}
-
-/// `{ constant: M }` or `{ linear: { torque, speed, slope } }`.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `drive` mapping: `{ constant: M }` or `{ linear: { torque, speed, slope } }`"
-)]
-pub struct DriveSpec {
-    pub constant: Option<f64>,
-    pub linear: Option<LinearDriveSpec>,
-}
-
-/// `M = torque + slope (speed − φ̇0)`.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `linear` drive mapping (keys `torque`, `speed`, `slope`)"
-)]
-pub struct LinearDriveSpec {
-    pub torque: Option<f64>,
-    pub speed: Option<f64>,
-    pub slope: Option<f64>,
-}
-
-/// The defaults of every branch (`branch`) or one branch's overrides (`branches.<j>`).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a branch mapping (keys `shaft`, `cam`, `main`, `additional`)"
-)]
-pub struct BranchSpec {
-    pub shaft: Option<OneOrList<ShaftSpec>>,
-    pub cam: Option<CamSpec>,
-    pub main: Option<OneOrList<MainSpec>>,
-    pub additional: Option<OneOrList<AdditionalSpec>>,
-}
-
-/// An S1 station and the shaft segment leading into it.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `shaft` mapping (keys `inertia`, `stiffness`, `zeta` or `b`)"
-)]
-pub struct ShaftSpec {
-    pub inertia: Option<f64>,
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `main` mapping (keys `mass`, `stiffness`, `zeta` or `b`, `closing`)"
-)]
-pub struct MainSpec {
-    pub mass: Option<f64>,
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-    /// Omitted everywhere: no closing spring (stiffness, damping and force 0).
-    pub closing: Option<ClosingSpec>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `closing` mapping (keys `stiffness`, `zeta` or `b`, `force`)"
-)]
-pub struct ClosingSpec {
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-    /// Defaults to 0.
-    pub force: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "an `additional` mapping (keys `mass`, `stiffness`, `zeta` or `b`)"
-)]
-pub struct AdditionalSpec {
-    pub mass: Option<f64>,
-    pub stiffness: Option<f64>,
-    pub zeta: Option<f64>,
-    pub b: Option<f64>,
-}
-
-/// A cam: exactly one position function (`profile`, `table`, `fourier`, `linear`) and a phase
-/// (`phase` in radians or `phase_deg`; 0 when neither is given).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `cam` mapping (one of `profile`, `table`, `fourier`, `linear`, and `phase` or \
-                 `phase_deg`)"
-)]
-pub struct CamSpec {
-    pub profile: Option<Vec<SegmentSpec>>,
-    /// Lift samples at uniform angles over one revolution, starting at angle 0, written as a
-    /// plain list: `table: [0.0, 0.001, …]`.
-    pub table: Option<Vec<f64>>,
-    pub fourier: Option<FourierSpec>,
-    pub linear: Option<LinearCamSpec>,
-    pub phase: Option<f64>,
-    pub phase_deg: Option<f64>,
-}
-
-/// One segment of a profile: exactly one of `dwell`, `rise`, `return`.
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a profile segment: `{ dwell: { angle_deg } }`, `{ rise: { law, angle_deg, lift } }` \
-                 or `{ return: { law, angle_deg } }`"
-)]
-pub struct SegmentSpec {
-    pub dwell: Option<DwellSpec>,
-    pub rise: Option<RiseSpec>,
-    pub r#return: Option<ReturnSpec>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `dwell` mapping (key `angle` or `angle_deg`)"
-)]
-pub struct DwellSpec {
-    pub angle: Option<f64>,
-    pub angle_deg: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `rise` mapping (keys `law`, `angle` or `angle_deg`, `lift`)"
-)]
-pub struct RiseSpec {
-    /// A name of [`LawName::as_str`].
-    pub law: Option<String>,
-    pub angle: Option<f64>,
-    pub angle_deg: Option<f64>,
-    pub lift: Option<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `return` mapping (keys `law`, `angle` or `angle_deg`)"
-)]
-pub struct ReturnSpec {
-    pub law: Option<String>,
-    pub angle: Option<f64>,
-    pub angle_deg: Option<f64>,
-}
-
-/// `a0 + Σ a[k−1] cos kφ + b[k−1] sin kφ`; every key defaults to zero (no terms).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `fourier` mapping (keys `a0`, `a`, `b`)"
-)]
-pub struct FourierSpec {
-    pub a0: Option<f64>,
-    #[serde(default)]
-    pub a: Vec<f64>,
-    #[serde(default)]
-    pub b: Vec<f64>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `linear` cam mapping (key `ratio`)"
-)]
-pub struct LinearCamSpec {
-    pub ratio: Option<f64>,
-}
-
-/// Bending (S4): the stations, the shaft (exactly one of `beam`, `flexibility`) and the modal
-/// damping ratio `zeta` (0 when not given).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `bending` mapping (keys `zeta`, `stations`, and `beam` or `flexibility`)"
-)]
-pub struct BendingSpec {
-    pub zeta: Option<f64>,
-    pub stations: Option<BendingStationsSpec>,
-    pub beam: Option<BeamSpec>,
-    /// n4 × n4, row by row [m/N].
-    pub flexibility: Option<Vec<Vec<f64>>>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `stations` mapping (keys `at`, `mass`)"
-)]
-pub struct BendingStationsSpec {
-    /// One axial position per bending station, in branch order.
-    pub at: Option<Vec<f64>>,
-    pub mass: Option<OneOrList<f64>>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a `beam` mapping (keys `length`, `EI`, `supports`)"
-)]
-pub struct BeamSpec {
-    pub length: Option<f64>,
-    #[serde(rename = "EI")]
-    pub ei: Option<f64>,
-    pub supports: Option<Vec<SupportSpec>>,
-}
-
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a support mapping (keys `at`, `kind`)"
-)]
-pub struct SupportSpec {
-    pub at: Option<f64>,
-    /// `pinned` or `clamped`.
-    pub kind: Option<String>,
-}
+use super::spec::*;
 
 /// Why a `params` mapping does not resolve: values left unset (the user may still supply them,
 /// e.g. at run time) and values that contradict each other or the layout.
@@ -416,9 +83,9 @@ fn dedup(errors: Vec<DescriptorError>) -> Vec<DescriptorError> {
 }
 
 /// A key path from `params`.
-type Path = Vec<String>;
+pub(super) type Path = Vec<String>;
 
-fn join(base: &[String], keys: &[&str]) -> Path {
+pub(super) fn join(base: &[String], keys: &[&str]) -> Path {
     base.iter()
         .cloned()
         .chain(keys.iter().map(|k| k.to_string()))
@@ -456,26 +123,32 @@ impl<'s, T> Layers<'s, T> {
 /// Accessor of one chain section of a branch mapping.
 type Section<T> = fn(&BranchSpec) -> Option<&OneOrList<T>>;
 
-struct Resolver<'a> {
-    spec: &'a ParamsSpec,
-    layout: &'a Layout,
+pub(super) struct Resolver<'a> {
+    pub(super) spec: &'a ParamsSpec,
+    pub(super) layout: &'a Layout,
     missing: Vec<DescriptorError>,
     invalid: Vec<DescriptorError>,
 }
 
 impl<'a> Resolver<'a> {
-    fn missing(&mut self, path: Path, message: String) {
+    pub(super) fn missing(&mut self, path: Path, message: String) {
         self.missing
             .push(DescriptorError::new(Site::Params(path), message));
     }
 
-    fn invalid(&mut self, path: Path, message: String) {
+    pub(super) fn invalid(&mut self, path: Path, message: String) {
         self.invalid
             .push(DescriptorError::new(Site::Params(path), message));
     }
 
     /// A value that has no default: reported missing at `path` when unset.
-    fn need(&mut self, value: Option<f64>, path: Path, element: &str, key: &str) -> Option<f64> {
+    pub(super) fn need(
+        &mut self,
+        value: Option<f64>,
+        path: Path,
+        element: &str,
+        key: &str,
+    ) -> Option<f64> {
         if value.is_none() {
             self.missing(path, format!("{element}: `{key}` is not given"));
         }
@@ -543,11 +216,11 @@ impl<'a> Resolver<'a> {
         &mut self,
         layers: &Layers<'a, T>,
         pair: impl Fn(&'a T) -> (Option<f64>, Option<f64>),
-    ) -> Option<DampingValue> {
+    ) -> Option<Damping> {
         for (entry, path) in &layers.found {
             match pair(*entry) {
-                (Some(zeta), None) => return Some(DampingValue::Zeta(zeta)),
-                (None, Some(b)) => return Some(DampingValue::Coefficient(b)),
+                (Some(zeta), None) => return Some(Damping::Zeta(zeta)),
+                (None, Some(b)) => return Some(Damping::Coefficient(b)),
                 (Some(_), Some(_)) => {
                     self.invalid(
                         join(path, &["b"]),
@@ -562,7 +235,7 @@ impl<'a> Resolver<'a> {
                 (None, None) => {}
             }
         }
-        Some(DampingValue::Zeta(0.0))
+        Some(Damping::Zeta(0.0))
     }
 
     /// `key` in radians or `key_deg` in degrees, not both (a conflict names no element, as in
@@ -697,7 +370,7 @@ impl<'a> Resolver<'a> {
         }
     }
 
-    fn motor(&mut self) -> Option<MotorValues> {
+    fn motor(&mut self) -> Option<MotorParams> {
         const ELEMENT: &str = "phi0 (motor)";
         let motor = self.spec.motor.as_ref();
         let inertia = self.need(
@@ -711,7 +384,7 @@ impl<'a> Resolver<'a> {
             Some(DriveSpec {
                 constant: Some(torque),
                 linear: None,
-            }) => Some(DriveValue::Constant(*torque)),
+            }) => Some(Drive::Constant(*torque)),
             Some(DriveSpec {
                 constant: None,
                 linear: Some(linear),
@@ -728,7 +401,7 @@ impl<'a> Resolver<'a> {
                 let torque = key(self, linear.torque, "torque");
                 let speed = key(self, linear.speed, "speed");
                 let slope = key(self, linear.slope, "slope");
-                Some(DriveValue::Linear {
+                Some(Drive::Linear {
                     torque: torque?,
                     speed: speed?,
                     slope: slope?,
@@ -757,7 +430,7 @@ impl<'a> Resolver<'a> {
                 None
             }
         };
-        Some(MotorValues {
+        Some(MotorParams {
             inertia: inertia?,
             drive: drive?,
         })
@@ -770,7 +443,7 @@ impl<'a> Resolver<'a> {
             .map_or("?", String::as_str)
     }
 
-    fn station(&mut self, branch: usize, index: usize, coord: usize) -> Option<StationValues> {
+    fn station(&mut self, branch: usize, index: usize, coord: usize) -> Option<StationParams> {
         let element = format!(
             "{} (branch {branch}, station {index})",
             self.coordinate(coord)
@@ -779,14 +452,14 @@ impl<'a> Resolver<'a> {
         let inertia = self.required(&layers, &element, "inertia", |s| s.inertia);
         let stiffness = self.required(&layers, &element, "stiffness", |s| s.stiffness);
         let damping = self.damping(&layers, |s| (s.zeta, s.b));
-        Some(StationValues {
+        Some(StationParams {
             inertia: inertia?,
             stiffness: stiffness?,
             damping: damping?,
         })
     }
 
-    fn main(&mut self, branch: usize, index: usize, coord: usize) -> Option<MainValues> {
+    fn main(&mut self, branch: usize, index: usize, coord: usize) -> Option<MainParams> {
         let element = format!(
             "{} (branch {branch}, main mass {index})",
             self.coordinate(coord)
@@ -811,22 +484,22 @@ impl<'a> Resolver<'a> {
             label: "closing.",
         };
         let closing = if closing.is_empty() {
-            Some(ClosingValues {
+            Some(ClosingParams {
                 stiffness: 0.0,
-                damping: DampingValue::Zeta(0.0),
+                damping: Damping::Zeta(0.0),
                 force: 0.0,
             })
         } else {
             let stiffness = self.required(&closing, &element, "stiffness", |c| c.stiffness);
             let damping = self.damping(&closing, |c| (c.zeta, c.b));
             let force = closing.get(|c| c.force).unwrap_or(0.0);
-            Some(ClosingValues {
+            Some(ClosingParams {
                 stiffness: stiffness?,
                 damping: damping?,
                 force,
             })
         };
-        Some(MainValues {
+        Some(MainParams {
             mass: mass?,
             stiffness: stiffness?,
             damping: damping?,
@@ -839,7 +512,7 @@ impl<'a> Resolver<'a> {
         branch: usize,
         index: usize,
         coord: usize,
-    ) -> Option<AdditionalValues> {
+    ) -> Option<AdditionalParams> {
         let element = format!(
             "{} (branch {branch}, additional mass {index})",
             self.coordinate(coord)
@@ -848,14 +521,14 @@ impl<'a> Resolver<'a> {
         let mass = self.required(&layers, &element, "mass", |a| a.mass);
         let stiffness = self.required(&layers, &element, "stiffness", |a| a.stiffness);
         let damping = self.damping(&layers, |a| (a.zeta, a.b));
-        Some(AdditionalValues {
+        Some(AdditionalParams {
             mass: mass?,
             stiffness: stiffness?,
             damping: damping?,
         })
     }
 
-    fn cam(&mut self, branch: usize) -> Option<CamValues> {
+    fn cam(&mut self, branch: usize) -> Option<CamParams> {
         let default_path = join(&[], &["branch", "cam"]);
         let sources = [
             (
@@ -898,14 +571,14 @@ impl<'a> Resolver<'a> {
             Angle::Given(phase) => Some(phase),
             Angle::Absent | Angle::Invalid => None,
         };
-        Some(CamValues {
+        Some(CamParams {
             position: position?,
             phase: phase?,
         })
     }
 
     /// The position function of a cam mapping that names at least one.
-    fn position(&mut self, cam: &CamSpec, path: &[String]) -> Option<PositionValue> {
+    fn position(&mut self, cam: &CamSpec, path: &[String]) -> Option<PositionLaw> {
         let laws = laws_of(cam);
         if let [first, second, ..] = laws[..] {
             self.invalid(
@@ -926,13 +599,13 @@ impl<'a> Resolver<'a> {
             return segments
                 .into_iter()
                 .collect::<Option<_>>()
-                .map(PositionValue::Profile);
+                .map(PositionLaw::Profile);
         }
         if let Some(table) = &cam.table {
-            return Some(PositionValue::Table(table.clone()));
+            return Some(PositionLaw::Table(table.clone()));
         }
         if let Some(fourier) = &cam.fourier {
-            return Some(PositionValue::Fourier {
+            return Some(PositionLaw::Fourier {
                 a0: fourier.a0.unwrap_or(0.0),
                 a: fourier.a.clone(),
                 b: fourier.b.clone(),
@@ -945,10 +618,10 @@ impl<'a> Resolver<'a> {
             "linear cam",
             "ratio",
         );
-        Some(PositionValue::Linear { ratio: ratio? })
+        Some(PositionLaw::Linear { ratio: ratio? })
     }
 
-    fn segment(&mut self, segment: &SegmentSpec, path: &Path, k: usize) -> Option<SegmentValue> {
+    fn segment(&mut self, segment: &SegmentSpec, path: &Path, k: usize) -> Option<Segment> {
         let label = format!("cam profile segment {}", k + 1);
         let kinds: Vec<&str> = [
             ("dwell", segment.dwell.is_some()),
@@ -988,12 +661,12 @@ impl<'a> Resolver<'a> {
         };
         if let Some(dwell) = &segment.dwell {
             let angle = angle(self, dwell.angle, dwell.angle_deg)?;
-            Some(SegmentValue::Dwell { angle })
+            Some(Segment::Dwell { angle })
         } else if let Some(rise) = &segment.rise {
             let law = self.law(rise.law.as_deref(), &path, &element);
             let angle = angle(self, rise.angle, rise.angle_deg);
             let lift = self.need(rise.lift, join(&path, &["lift"]), &element, "lift");
-            Some(SegmentValue::Rise {
+            Some(Segment::Rise {
                 law: law?,
                 angle: angle?,
                 lift: lift?,
@@ -1002,22 +675,22 @@ impl<'a> Resolver<'a> {
             let back = segment.r#return.as_ref()?;
             let law = self.law(back.law.as_deref(), &path, &element);
             let angle = angle(self, back.angle, back.angle_deg);
-            Some(SegmentValue::Return {
+            Some(Segment::Return {
                 law: law?,
                 angle: angle?,
             })
         }
     }
 
-    fn law(&mut self, name: Option<&str>, path: &[String], element: &str) -> Option<LawName> {
+    fn law(&mut self, name: Option<&str>, path: &[String], element: &str) -> Option<Law> {
         let path = join(path, &["law"]);
         let Some(name) = name else {
             self.missing(path, format!("{element}: `law` is not given"));
             return None;
         };
-        let law = LawName::ALL.into_iter().find(|law| law.as_str() == name);
+        let law = Law::ALL.into_iter().find(|law| law.as_str() == name);
         if law.is_none() {
-            let names: Vec<&str> = LawName::ALL.iter().map(|law| law.as_str()).collect();
+            let names: Vec<&str> = Law::ALL.iter().map(|law| law.as_str()).collect();
             self.invalid(
                 path,
                 format!(
@@ -1027,200 +700,6 @@ impl<'a> Resolver<'a> {
             );
         }
         law
-    }
-
-    /// `Some(None)` without bending; `None` when a bending value is missing or invalid.
-    fn bending(&mut self) -> Option<Option<BendingValues>> {
-        const ELEMENT: &str = "bending (S4)";
-        let base = join(&[], &["bending"]);
-        let spec = self.spec.bending.as_ref();
-        if !self.layout.four_rows {
-            if spec.is_some() {
-                self.invalid(
-                    base,
-                    "`bending` is given but DE has 3 rows (no S4 bending); add the S4 row to DE or \
-                     remove `bending`"
-                        .to_string(),
-                );
-                return None;
-            }
-            return Some(None);
-        }
-        let Some(spec) = spec else {
-            self.missing(
-                base,
-                format!("{ELEMENT}: `bending` is not given, and DE has the S4 row"),
-            );
-            return None;
-        };
-        let count = self.layout.bendings.len();
-        let stations_path = join(&base, &["stations"]);
-        let stations = spec.stations.as_ref();
-
-        let at_path = join(&stations_path, &["at"]);
-        let at = match stations.and_then(|s| s.at.as_ref()) {
-            None => {
-                self.missing(at_path, format!("{ELEMENT}: `stations.at` is not given"));
-                None
-            }
-            Some(at) if at.len() != count => {
-                self.invalid(
-                    at_path,
-                    format!(
-                        "{ELEMENT}: `stations.at` lists {} position(s) but DE has {count} bending \
-                         station(s) (the S4 row)",
-                        at.len()
-                    ),
-                );
-                None
-            }
-            Some(at) => Some(at.clone()),
-        };
-
-        let mass_path = join(&stations_path, &["mass"]);
-        let masses = match stations.and_then(|s| s.mass.as_ref()) {
-            None => {
-                self.missing(
-                    mass_path,
-                    format!("{ELEMENT}: `stations.mass` is not given"),
-                );
-                None
-            }
-            Some(OneOrList::List(list)) if list.is_empty() || list.len() > count => {
-                self.invalid(
-                    mass_path,
-                    format!(
-                        "{ELEMENT}: `stations.mass` lists {} mass(es); give one mass for every \
-                         station, or a list of 1 to {count} (a short list repeats its last entry)",
-                        list.len()
-                    ),
-                );
-                None
-            }
-            Some(mass) => (0..count)
-                .map(|i| mass.entry(i).map(|(m, _)| *m))
-                .collect::<Option<Vec<f64>>>(),
-        };
-
-        let shaft = match (&spec.beam, &spec.flexibility) {
-            (Some(beam), None) => self.beam(beam, &join(&base, &["beam"])),
-            (None, Some(alpha)) => self.flexibility(alpha, &join(&base, &["flexibility"]), count),
-            (Some(_), Some(_)) => {
-                self.invalid(
-                    join(&base, &["flexibility"]),
-                    format!("{ELEMENT}: both `beam` and `flexibility` are given; give exactly one"),
-                );
-                None
-            }
-            (None, None) => {
-                self.missing(
-                    base,
-                    format!("{ELEMENT}: the shaft is not given (`beam` or `flexibility`)"),
-                );
-                None
-            }
-        };
-
-        let stations = at?
-            .into_iter()
-            .zip(masses?)
-            .map(|(at, mass)| BendingStationValues { mass, at })
-            .collect();
-        Some(Some(BendingValues {
-            zeta: spec.zeta.unwrap_or(0.0),
-            stations,
-            shaft: shaft?,
-        }))
-    }
-
-    fn beam(&mut self, beam: &BeamSpec, path: &[String]) -> Option<ShaftValue> {
-        const ELEMENT: &str = "bending (S4) beam";
-        let length = self.need(beam.length, join(path, &["length"]), ELEMENT, "length");
-        let ei = self.need(beam.ei, join(path, &["EI"]), ELEMENT, "EI");
-        let supports_path = join(path, &["supports"]);
-        let supports = match &beam.supports {
-            None => {
-                self.missing(supports_path, format!("{ELEMENT}: `supports` is not given"));
-                None
-            }
-            Some(supports) => {
-                let resolved: Vec<_> = supports
-                    .iter()
-                    .enumerate()
-                    .map(|(k, s)| self.support(s, &join(&supports_path, &[&k.to_string()]), k))
-                    .collect();
-                resolved.into_iter().collect::<Option<Vec<_>>>()
-            }
-        };
-        Some(ShaftValue::Beam {
-            length: length?,
-            ei: ei?,
-            supports: supports?,
-        })
-    }
-
-    fn support(
-        &mut self,
-        support: &SupportSpec,
-        path: &[String],
-        k: usize,
-    ) -> Option<SupportValue> {
-        let element = format!("bending (S4) beam support {}", k + 1);
-        let at = self.need(support.at, join(path, &["at"]), &element, "at");
-        let kind_path = join(path, &["kind"]);
-        let kind = match support.kind.as_deref() {
-            Some("pinned") => Some(SupportKindValue::Pinned),
-            Some("clamped") => Some(SupportKindValue::Clamped),
-            Some(other) => {
-                self.invalid(
-                    kind_path,
-                    format!("{element}: unknown kind `{other}`; the kinds are pinned, clamped"),
-                );
-                None
-            }
-            None => {
-                self.missing(kind_path, format!("{element}: `kind` is not given"));
-                None
-            }
-        };
-        Some(SupportValue {
-            at: at?,
-            kind: kind?,
-        })
-    }
-
-    fn flexibility(
-        &mut self,
-        alpha: &[Vec<f64>],
-        path: &[String],
-        count: usize,
-    ) -> Option<ShaftValue> {
-        if alpha.len() != count {
-            self.invalid(
-                path.to_vec(),
-                format!(
-                    "bending (S4): `flexibility` has {} row(s) but must be {count}×{count} (one \
-                     row and column per bending station)",
-                    alpha.len()
-                ),
-            );
-            return None;
-        }
-        let mut ok = true;
-        for (i, row) in alpha.iter().enumerate() {
-            if row.len() != count {
-                ok = false;
-                self.invalid(
-                    join(path, &[&i.to_string()]),
-                    format!(
-                        "bending (S4): `flexibility` row {i} has {} entries but must have {count} \
-                         (the matrix is {count}×{count}, one row and column per bending station)",
-                        row.len()
-                    ),
-                );
-            }
-        }
-        ok.then(|| ShaftValue::Flexibility(alpha.to_vec()))
     }
 }
 
@@ -1241,6 +720,7 @@ fn laws_of(cam: &CamSpec) -> Vec<&'static str> {
 mod tests {
     use super::*;
     use crate::validate::validate;
+    use crate::values::BendingStation;
 
     fn layout(de: &[&[i64]]) -> Layout {
         let de: Vec<Vec<i64>> = de.iter().map(|r| r.to_vec()).collect();
@@ -1309,12 +789,12 @@ mod tests {
         let resolved = resolve(&complete(), &two_branches()).unwrap();
         let masses: Vec<f64> = resolved.mains.iter().map(|m| m.mass).collect();
         assert_eq!(masses, [0.3, 0.2, 0.2, 0.3]);
-        assert_eq!(resolved.mains[0].damping, DampingValue::Zeta(0.0));
+        assert_eq!(resolved.mains[0].damping, Damping::Zeta(0.0));
         assert_eq!(
             resolved.mains[0].closing,
-            ClosingValues {
+            ClosingParams {
                 stiffness: 0.0,
-                damping: DampingValue::Zeta(0.0),
+                damping: Damping::Zeta(0.0),
                 force: 0.0
             }
         );
@@ -1363,25 +843,25 @@ mod tests {
         );
         let resolved = resolve(&spec, &two_branches()).unwrap();
         let main = &resolved.mains;
-        assert_eq!(main[0].damping, DampingValue::Zeta(0.05));
+        assert_eq!(main[0].damping, Damping::Zeta(0.05));
         // The override's `b` replaces the default's damping, its closing force only the force.
         for m in &main[1..3] {
             assert_eq!(m.mass, 0.2);
-            assert_eq!(m.damping, DampingValue::Coefficient(7.0));
+            assert_eq!(m.damping, Damping::Coefficient(7.0));
             assert_eq!(m.closing.stiffness, 2.0e4);
-            assert_eq!(m.closing.damping, DampingValue::Zeta(0.02));
+            assert_eq!(m.closing.damping, Damping::Zeta(0.02));
             assert_eq!(m.closing.force, 100.0);
         }
         assert_eq!(main[3].closing.force, 0.0);
         // A phase keeps the default's law; a law replaces it.
         assert_eq!(
             resolved.cams[0].position,
-            PositionValue::Linear { ratio: 0.5 }
+            PositionLaw::Linear { ratio: 0.5 }
         );
         assert!((resolved.cams[0].phase - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         assert_eq!(
             resolved.cams[1].position,
-            PositionValue::Linear { ratio: 2.0 }
+            PositionLaw::Linear { ratio: 2.0 }
         );
     }
 
@@ -1502,8 +982,8 @@ mod tests {
         assert_eq!(
             bending.stations,
             [
-                BendingStationValues { mass: 1.0, at: 0.5 },
-                BendingStationValues { mass: 1.0, at: 1.0 }
+                BendingStation { mass: 1.0, at: 0.5 },
+                BendingStation { mass: 1.0, at: 1.0 }
             ]
         );
 
