@@ -14,10 +14,10 @@ use std::hint::black_box;
 use std::time::Duration as Time;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use nbm::models::{Camshaft16, Camshaft16Params};
 use nbm_runtime::analysis::{floquet, floquet_of_steady, steady_run, FloquetOptions};
 use nbm_runtime::simulate::Duration;
 use nbm_runtime::sweep::{speed_sweep, SweepOptions};
+use nbm_testkit::models::{Camshaft16, Camshaft16Params};
 
 fn model() -> Camshaft16 {
     Camshaft16::new(Default::default()).expect("valid parameters")

@@ -1,5 +1,5 @@
-//! The generated 16-BM with bending (`nbm::models::Camshaft16`) against the hand-written one
-//! (`nbm::handwritten::Handwritten16`), timed in pairs: on a shared machine the load changes
+//! The generated 16-BM with bending (`nbm_testkit::models::Camshaft16`) against the hand-written one
+//! (`nbm_testkit::handwritten::Handwritten16`), timed in pairs: on a shared machine the load changes
 //! faster than criterion's benchmarks follow one another, and the two are within a few percent,
 //! so their ratio is only meaningful between bursts of calls taken back to back. Each round times
 //! a burst of calls of one and then of the other (alternating which goes first); the ratio of a
@@ -11,10 +11,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use nbm::handwritten::Handwritten16;
-use nbm::models::{Camshaft16, Camshaft16Params};
 use nbm_runtime::nalgebra::SVector;
 use nbm_runtime::{Jacobians, Model};
+use nbm_testkit::handwritten::Handwritten16;
+use nbm_testkit::models::{Camshaft16, Camshaft16Params};
 
 mod common;
 

@@ -23,7 +23,6 @@ use std::hint::black_box;
 use std::time::{Duration as WallTime, Instant};
 
 use criterion::Criterion;
-use nbm::models::Camshaft16;
 use nbm_runtime::integrate::{
     AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
     Integrator, Rk4, State, Stats, StepOutcome,
@@ -35,6 +34,7 @@ use nbm_runtime::simulate::{
     SimulationError, SimulationOptions,
 };
 use nbm_runtime::{DynamicModel, System};
+use nbm_testkit::models::Camshaft16;
 
 const CAMSHAFT16: &str = include_str!("../examples/models/camshaft16.yaml");
 /// 600 rpm (rad/s): a revolution takes about 0.1 s.

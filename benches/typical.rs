@@ -3,9 +3,9 @@
 //!
 //! - `generated`: the model `nbm_model!` compiles from the file;
 //! - `dynamic`: `DynamicModel::from_yaml` of the same file, with preallocated outputs;
-//! - `dense_lu`: `nbm::baseline::DenseModel` (dense Mj, Mb, Mc, Feq at every call, then LU); it
+//! - `dense_lu`: `nbm_testkit::baseline::DenseModel` (dense Mj, Mb, Mc, Feq at every call, then LU); it
 //!   has no Jacobians;
-//! - `handwritten`: `nbm::handwritten::Handwritten16`, the 16-BM with bending only.
+//! - `handwritten`: `nbm_testkit::handwritten::Handwritten16`, the 16-BM with bending only.
 //!
 //! Benchmark ids are `{method}_{bending|no_bending}/{contender}/{n}`, so that
 //! `cargo bench --bench typical -- acceleration_bending/` runs one group. BENCHMARKS.md has the
@@ -15,11 +15,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Bencher, BenchmarkId, Criterion, Throughput};
-use nbm::baseline::DenseModel;
-use nbm::handwritten::Handwritten16;
-use nbm::models::Camshaft16Params;
 use nbm_runtime::nalgebra::{DVector, SVector};
 use nbm_runtime::{nbm_model, DynamicJacobians, DynamicModel, Jacobians, Model};
+use nbm_testkit::baseline::DenseModel;
+use nbm_testkit::handwritten::Handwritten16;
+use nbm_testkit::models::Camshaft16Params;
 
 mod common;
 

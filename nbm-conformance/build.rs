@@ -1,13 +1,9 @@
-//! Writes seeded random descriptors (the root package's generator, shared as a module) and a
-//! source file that compiles each with `nbm_model!`, so that the tests compare generated code
-//! with `DynamicModel` on models nobody chose by hand.
+//! Writes seeded random descriptors (the test kit's generator) and a source file that compiles
+//! each with `nbm_model!`, so that the tests compare generated code with `DynamicModel` on models
+//! nobody chose by hand.
 //!
 //! `NBM_CONFORMANCE_SEED` (default 0) shifts the seeds; `NBM_CONFORMANCE_MODELS` (default 24)
 //! sets how many models are written.
-
-#[path = "../src/descriptors.rs"]
-#[allow(dead_code)] // the generator's typical-model helpers serve the benchmarks, not this crate
-mod descriptors;
 
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -15,7 +11,7 @@ use std::path::PathBuf;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 
-use descriptors::{random_params, Regime, Structure};
+use nbm_testkit::descriptors::{random_params, Regime, Structure};
 
 /// Most models are small; every eighth is large enough (17 to 24 branches) that the emitter
 /// splits its methods into parts.
@@ -28,7 +24,6 @@ fn branches(k: u64) -> std::ops::RangeInclusive<usize> {
 }
 
 fn main() {
-    println!("cargo:rerun-if-changed=../src/descriptors.rs");
     println!("cargo:rerun-if-env-changed=NBM_CONFORMANCE_SEED");
     println!("cargo:rerun-if-env-changed=NBM_CONFORMANCE_MODELS");
     let number = |name: &str, default: u64| {

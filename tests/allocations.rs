@@ -1,39 +1,14 @@
 //! Generated code allocates nothing: a counting global allocator sees no allocation while the
 //! 16-BM evaluates its residual, accelerations, matrices, Jacobians, energy and contact forces.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-use nbm::models::Camshaft16;
 use nbm_runtime::nalgebra::SVector;
 use nbm_runtime::{Jacobians, Matrices, Model};
+use nbm_testkit::alloc::{allocations_during, CountingAllocator};
+use nbm_testkit::models::Camshaft16;
 use rand::SeedableRng;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|n| n.set(n.get() + 1));
-        System.alloc(layout)
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn evaluating_the_16bm_allocates_nothing() {
@@ -41,7 +16,7 @@ fn evaluating_the_16bm_allocates_nothing() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     let states: Vec<_> = (0..50)
         .map(|_| {
-            let s = nbm::random::state(&mut rng, &Camshaft16::COORDINATES);
+            let s = nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATES);
             (s.t, s.fixed::<65>())
         })
         .collect();

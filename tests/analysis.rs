@@ -4,7 +4,6 @@
 
 use std::f64::consts::{PI, TAU};
 
-use nbm::models::Camshaft16;
 use nbm_runtime::analysis::{
     eigenvalues, floquet, modes, monodromy, state_matrix, FloquetOptions, ModeKind, Stability,
 };
@@ -12,6 +11,7 @@ use nbm_runtime::integrate::State;
 use nbm_runtime::nalgebra::SVector;
 use nbm_runtime::simulate::rigid_rotation;
 use nbm_runtime::{DynamicModel, Jacobians, Matrices, Model};
+use nbm_testkit::models::Camshaft16;
 
 const CAMSHAFT16: &str = include_str!("../examples/models/camshaft16.yaml");
 

@@ -1,9 +1,9 @@
 //! `DynamicModel` on its own: the dense LU baseline agrees with forward substitution, and bad
 //! descriptors and parameters are errors with positions or element names, as from the macro.
 
-use nbm::baseline::DenseModel;
 use nbm_runtime::nalgebra::DVector;
 use nbm_runtime::{DynamicModel, LoadError};
+use nbm_testkit::baseline::DenseModel;
 use rand::SeedableRng;
 
 const CAMSHAFT16: &str = include_str!("../examples/models/camshaft16.yaml");
@@ -14,7 +14,7 @@ fn dense_lu_agrees_with_forward_substitution() {
     let dense = DenseModel::from_yaml(CAMSHAFT16).unwrap();
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     for _ in 0..20 {
-        let s = nbm::random::state(&mut rng, model.coordinates());
+        let s = nbm_testkit::random::state(&mut rng, model.coordinates());
         let mut qdd = DVector::zeros(model.dof());
         model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
         let by_lu = dense.acceleration(s.t, &s.q, &s.qd).expect("Mj is regular");

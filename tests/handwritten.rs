@@ -1,17 +1,17 @@
-//! The hand-written 16-BM (`nbm::handwritten`), derived on paper without the IR, against the
+//! The hand-written 16-BM (`nbm_testkit::handwritten`), derived on paper without the IR, against the
 //! generated study case: both must be the same model, or the benchmarks would compare different
 //! work (and a disagreement would point at one of the two derivations).
 
-use nbm::handwritten::Handwritten16;
-use nbm::models::{Camshaft16, Camshaft16Params};
-use nbm::oracle::{self, Evaluate, Generated, State};
 use nbm_runtime::nalgebra::DMatrix;
+use nbm_testkit::handwritten::Handwritten16;
+use nbm_testkit::models::{Camshaft16, Camshaft16Params};
+use nbm_testkit::oracle::{self, Evaluate, Generated, State};
 use rand::SeedableRng;
 
 fn states(seed: u64, count: usize) -> Vec<State> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     (0..count)
-        .map(|_| nbm::random::state(&mut rng, &Camshaft16::COORDINATES))
+        .map(|_| nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATES))
         .collect()
 }
 

@@ -1,10 +1,10 @@
 //! Parameters at run time: `from_yaml` (a whole descriptor or a bare `params` mapping), serde,
 //! and errors that name the element.
 
-use nbm::models::{Camshaft16, Camshaft16Params, TableA, TableAParams};
 use nbm_runtime::nalgebra::SVector;
 use nbm_runtime::params::Problem;
 use nbm_runtime::{LoadError, Model};
+use nbm_testkit::models::{Camshaft16, Camshaft16Params, TableA, TableAParams};
 use rand::SeedableRng;
 
 const CAMSHAFT16: &str = include_str!("../examples/models/camshaft16.yaml");
@@ -26,7 +26,7 @@ branches:
 fn residuals_agree<const N: usize, M: Model<N>>(a: &M, b: &M) {
     let mut rng = rand::rngs::StdRng::seed_from_u64(9);
     for _ in 0..20 {
-        let s = nbm::random::state(&mut rng, &a.coordinates());
+        let s = nbm_testkit::random::state(&mut rng, &a.coordinates());
         let (q, qd, qdd) = s.fixed::<N>();
         let (mut ra, mut rb) = (SVector::zeros(), SVector::zeros());
         a.residual(s.t, &q, &qd, &qdd, &mut ra);

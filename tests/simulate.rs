@@ -4,7 +4,6 @@
 
 use std::f64::consts::{PI, TAU};
 
-use nbm::models::Camshaft16;
 use nbm_runtime::integrate::{
     AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
     IntegrationError, Integrator, Rk4, State, Stepping,
@@ -16,6 +15,7 @@ use nbm_runtime::simulate::{
     SimulationError, SimulationOptions,
 };
 use nbm_runtime::{DynamicModel, Jacobians, Matrices, Model, PositionLaw, System};
+use nbm_testkit::models::Camshaft16;
 
 const CAMSHAFT16: &str = include_str!("../examples/models/camshaft16.yaml");
 const RPM_600: f64 = 600.0 * TAU / 60.0;

@@ -1,7 +1,7 @@
 //! What the compiler makes of a descriptor's structure: degrees of freedom, coordinate names,
 //! the symbolic model, and the build's dependency on the descriptor file.
 
-use nbm::models::*;
+use nbm_testkit::models::*;
 
 #[test]
 fn table1_degrees_of_freedom_and_coordinates() {

@@ -1,6 +1,6 @@
 //! What the benchmarks share: the state every model is timed at.
 
-use nbm::oracle::State;
+use nbm_testkit::oracle::State;
 use rand::SeedableRng;
 
 /// A random state seeded by the size (the same for every contender of a model, and every run),
@@ -9,7 +9,7 @@ use rand::SeedableRng;
 /// their phases, 3/8 to 1/2 of them in a rise or return.
 pub fn state(coordinates: &[impl AsRef<str>]) -> State {
     let mut rng = rand::rngs::StdRng::seed_from_u64(coordinates.len() as u64);
-    let mut state = nbm::random::state(&mut rng, coordinates);
+    let mut state = nbm_testkit::random::state(&mut rng, coordinates);
     let turn = 40f64.to_radians() - state.q[0];
     for (i, name) in coordinates.iter().enumerate() {
         if name.as_ref().starts_with("phi") {

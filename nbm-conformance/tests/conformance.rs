@@ -2,8 +2,8 @@
 //! `DynamicModel` loaded from the same text, at random states, to 1e-12 relative: the contact
 //! force of every cam among them, and NaN on both for a cam out of range (`oracle::agree`).
 
-use nbm::oracle::{self, Generated};
 use nbm_runtime::{DynamicModel, LoadError, Model};
+use nbm_testkit::oracle::{self, Generated};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 
@@ -37,7 +37,7 @@ fn compare<const N: usize, M: Model<N>>(
     let dynamic = DynamicModel::from_yaml(descriptor).map_err(|e| format!("dynamic: {e}"))?;
     let mut rng = StdRng::seed_from_u64(seed);
     for _ in 0..STATES {
-        let s = nbm::random::state(&mut rng, dynamic.coordinates());
+        let s = nbm_testkit::random::state(&mut rng, dynamic.coordinates());
         oracle::agree(&Generated(&generated), &dynamic, &s, 1e-12)
             .map_err(|e| format!("{e}\nat {s:?}"))?;
     }

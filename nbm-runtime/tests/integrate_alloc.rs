@@ -5,42 +5,16 @@
 mod integrate_support;
 
 use nbm_runtime::nalgebra::Const;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use integrate_support::{test_chain, Chain};
 use nbm_runtime::integrate::{
     AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
     Integrator, Rk4, Stats, StepOutcome, Stepping,
 };
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: every call is forwarded unchanged to the system allocator; counting touches only a
-// thread-local `Cell` that needs no allocation.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|n| n.set(n.get() + 1));
-        System.alloc(layout)
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-}
+use nbm_testkit::alloc::{allocations_during, CountingAllocator};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 /// Steps `integrator` 2000 times (restarting from the start whenever it reaches t = 3), with
 /// dense output in every step, and counts the allocations.

@@ -11,38 +11,19 @@
 //! angles): room for other platforms' rounding, while a lost order or a wrong coefficient in
 //! either integrator would exceed them many times over.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use nbm_nostd_check::{
     cam_pair, rigid_rotation, step_generalized_alpha, step_rk4, CamPair, PairState,
 };
 use nbm_runtime::Model;
+use nbm_testkit::alloc::{allocations_during, CountingAllocator};
 
 /// One revolution at 600 rpm at the 16-BM's tick.
 const H: f64 = 2e-5;
 const TICKS: usize = 5000;
 const RHO_INF: f64 = 0.9;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|n| n.set(n.get() + 1));
-        System.alloc(layout)
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 fn start() -> PairState {
     rigid_rotation(600.0 * std::f64::consts::TAU / 60.0)
@@ -108,16 +89,16 @@ fn rk4_and_generalized_alpha_agree_after_a_revolution() {
 #[test]
 fn stepping_allocates_nothing() {
     let model = cam_pair().expect("the descriptor's parameters are valid");
-    let counted = || ALLOCATIONS.with(Cell::get);
     // Make sure the counter itself works before trusting a zero.
-    let before = counted();
-    drop(std::hint::black_box(Box::new(1.0)));
-    assert_eq!(counted() - before, 1);
+    assert_eq!(
+        allocations_during(|| drop(std::hint::black_box(Box::new(1.0)))),
+        1
+    );
 
-    let before = counted();
-    let rk4 = step_rk4(&model, start(), H, 100);
-    let alpha = step_generalized_alpha(&model, start(), H, RHO_INF, 100);
-    let allocations = counted() - before;
-    assert!(rk4.is_ok() && alpha.is_ok());
+    let allocations = allocations_during(|| {
+        let rk4 = step_rk4(&model, start(), H, 100);
+        let alpha = step_generalized_alpha(&model, start(), H, RHO_INF, 100);
+        assert!(rk4.is_ok() && alpha.is_ok());
+    });
     assert_eq!(allocations, 0);
 }

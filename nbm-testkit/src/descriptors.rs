@@ -2,7 +2,7 @@
 //! random parameters and cam laws) and the typical n-BM of the benchmarks. Text, because that is
 //! what both a generated model (`from_yaml`, or `nbm_model!` on a file) and `DynamicModel` read.
 //!
-//! This file has no dependency but `rand`, so that build scripts can `include!` it.
+//! It needs nothing but `rand` (the feature `descriptors`), so that build scripts can use it.
 
 use std::fmt::Write;
 

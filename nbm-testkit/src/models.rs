@@ -9,7 +9,7 @@ nbm_model! { pub struct TableC { de: [[1, 1, 1], [0, 1, 1], [0, 1, 1]] } }
 nbm_model! { pub struct TableD { de: [[1, 1, 1], [0, 1, 1], [0, 1, 1], [0, 1, 1]] } }
 nbm_model! { pub struct TableE { de: [[1, 1, 1], [0, 2, 1], [0, 0, 1]] } }
 // The study case: 16 typical branches with bending on two bearings.
-nbm_model! { pub struct Camshaft16 = "examples/models/camshaft16.yaml"; }
+nbm_model! { pub struct Camshaft16 = "../examples/models/camshaft16.yaml"; }
 // Irregular shapes: a cam on the motor station (branch 1 has no shaft station of its own) …
 nbm_model! { pub struct CamOnMotor { de: [[1, 0, 1], [0, 1, 1], [0, 0, 1]] } }
 // … three main masses with two additional masses hanging on the second (MVE) …
