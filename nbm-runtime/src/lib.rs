@@ -2,11 +2,9 @@
 //!
 //! `#![no_std]` unless the `std` feature (on by default) is enabled; `alloc` is required for
 //! building a model (profile tables, beam analysis), never for evaluating one.
-#![no_std]
+#![cfg_attr(not(feature = "std"), no_std)]
 
 extern crate alloc;
-#[cfg(feature = "std")]
-extern crate std;
 
 pub mod analysis;
 pub mod beam;

@@ -2,10 +2,7 @@
 //! data (finite values only, padded and rounded out to a tick), so that every chart has a sensible
 //! range whatever it is given: no data, a single value, NaN.
 
-use std::format;
 use std::ops::Range;
-use std::string::String;
-use std::vec::Vec;
 
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 

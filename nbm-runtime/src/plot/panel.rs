@@ -1,11 +1,7 @@
 //! Charts and figures: a [`Panel`] is one chart (caption, axes with units, grid, curves, legend),
 //! a [`Figure`] a title over rows of panels, written as one SVG file.
 
-use std::format;
 use std::path::Path;
-use std::string::String;
-use std::vec;
-use std::vec::Vec;
 
 use plotters::backend::SVGBackend;
 use plotters::coord::Shift;

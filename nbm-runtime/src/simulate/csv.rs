@@ -1,10 +1,6 @@
 //! The samples of a run as CSV.
 
-use std::format;
 use std::io::{self, Write};
-use std::string::ToString;
-use std::vec;
-use std::vec::Vec;
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
