@@ -6,8 +6,8 @@ use std::f64::consts::{PI, TAU};
 
 use nbm::models::Camshaft16;
 use nbm_runtime::integrate::{
-    AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
-    IntegrationError, Integrator, Rk4, State, Stepping,
+    default_atol, AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha,
+    GeneralizedAlphaOptions, IntegrationError, Integrator, Rk4, State, Stepping,
 };
 use nbm_runtime::nalgebra::{Const, Dyn, SVector};
 use nbm_runtime::position::Cam;
@@ -23,7 +23,7 @@ const RPM_600: f64 = 600.0 * TAU / 60.0;
 fn dopri(rtol: f64) -> Dopri5Options {
     Dopri5Options {
         rtol,
-        atol: rtol * 1e-3,
+        atol: default_atol(rtol),
         max_steps: usize::MAX,
         ..Default::default()
     }

@@ -18,7 +18,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 use rayon::prelude::*;
 
-use crate::integrate::{Dopri5, Dopri5Options, Integrator, Stats};
+use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, Stats};
 use crate::model::System;
 use crate::simulate::{rigid_rotation, Duration, Finish, Simulation, SimulationOptions, Summary};
 
@@ -28,7 +28,7 @@ pub struct SweepOptions {
     /// Revolutions from the rigid rotation, or to a steady state.
     pub duration: Duration,
     pub samples_per_revolution: usize,
-    /// DOPRI5's relative tolerance (atol is a thousandth of it).
+    /// DOPRI5's relative tolerance (atol: [`default_atol`]).
     pub rtol: f64,
     /// Worker threads; `None` for one per core.
     pub threads: Option<usize>,
@@ -185,7 +185,7 @@ where
         model.dim(),
         Dopri5Options {
             rtol: options.rtol,
-            atol: 1e-3 * options.rtol,
+            atol: default_atol(options.rtol),
             max_steps: usize::MAX,
             ..Default::default()
         },

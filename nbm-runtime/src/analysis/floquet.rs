@@ -8,7 +8,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{Complex, DMatrix, DefaultAllocator, Dim, OVector, U1};
 
 use super::{eigenvalues, modulus, state_matrix, AnalysisError};
-use crate::integrate::{Dopri5, Dopri5Options, Integrator, State};
+use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, State};
 use crate::model::{JacobiansOf, System};
 use crate::simulate::{rigid_rotation, Duration, Finish, Simulation, SimulationOptions};
 
@@ -107,7 +107,7 @@ where
 {
     let dopri = Dopri5Options {
         rtol: options.rtol,
-        atol: 1e-3 * options.rtol,
+        atol: default_atol(options.rtol),
         max_steps: usize::MAX,
         ..Default::default()
     };

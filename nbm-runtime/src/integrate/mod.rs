@@ -179,6 +179,18 @@ impl Stepping {
     }
 }
 
+/// The absolute tolerance that goes with a relative tolerance `rtol` when only `rtol` is given
+/// (a sweep, the steady run of a Floquet analysis): a thousandth of it.
+///
+/// A component's error weight is `atol + rtol |y|`, so whatever is smaller than `atol / rtol`
+/// is held to the absolute `atol`. At 1e-3 that is the deflections (m) and their rates (m/s),
+/// a millimetre or less and passing through zero, where a purely relative test would ask for
+/// ever more accuracy; they are resolved to `rtol` of a millimetre (a nanometre at rtol 1e-6),
+/// while the shaft angles and speeds, of order one and more, stay under relative control.
+pub fn default_atol(rtol: f64) -> f64 {
+    1e-3 * rtol
+}
+
 /// A time integrator of second-order models.
 pub trait Integrator<D: Dim>
 where
