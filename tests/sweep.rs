@@ -1,6 +1,7 @@
 //! Sweeps: the same table in any order and with any number of threads, each row the single run
 //! it stands for, the separation speed against the quasi-static one, and the performance checks.
 
+use std::convert::Infallible;
 use std::f64::consts::{PI, TAU};
 
 use nbm_runtime::simulate::{Duration, Requirements, Violation};
@@ -21,7 +22,7 @@ fn options(threads: usize) -> SweepOptions {
 }
 
 /// The model with its drive characteristic moved to each speed of the sweep.
-fn at_speed(model: &DynamicModel) -> impl Fn(f64) -> Result<DynamicModel, String> + Sync + '_ {
+fn at_speed(model: &DynamicModel) -> impl Fn(f64) -> Result<DynamicModel, Infallible> + Sync + '_ {
     |rpm| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)))
 }
 

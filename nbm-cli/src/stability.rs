@@ -32,7 +32,7 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
     let model = model::at_rpm(&model::load(path)?, rpm);
     let result = floquet(&model, model::rad_per_s(rpm), options).map_err(|e| {
         let hint = match &e {
-            AnalysisError::Simulation(why) if why.starts_with("no steady state") => {
+            AnalysisError::NotSteady { .. } => {
                 "; where the shaft barely twists, a smaller --rtol resolves the twist better \
                  (--steady-tol and --max-revs relax the test)"
             }

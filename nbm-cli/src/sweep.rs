@@ -46,7 +46,7 @@ pub fn run(raw: &[String]) -> Result<(), Failure> {
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
     );
     let sweep = speed_sweep(&rpms, |rpm| Ok(model::at_rpm(&model, rpm)), &options)
-        .map_err(Failure::Runtime)?;
+        .map_err(|e| Failure::Runtime(e.to_string()))?;
 
     let csv = Path::new(out).join("sweep.csv");
     File::create(&csv)

@@ -7,11 +7,9 @@
 //! speed), the speed at which each branch's follower first leaves its cam, and a CSV of every
 //! variant.
 
-use std::format;
+use core::convert::Infallible;
+use core::fmt;
 use std::io::{self, Write};
-use std::string::{String, ToString};
-use std::vec;
-use std::vec::Vec;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::allocator::Allocator;
@@ -20,7 +18,9 @@ use rayon::prelude::*;
 
 use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, Stats};
 use crate::model::System;
-use crate::simulate::{rigid_rotation, Duration, Finish, Simulation, SimulationOptions, Summary};
+use crate::simulate::{
+    rigid_rotation, Duration, Finish, Simulation, SimulationError, SimulationOptions, Summary,
+};
 
 /// How every variant of a sweep is run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,34 +57,56 @@ pub struct VariantResult {
     pub stats: Stats,
 }
 
+/// Why one variant of a sweep has no result. `E` is the error of the sweep's model builder.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum VariantError<E> {
+    /// The builder could not make the variant's model.
+    #[error("{0}")]
+    Build(E),
+    /// The variant's simulation failed.
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+}
+
+/// Why a sweep could not run at all.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The options ask for no threads.
+    #[error("a sweep needs at least one thread")]
+    NoThreads,
+    /// The worker threads could not be started.
+    #[error("cannot start the sweep's threads: {0}")]
+    Threads(#[source] rayon::ThreadPoolBuildError),
+}
+
 /// One row of a sweep: the variant's speed and parameter value, and its result or why it
-/// failed.
+/// failed. `E` is the error of the sweep's model builder; by default one that cannot fail.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SweepRow {
+pub struct SweepRow<E = Infallible> {
     pub rpm: f64,
     pub value: f64,
-    pub result: Result<VariantResult, String>,
+    pub result: Result<VariantResult, VariantError<E>>,
 }
 
 /// A whole sweep, rows in the order of the variants.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Sweep {
+pub struct Sweep<E = Infallible> {
     /// What `value` is: `rpm` for a speed sweep, else the parameter's name.
     pub parameter: String,
-    pub rows: Vec<SweepRow>,
+    pub rows: Vec<SweepRow<E>>,
 }
 
 /// Runs the model `model_at(rpm)` from the rigid rotation at each speed (rpm). For a motor with
 /// a linear characteristic, `model_at` should move its nominal speed along (for a DynamicModel:
 /// `|rpm| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)))`), or every variant
 /// will run towards the one speed of the descriptor; for a constant torque, `|_| Ok(model.clone())`.
-pub fn speed_sweep<D: Dim, M: System<D>, B>(
+pub fn speed_sweep<D: Dim, M: System<D>, E: Send, B>(
     rpms: &[f64],
     model_at: B,
     options: &SweepOptions,
-) -> Result<Sweep, String>
+) -> Result<Sweep<E>, SweepError>
 where
-    B: Fn(f64) -> Result<M, String> + Sync,
+    B: Fn(f64) -> Result<M, E> + Sync,
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     sweep("rpm", rpms, |rpm| rpm, model_at, options)
@@ -92,30 +114,30 @@ where
 
 /// Runs the model `build(value)` makes for each value, at `rpm`. A value whose model cannot be
 /// built is a row with that error.
-pub fn parameter_sweep<D: Dim, M: System<D>, B>(
+pub fn parameter_sweep<D: Dim, M: System<D>, E: Send, B>(
     parameter: &str,
     values: &[f64],
     build: B,
     rpm: f64,
     options: &SweepOptions,
-) -> Result<Sweep, String>
+) -> Result<Sweep<E>, SweepError>
 where
-    B: Fn(f64) -> Result<M, String> + Sync,
+    B: Fn(f64) -> Result<M, E> + Sync,
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     sweep(parameter, values, |_| rpm, build, options)
 }
 
 /// One row per value: the model `build(value)` run at `rpm_of(value)`.
-fn sweep<D: Dim, M: System<D>, B>(
+fn sweep<D: Dim, M: System<D>, E: Send, B>(
     parameter: &str,
     values: &[f64],
     rpm_of: impl Fn(f64) -> f64 + Sync,
     build: B,
     options: &SweepOptions,
-) -> Result<Sweep, String>
+) -> Result<Sweep<E>, SweepError>
 where
-    B: Fn(f64) -> Result<M, String> + Sync,
+    B: Fn(f64) -> Result<M, E> + Sync,
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let rows = parallel(values, options, |&value| {
@@ -123,7 +145,9 @@ where
         SweepRow {
             rpm,
             value,
-            result: build(value).and_then(|model| run_variant(&model, rpm, options)),
+            result: build(value)
+                .map_err(VariantError::Build)
+                .and_then(|model| run_variant(&model, rpm, options).map_err(VariantError::from)),
         }
     })?;
     Ok(Sweep {
@@ -137,17 +161,15 @@ fn parallel<T: Sync, R: Send>(
     items: &[T],
     options: &SweepOptions,
     run: impl Fn(&T) -> R + Sync,
-) -> Result<Vec<R>, String> {
+) -> Result<Vec<R>, SweepError> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(threads) = options.threads {
         if threads == 0 {
-            return Err("a sweep needs at least one thread".to_string());
+            return Err(SweepError::NoThreads);
         }
         pool = pool.num_threads(threads);
     }
-    let pool = pool
-        .build()
-        .map_err(|e| format!("cannot start the sweep's threads: {e}"))?;
+    let pool = pool.build().map_err(SweepError::Threads)?;
     let bar = if options.progress {
         ProgressBar::new(items.len() as u64)
     } else {
@@ -177,7 +199,7 @@ pub fn run_variant<D: Dim, M: System<D> + ?Sized>(
     model: &M,
     rpm: f64,
     options: &SweepOptions,
-) -> Result<VariantResult, String>
+) -> Result<VariantResult, SimulationError>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -189,17 +211,15 @@ where
             max_steps: usize::MAX,
             ..Default::default()
         },
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     let start = rigid_rotation(model, rpm * core::f64::consts::TAU / 60.0);
     let run = SimulationOptions {
         duration: options.duration,
         samples_per_revolution: options.samples_per_revolution,
         ..Default::default()
     };
-    let mut simulation =
-        Simulation::new(model, integrator, start, run).map_err(|e| e.to_string())?;
-    let finish = simulation.run().map_err(|e| e.to_string())?;
+    let mut simulation = Simulation::new(model, integrator, start, run)?;
+    let finish = simulation.run()?;
     Ok(VariantResult {
         finish,
         summary: simulation.summary(),
@@ -207,7 +227,7 @@ where
     })
 }
 
-impl Sweep {
+impl<E> Sweep<E> {
     /// The branches the rows report on (those of the first successful row).
     pub fn branches(&self) -> Vec<usize> {
         self.rows
@@ -263,7 +283,10 @@ impl Sweep {
     /// `peak<j>` (the largest follower perturbation, normalized by the lift where there is one),
     /// `peak<j>_m` (the same in metres), `min_contact<j>` (N), `min_contact<j>_deg` and
     /// `leaves<j>_deg` (the cam angle where the follower first leaves, empty if it does not).
-    pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
+    pub fn write_csv(&self, mut out: impl Write) -> io::Result<()>
+    where
+        E: fmt::Display,
+    {
         let branches = self.branches();
         let mut header = vec!["rpm".to_string()];
         if self.parameter != "rpm" {
@@ -291,7 +314,7 @@ impl Sweep {
             }
             match &row.result {
                 Err(e) => {
-                    cells.push(csv_text(e));
+                    cells.push(csv_text(&e.to_string()));
                     cells.resize(header.len(), String::new());
                 }
                 Ok(r) => {

@@ -11,8 +11,10 @@ use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
     branch_figure, branches_figure, frequencies_figure, resonance_figure, PlotError,
 };
-use nbm_runtime::simulate::{rigid_rotation, Duration, Simulation, SimulationOptions};
-use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow};
+use nbm_runtime::simulate::{
+    rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
+};
+use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow, VariantError};
 use nbm_runtime::{DynamicModel, System};
 
 /// Three typical branches on a shaft on three bearings, firing 120° apart.
@@ -325,7 +327,11 @@ fn the_resonance_figure_marks_separation_speeds_and_failed_variants() {
     sweep.rows.push(SweepRow {
         rpm: 1000.0,
         value: 1000.0,
-        result: Err(String::from("the motion diverged")),
+        result: Err(VariantError::Simulation(SimulationError::Diverged {
+            t: 0.1,
+            coordinate: String::from("y2"),
+            value: 2.0,
+        })),
     });
     let separation = sweep.separation_speeds()[1].1.unwrap();
     let path = out("resonance_separation.svg");
@@ -378,7 +384,7 @@ fn degenerate_input_gives_an_error_or_a_valid_figure() {
     }
 
     // Sweeps: empty, all failed, NaN values.
-    let empty = Sweep {
+    let empty: Sweep = Sweep {
         parameter: String::from("rpm"),
         rows: Vec::new(),
     };
@@ -386,12 +392,16 @@ fn degenerate_input_gives_an_error_or_a_valid_figure() {
         resonance_figure(&empty, out("resonance_empty.svg")),
         Err(PlotError::NoData(_))
     ));
-    let failed = Sweep {
+    let failed: Sweep = Sweep {
         parameter: String::from("rpm"),
         rows: vec![SweepRow {
             rpm: 600.0,
             value: 600.0,
-            result: Err(String::from("stalled")),
+            result: Err(VariantError::Simulation(SimulationError::Stalled {
+                t: 1.0,
+                angle: 3.0,
+                target: TAU,
+            })),
         }],
     };
     assert!(matches!(

@@ -1,7 +1,6 @@
 //! Floquet analysis of the steady periodic motion: the monodromy matrix from the variational
 //! equations over one revolution, with the analytic Jacobians, and its multipliers.
 
-use alloc::format;
 use alloc::vec::Vec;
 
 use nalgebra::allocator::Allocator;
@@ -10,7 +9,9 @@ use nalgebra::{Complex, DMatrix, DefaultAllocator, Dim, OVector, U1};
 use super::{eigenvalues, modulus, state_matrix, AnalysisError};
 use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, State};
 use crate::model::{JacobiansOf, System};
-use crate::simulate::{rigid_rotation, Duration, Finish, Simulation, SimulationOptions};
+use crate::simulate::{
+    rigid_rotation, Duration, Finish, Simulation, SimulationError, SimulationOptions,
+};
 
 /// Options of [`floquet`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -111,8 +112,7 @@ where
         max_steps: usize::MAX,
         ..Default::default()
     };
-    let integrator =
-        Dopri5::new(model.dim(), dopri).map_err(|e| AnalysisError::Simulation(format!("{e}")))?;
+    let integrator = Dopri5::new(model.dim(), dopri).map_err(SimulationError::from)?;
     let run = SimulationOptions {
         duration: Duration::SteadyState {
             tolerance: options.steady_tolerance,
@@ -122,11 +122,8 @@ where
         ..Default::default()
     };
     let start = rigid_rotation(model, speed);
-    let mut simulation = Simulation::new(model, integrator, start, run)
-        .map_err(|e| AnalysisError::Simulation(format!("{e}")))?;
-    simulation
-        .run()
-        .map_err(|e| AnalysisError::Simulation(format!("{e}")))?;
+    let mut simulation = Simulation::new(model, integrator, start, run)?;
+    simulation.run()?;
     Ok(simulation)
 }
 
@@ -146,22 +143,18 @@ where
             deviation,
             ..
         }) => {
-            return Err(AnalysisError::Simulation(format!(
-                "no steady state after {revolutions} revolutions (the last two differ by \
-                 {deviation:.2e} of their range)"
-            )))
+            return Err(AnalysisError::NotSteady {
+                revolutions,
+                deviation,
+            })
         }
-        other => {
-            return Err(AnalysisError::Simulation(format!(
-                "the run has not reached a steady state ({other:?})"
-            )))
-        }
+        other => return Err(AnalysisError::UnsteadyFinish(other)),
     }
     let model = simulation.model();
     let first = simulation
         .window()
         .first()
-        .ok_or(AnalysisError::Simulation("no revolution recorded".into()))?;
+        .ok_or(AnalysisError::NoRevolution)?;
     let (t0, t1) = simulation.window_span();
     let period = t1 - t0;
     let open_contact = simulation.summary().branches.iter().find_map(|b| {

@@ -15,53 +15,50 @@
 mod floquet;
 
 use alloc::vec::Vec;
-use core::fmt;
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, Schur, U1};
 
 use crate::integrate::State;
 use crate::model::{JacobiansOf, System};
-use crate::simulate::{coordinates_of, rigid_rotation};
+use crate::simulate::{coordinates_of, rigid_rotation, Finish, SimulationError};
 
 pub use floquet::{
     floquet, floquet_of_steady, monodromy, steady_run, Floquet, FloquetOptions, Stability,
 };
 
 /// Why an analysis could not be done.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
     /// The model gave a non-finite value at the state (the coordinate names where).
-    NonFinite {
-        coordinate: usize,
-    },
+    #[error("the model is not finite at this state (coordinate {coordinate})")]
+    NonFinite { coordinate: usize },
     /// `∂r/∂q̈` is singular (an inertia of zero).
+    #[error("the inertia matrix ∂r/∂q̈ is singular")]
     SingularInertia,
     /// The eigenvalue iteration did not converge.
+    #[error("the eigenvalue iteration (real Schur form) did not converge")]
     NoConvergence,
-    /// The simulation the analysis needs failed; the text says how.
-    Simulation(alloc::string::String),
+    /// The simulation the analysis needs failed.
+    #[error("the simulation failed: {0}")]
+    Simulation(#[from] SimulationError),
+    /// The run to the steady state gave up: after `revolutions` revolutions the last two still
+    /// differed by `deviation` of their range.
+    #[error(
+        "the simulation failed: no steady state after {revolutions} revolutions (the last two \
+         differ by {deviation:.2e} of their range)"
+    )]
+    NotSteady { revolutions: usize, deviation: f64 },
+    /// The simulation to analyse ended otherwise than in a steady state, as its finish says
+    /// (`None`: it has not run).
+    #[error("the simulation failed: the run has not reached a steady state ({0:?})")]
+    UnsteadyFinish(Option<Finish>),
+    /// The simulation to analyse has recorded no revolution.
+    #[error("the simulation failed: no revolution recorded")]
+    NoRevolution,
+    #[error("invalid options: {0}")]
     InvalidOptions(&'static str),
 }
-
-impl fmt::Display for AnalysisError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            AnalysisError::NonFinite { coordinate } => write!(
-                f,
-                "the model is not finite at this state (coordinate {coordinate})"
-            ),
-            AnalysisError::SingularInertia => f.write_str("the inertia matrix ∂r/∂q̈ is singular"),
-            AnalysisError::NoConvergence => {
-                f.write_str("the eigenvalue iteration (real Schur form) did not converge")
-            }
-            AnalysisError::Simulation(why) => write!(f, "the simulation failed: {why}"),
-            AnalysisError::InvalidOptions(why) => write!(f, "invalid options: {why}"),
-        }
-    }
-}
-
-impl core::error::Error for AnalysisError {}
 
 /// The state matrix `A = ∂f/∂x` (2N × 2N) of `x′ = f(t, x)`, `x = (q, q̇)`, at a state.
 pub fn state_matrix<D: Dim, M: System<D> + ?Sized>(

@@ -21,8 +21,6 @@ mod generalized_alpha;
 mod lu;
 mod rk4;
 
-use core::fmt;
-
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, OVector, U1};
 
@@ -33,64 +31,37 @@ pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha, GeneralizedAlph
 pub use rk4::Rk4;
 
 /// What went wrong in a step, and when. `coordinate` indexes `Model::coordinates()`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum IntegrationError {
     /// A non-finite state component or model output appeared.
+    #[error("non-finite value of coordinate {coordinate} at t = {t} s")]
     NonFinite { t: f64, coordinate: usize },
     /// The adaptive step cannot shrink further; `coordinate` had the largest estimated error.
+    #[error(
+        "step size {step} s too small at t = {t} s (largest error in coordinate {coordinate})"
+    )]
     StepTooSmall {
         t: f64,
         step: f64,
         coordinate: usize,
     },
     /// Newton's iteration did not converge; `coordinate` had the largest scaled residual.
+    #[error(
+        "Newton iteration did not converge in {iterations} iterations at t = {t} s \
+         (largest residual in coordinate {coordinate})"
+    )]
     NewtonDiverged {
         t: f64,
         iterations: usize,
         coordinate: usize,
     },
     /// The step budget (`max_steps` in the options) is spent.
+    #[error("all {steps} allowed steps taken at t = {t} s")]
     TooManySteps { t: f64, steps: usize },
     /// An option or argument is out of range; the text says which and why.
+    #[error("invalid options: {0}")]
     InvalidOptions(&'static str),
 }
-
-impl fmt::Display for IntegrationError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            IntegrationError::NonFinite { t, coordinate } => {
-                write!(
-                    f,
-                    "non-finite value of coordinate {coordinate} at t = {t} s"
-                )
-            }
-            IntegrationError::StepTooSmall {
-                t,
-                step,
-                coordinate,
-            } => write!(
-                f,
-                "step size {step} s too small at t = {t} s \
-                 (largest error in coordinate {coordinate})"
-            ),
-            IntegrationError::NewtonDiverged {
-                t,
-                iterations,
-                coordinate,
-            } => write!(
-                f,
-                "Newton iteration did not converge in {iterations} iterations at t = {t} s \
-                 (largest residual in coordinate {coordinate})"
-            ),
-            IntegrationError::TooManySteps { t, steps } => {
-                write!(f, "all {steps} allowed steps taken at t = {t} s")
-            }
-            IntegrationError::InvalidOptions(why) => write!(f, "invalid options: {why}"),
-        }
-    }
-}
-
-impl core::error::Error for IntegrationError {}
 
 /// Work counters since the integrator was built.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -34,8 +34,6 @@ mod frequencies;
 mod panel;
 mod resonance;
 
-use core::fmt;
-
 use plotters::drawing::DrawingAreaErrorKind;
 
 pub use branch::branch_figure;
@@ -44,27 +42,18 @@ pub use frequencies::frequencies_figure;
 pub use resonance::resonance_figure;
 
 /// Why a figure was not written.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum PlotError {
     /// There is nothing to plot; the text says what is missing.
+    #[error("nothing to plot: {0}")]
     NoData(String),
     /// An argument is unusable (an unknown branch, a count of 0); the text says which.
+    #[error("cannot plot: {0}")]
     InvalidInput(String),
     /// Drawing or writing the file failed (an I/O error, for instance).
+    #[error("cannot draw the figure: {0}")]
     Drawing(String),
 }
-
-impl fmt::Display for PlotError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            PlotError::NoData(why) => write!(f, "nothing to plot: {why}"),
-            PlotError::InvalidInput(why) => write!(f, "cannot plot: {why}"),
-            PlotError::Drawing(why) => write!(f, "cannot draw the figure: {why}"),
-        }
-    }
-}
-
-impl std::error::Error for PlotError {}
 
 impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotError {
     fn from(error: DrawingAreaErrorKind<E>) -> Self {

@@ -14,7 +14,7 @@ use crate::sweep::{Sweep, VariantResult};
 /// zero line. The speeds at which followers first leave their cams
 /// ([`Sweep::separation_speeds`]) are marked by dashed lines; failed variants are left out of the
 /// curves and marked by red crosses along the bottom of the first chart.
-pub fn resonance_figure(sweep: &Sweep, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(), PlotError> {
     let speed = sweep.parameter == "rpm";
     let x_of = |rpm: f64, value: f64| if speed { rpm } else { value };
     let mut ok: Vec<(f64, &VariantResult)> = sweep

@@ -236,55 +236,57 @@ pub enum Finish {
 }
 
 /// Why a run could not go on. The simulation keeps what it recorded before.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimulationError {
     /// The integrator failed; `coordinate` names the coordinate its error refers to.
+    #[error("{error}{}", InParentheses(.coordinate.as_deref()))]
     Integration {
+        #[source]
         error: IntegrationError,
         coordinate: Option<String>,
     },
     /// The motor did not reach `target` (rad) by the time limit.
+    #[error(
+        "the motor stalled: at the time limit t = {t} s it had turned {:.3}° of the {:.3}° to run",
+        .angle.to_degrees(),
+        .target.to_degrees()
+    )]
     Stalled { t: f64, angle: f64, target: f64 },
     /// A perturbation grew beyond the options' bounds: `coordinate` reached `value` at `t`.
+    #[error(
+        "the motion diverged: the perturbation of {coordinate} reached {value:e} at t = {t} s"
+    )]
     Diverged {
         t: f64,
         coordinate: String,
         value: f64,
     },
     /// An option or the start is unusable; the text says which and why.
+    #[error("invalid simulation options: {0}")]
     InvalidOptions(&'static str),
 }
 
-impl fmt::Display for SimulationError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SimulationError::Integration {
-                error,
-                coordinate: Some(name),
-            } => write!(f, "{error} ({name})"),
-            SimulationError::Integration { error, .. } => write!(f, "{error}"),
-            SimulationError::Stalled { t, angle, target } => write!(
-                f,
-                "the motor stalled: at the time limit t = {t} s it had turned {:.3}° of the \
-                 {:.3}° to run",
-                angle.to_degrees(),
-                target.to_degrees()
-            ),
-            SimulationError::Diverged {
-                t,
-                coordinate,
-                value,
-            } => write!(
-                f,
-                "the motion diverged: the perturbation of {coordinate} reached {value:e} at t = \
-                 {t} s"
-            ),
-            SimulationError::InvalidOptions(why) => write!(f, "invalid simulation options: {why}"),
+/// An integrator's error outside a run (building the integrator), naming no coordinate.
+impl From<IntegrationError> for SimulationError {
+    fn from(error: IntegrationError) -> Self {
+        SimulationError::Integration {
+            error,
+            coordinate: None,
         }
     }
 }
 
-impl core::error::Error for SimulationError {}
+/// ` (text)` when there is a text, nothing otherwise.
+struct InParentheses<'a>(Option<&'a str>);
+
+impl fmt::Display for InParentheses<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(text) => write!(f, " ({text})"),
+            None => Ok(()),
+        }
+    }
+}
 
 /// Revolution-to-revolution differences of a perturbation below this (m or rad) count as none
 /// in the steady-state test: a nanometre, a nanoradian.
