@@ -1,12 +1,15 @@
 //! Sweeps: the same table in any order and with any number of threads, each row the single run
-//! it stands for, the separation speed against the quasi-static one, and the performance checks.
+//! it stands for, the separation speed against the quasi-static one, a parameter sweep against
+//! the statics of the preload, and the performance checks.
 
 use std::convert::Infallible;
 use std::f64::consts::{PI, TAU};
 
 use nbm_runtime::simulate::{Duration, Requirements, Violation};
-use nbm_runtime::sweep::{run_variant, speed_sweep, Sweep, SweepOptions};
-use nbm_runtime::DynamicModel;
+use nbm_runtime::sweep::{
+    parameter_sweep, run_variant, speed_sweep, Sweep, SweepError, SweepOptions, VariantError,
+};
+use nbm_runtime::{DynamicModel, LoadError};
 
 const WEAK_SPRING: &str = include_str!("../examples/models/weak_spring.yaml");
 
@@ -31,7 +34,7 @@ fn single(model: &DynamicModel, rpm: f64) -> nbm_runtime::sweep::VariantResult {
     run_variant(&at_speed(model)(rpm).unwrap(), rpm, &options(1)).unwrap()
 }
 
-fn csv(sweep: &Sweep) -> String {
+fn csv<E: std::fmt::Display>(sweep: &Sweep<E>) -> String {
     let mut out = Vec::new();
     sweep.write_csv(&mut out).unwrap();
     String::from_utf8(out).unwrap()
@@ -100,6 +103,75 @@ fn the_separation_speed_is_close_to_the_quasi_static_one() {
     };
     let first_loss = rpms.iter().copied().find(|&r| force(r) < 0.0).unwrap();
     assert!(separation <= first_loss && separation > first_loss - 25.0);
+}
+
+/// The weak-spring model with the closing spring's preload `force` (N) instead of 60 N.
+fn with_preload(force: f64) -> Result<DynamicModel, LoadError> {
+    DynamicModel::from_yaml(&WEAK_SPRING.replace("force: 60.0", &format!("force: {force:?}")))
+}
+
+/// The smallest contact force of the one branch in a row.
+fn min_contact_force(sweep: &Sweep<LoadError>, row: usize) -> f64 {
+    let result = sweep.rows[row].result.as_ref().unwrap();
+    result.summary.branches[0].min_contact_force.unwrap().value
+}
+
+#[test]
+fn a_parameter_sweep_runs_the_model_of_each_value_and_the_preload_adds_to_the_contact_force() {
+    // At 1000 rpm, the descriptor's own drive speed, the 60 N follower leaves its cam.
+    let rpm = 1000.0;
+    // NaN is no YAML number: its model cannot be built.
+    let preloads = [100.0, 80.0, 60.0, 40.0, 20.0, f64::NAN];
+    let sweep =
+        parameter_sweep("closing.force", &preloads, with_preload, rpm, &options(2)).unwrap();
+    assert_eq!(sweep.parameter, "closing.force");
+    assert_eq!(sweep.rows.len(), preloads.len());
+    // Rows in the order asked for, each the single run of the model built with its value.
+    for (row, &force) in sweep.rows.iter().zip(&preloads[..5]) {
+        assert_eq!((row.rpm, row.value), (rpm, force));
+        let single = run_variant(&with_preload(force).unwrap(), rpm, &options(1)).unwrap();
+        assert_eq!(row.result.as_ref().unwrap(), &single, "{force} N");
+    }
+    // A value whose model cannot be built is a row with the builder's own error.
+    let last = sweep.rows.last().unwrap();
+    assert!(last.value.is_nan());
+    match &last.result {
+        Err(VariantError::Build(error)) => assert!(error.to_string().contains("closing.force")),
+        other => panic!("{other:?}"),
+    }
+    // The preload is a constant force on a linear follower: statically the contact spring c₁
+    // carries the share c₁ / (c₁ + c′) of it, the closing spring c′ the rest. The smallest
+    // contact force over the revolution grows with the preload by as much.
+    let (contact, closing) = (1.0e8, 1.0e3);
+    let share = contact / (contact + closing);
+    for k in 1..5 {
+        let gained = min_contact_force(&sweep, k - 1) - min_contact_force(&sweep, k);
+        let added = preloads[k - 1] - preloads[k];
+        assert!(
+            (gained / (share * added) - 1.0).abs() < 1e-4,
+            "{gained} N for {added} N"
+        );
+    }
+    assert!(min_contact_force(&sweep, 1) > 0.0, "80 N hold the follower");
+    assert!(min_contact_force(&sweep, 2) < 0.0, "60 N let it go");
+    let csv = csv(&sweep);
+    assert!(csv.starts_with("rpm,closing.force,status,"), "{csv}");
+    assert!(
+        csv.lines().last().unwrap().starts_with("1000,NaN,\""),
+        "{csv}"
+    );
+}
+
+#[test]
+fn a_sweep_without_threads_is_an_error() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let none = SweepOptions {
+        threads: Some(0),
+        ..options(1)
+    };
+    let error = speed_sweep(&[600.0], at_speed(&model), &none).unwrap_err();
+    assert!(matches!(error, SweepError::NoThreads), "{error:?}");
+    assert_eq!(error.to_string(), "a sweep needs at least one thread");
 }
 
 #[test]
