@@ -5,8 +5,8 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use nbm_runtime::integrate::{
-    AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
-    Integrator, Rk4, Stepping,
+    default_atol, AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha,
+    GeneralizedAlphaOptions, Integrator, Rk4, Stepping,
 };
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
@@ -150,7 +150,7 @@ fn request(args: Args) -> Result<Request, Failure> {
         return Err("--rho-inf applies to --method gen-alpha only".into());
     }
     let rtol = args.rtol;
-    let atol = args.atol.unwrap_or(1e-3 * rtol);
+    let atol = args.atol.unwrap_or_else(|| default_atol(rtol));
     let stepping = args.step.map_or(Stepping::default(), Stepping::Fixed);
     let method = match args.method {
         MethodName::Dopri5 => Method::Dopri5(Dopri5Options {
