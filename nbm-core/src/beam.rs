@@ -3,7 +3,6 @@
 
 use alloc::vec;
 use alloc::vec::Vec;
-use core::fmt;
 use nalgebra::{Cholesky, DMatrix, SymmetricEigen};
 
 use crate::values::record;
@@ -38,45 +37,24 @@ record! {
 }
 
 /// Why a beam cannot give influence coefficients. Indices are 0-based; the messages count from 1.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BeamError {
+    #[error("the beam's length must be positive")]
     NonPositiveLength,
+    #[error("the beam's bending stiffness EI must be positive")]
     NonPositiveStiffness,
-    SupportOutsideBeam {
-        index: usize,
-        at: f64,
-    },
-    StationOutsideBeam {
-        index: usize,
-        at: f64,
-    },
+    #[error("support {} at {at} m lies outside the beam", index + 1)]
+    SupportOutsideBeam { index: usize, at: f64 },
+    #[error("station {} at {at} m lies outside the beam", index + 1)]
+    StationOutsideBeam { index: usize, at: f64 },
     /// The layout cannot carry load.
+    #[error(
+        "the supports cannot carry load: the shaft needs a clamped support or two pinned ones"
+    )]
     Mechanism,
+    #[error("a length, position or stiffness is not finite")]
     NonFinite,
 }
-
-impl fmt::Display for BeamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            BeamError::NonPositiveLength => f.write_str("the beam's length must be positive"),
-            BeamError::NonPositiveStiffness => {
-                f.write_str("the beam's bending stiffness EI must be positive")
-            }
-            BeamError::SupportOutsideBeam { index, at } => {
-                write!(f, "support {} at {at} m lies outside the beam", index + 1)
-            }
-            BeamError::StationOutsideBeam { index, at } => {
-                write!(f, "station {} at {at} m lies outside the beam", index + 1)
-            }
-            BeamError::Mechanism => f.write_str(
-                "the supports cannot carry load: the shaft needs a clamped support or two pinned ones",
-            ),
-            BeamError::NonFinite => f.write_str("a length, position or stiffness is not finite"),
-        }
-    }
-}
-
-impl core::error::Error for BeamError {}
 
 /// Points closer than this (relative to the length) are one node: a shorter element would only
 /// ruin the conditioning.

@@ -25,7 +25,8 @@ pub enum Site {
 }
 
 /// A broken descriptor rule: where, and what is wrong in words a user can act on.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
 pub struct DescriptorError {
     pub site: Site,
     pub message: String,
@@ -39,11 +40,3 @@ impl DescriptorError {
         }
     }
 }
-
-impl std::fmt::Display for DescriptorError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl std::error::Error for DescriptorError {}

@@ -25,20 +25,13 @@ use crate::values::ResolvedParams;
 
 /// A problem in a YAML descriptor at a 1-based line and column (line and column 0 only when the
 /// position is truly unknown).
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{line}:{column}: {message}")]
 pub struct SourceError {
     pub line: usize,
     pub column: usize,
     pub message: String,
 }
-
-impl fmt::Display for SourceError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}: {}", self.line, self.column, self.message)
-    }
-}
-
-impl std::error::Error for SourceError {}
 
 /// What a descriptor's `params` amount to.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,7 +1,6 @@
 //! Parameters from YAML at run time (`std`): the `params` schema, resolved by nbm-core against a
 //! model's structure into the parameter records.
 
-use std::fmt;
 use std::string::{String, ToString};
 use std::vec::Vec;
 
@@ -15,40 +14,23 @@ use crate::params::{BendingParams, ParamError};
 type ResolvedBending = nbm_core::values::BendingParams<Vec<BendingStation>>;
 
 /// Why a model could not be loaded from YAML.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LoadError {
-    /// The YAML is malformed or breaks a descriptor rule; every problem found, with its position.
+    /// The YAML is malformed or breaks a descriptor rule; every problem found, with its position,
+    /// one a line.
+    #[error("{}", lines(.0))]
     Source(Vec<SourceError>),
     /// A parameter value cannot be used.
-    Param(ParamError),
+    #[error(transparent)]
+    Param(#[from] ParamError),
     /// The parameters do not fit the model's structure.
+    #[error("{0}")]
     Structure(String),
 }
 
-impl fmt::Display for LoadError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            LoadError::Source(errors) => {
-                for (k, e) in errors.iter().enumerate() {
-                    if k > 0 {
-                        f.write_str("\n")?;
-                    }
-                    write!(f, "{e}")?;
-                }
-                Ok(())
-            }
-            LoadError::Param(e) => write!(f, "{e}"),
-            LoadError::Structure(message) => f.write_str(message),
-        }
-    }
-}
-
-impl std::error::Error for LoadError {}
-
-impl From<ParamError> for LoadError {
-    fn from(e: ParamError) -> Self {
-        LoadError::Param(e)
-    }
+fn lines(errors: &[SourceError]) -> String {
+    let lines: Vec<String> = errors.iter().map(ToString::to_string).collect();
+    lines.join("\n")
 }
 
 fn layout_of(descriptor: &str) -> Result<Layout, LoadError> {

@@ -23,74 +23,35 @@ const NAN_LIFT: Lift = Lift {
 
 /// Why a position law cannot be used. Segment and sample fields are 0-based indices; the
 /// messages count segments from 1, as a person reading the parameter list does.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ProfileError {
+    #[error("the profile has no segments")]
     Empty,
-    NonFiniteAngle {
-        segment: usize,
-    },
-    NonPositiveAngle {
-        segment: usize,
-    },
+    #[error("segment {}: the angle is not finite", segment + 1)]
+    NonFiniteAngle { segment: usize },
+    #[error("segment {}: the angle must be positive", segment + 1)]
+    NonPositiveAngle { segment: usize },
     /// `total` in radians.
-    AnglesDoNotCloseRevolution {
-        total: f64,
-    },
-    LiftDoesNotReturn {
-        final_lift: f64,
-    },
-    NonFiniteLift {
-        segment: usize,
-    },
-    TableTooShort {
-        len: usize,
-    },
-    NonFiniteSample {
-        index: usize,
-    },
+    #[error("the profile's angles add up to {}° instead of 360°", rounded_degrees(*total))]
+    AnglesDoNotCloseRevolution { total: f64 },
+    #[error("the profile ends at a lift of {final_lift} m instead of returning to 0")]
+    LiftDoesNotReturn { final_lift: f64 },
+    #[error("segment {}: the lift is not finite", segment + 1)]
+    NonFiniteLift { segment: usize },
+    #[error("a lift table needs at least 3 samples, got {len}")]
+    TableTooShort { len: usize },
+    #[error("the lift table's sample {index} (0-based) is not finite")]
+    NonFiniteSample { index: usize },
+    #[error("a coefficient of the position function is not finite")]
     NonFiniteCoefficient,
 }
 
-impl fmt::Display for ProfileError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ProfileError::Empty => f.write_str("the profile has no segments"),
-            ProfileError::NonFiniteAngle { segment } => {
-                write!(f, "segment {}: the angle is not finite", segment + 1)
-            }
-            ProfileError::NonPositiveAngle { segment } => {
-                write!(f, "segment {}: the angle must be positive", segment + 1)
-            }
-            ProfileError::AnglesDoNotCloseRevolution { total } => {
-                // Rounded to 1e-9°, far below the 1e-9 relative tolerance (3.6e-7°), so a total
-                // that was rejected never prints as 360 but 350° does not print as 350.00000000000006.
-                let degrees = libm::round(total.to_degrees() * 1e9) / 1e9;
-                write!(
-                    f,
-                    "the profile's angles add up to {degrees}° instead of 360°"
-                )
-            }
-            ProfileError::LiftDoesNotReturn { final_lift } => write!(
-                f,
-                "the profile ends at a lift of {final_lift} m instead of returning to 0"
-            ),
-            ProfileError::NonFiniteLift { segment } => {
-                write!(f, "segment {}: the lift is not finite", segment + 1)
-            }
-            ProfileError::TableTooShort { len } => {
-                write!(f, "a lift table needs at least 3 samples, got {len}")
-            }
-            ProfileError::NonFiniteSample { index } => {
-                write!(f, "the lift table's sample {index} (0-based) is not finite")
-            }
-            ProfileError::NonFiniteCoefficient => {
-                f.write_str("a coefficient of the position function is not finite")
-            }
-        }
-    }
+/// An angle in degrees rounded to 1e-9°, far below the 1e-9 relative tolerance of a closing
+/// profile (3.6e-7°): a total that was rejected never prints as 360, but 350° does not print as
+/// 350.00000000000006.
+fn rounded_degrees(radians: f64) -> f64 {
+    libm::round(radians.to_degrees() * 1e9) / 1e9
 }
-
-impl core::error::Error for ProfileError {}
 
 /// A profile segment ready to evaluate: `law == None` is a dwell.
 #[derive(Clone, Copy, Debug)]
