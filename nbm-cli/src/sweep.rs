@@ -1,36 +1,47 @@
-//! `nbm sweep`: one simulation per speed, in parallel; the table as CSV, the resonance curve as
-//! SVG, and the speed at which each follower leaves its cam.
+//! `nbm sweep`: one simulation per speed, or per value of a parameter, in parallel; the table as
+//! CSV, and for speeds the resonance curve as SVG and the speed at which each follower leaves its
+//! cam.
 
 use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::Path;
 
+use nbm_core::yaml::{with_param, OverrideError};
 use nbm_runtime::simulate::{Duration, Finish};
-use nbm_runtime::sweep::{speed_sweep, SweepOptions, SweepRow};
+use nbm_runtime::sweep::{parameter_sweep, speed_sweep, Sweep, SweepOptions, SweepRow};
+use nbm_runtime::{DynamicModel, LoadError};
 
 use crate::{figures, model, values, Failure};
 
-/// The most speeds one sweep takes.
-const MAX_SPEEDS: usize = 100_000;
+/// The most variants one sweep takes.
+const MAX_VARIANTS: usize = 100_000;
 
 pub const USAGE: &str =
-    "nbm sweep MODEL.yaml --rpm FROM:TO:STEP [--revs K | --steady] [--threads T] --out DIR";
+    "nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP \
+                         [--revs K | --steady] [--threads T] --out DIR";
 
-/// Runs the model at every speed of a range, in parallel, and finds where each follower leaves
-/// its cam.
+/// Runs the model at every speed of a range, or at one speed for every value of a parameter, in
+/// parallel.
 ///
 /// Each run starts from the rigid rotation and lasts K revolutions or until a steady state. The
-/// sweep writes DIR/sweep.csv (one row per speed) and the resonance curve DIR/resonance.svg, and
-/// prints the speed at which each follower leaves its cam.
+/// sweep writes DIR/sweep.csv (one row per variant). Over speeds it also writes the resonance
+/// curve DIR/resonance.svg and prints the speed at which each follower leaves its cam.
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
     /// The descriptor, every parameter given
     #[arg(value_name = "MODEL.yaml")]
     model: String,
-    /// The speeds, rpm: FROM to TO (included) by STEP, at most 100000 of them
+    /// The speeds, rpm: FROM to TO (included) by STEP, at most 100000 of them; one speed R with
+    /// --param
     #[arg(long, value_name = "FROM:TO:STEP", value_parser = speeds, allow_hyphen_values = true)]
     rpm: Speeds,
+    /// Sweeps a parameter instead, named by its keys under `params` (e.g. branch.main.mass,
+    /// branches.3.main.closing.force; a number picks a branch or a list entry), from FROM to TO
+    /// (included) by STEP
+    #[arg(long, value_name = "PATH=FROM:TO:STEP", value_parser = parameter,
+          allow_hyphen_values = true)]
+    param: Option<Parameter>,
     /// Revolutions at each speed, fractions allowed
     #[arg(long, value_name = "K", default_value_t = 5.0, value_parser = values::positive,
           allow_negative_numbers = true, conflicts_with = "steady")]
@@ -51,17 +62,44 @@ pub struct Args {
 #[derive(Clone)]
 struct Speeds(Vec<f64>);
 
+/// A parameter to sweep: its path under `params` and its values, ascending.
+#[derive(Clone)]
+struct Parameter {
+    path: String,
+    values: Vec<f64>,
+}
+
+/// Why a variant of a parameter sweep has no model.
+#[derive(Debug, thiserror::Error)]
+enum VariantModelError {
+    #[error(transparent)]
+    Override(#[from] OverrideError),
+    #[error(transparent)]
+    Load(#[from] LoadError),
+}
+
 pub fn run(args: Args) -> Result<(), Failure> {
     let Args {
         model: path,
         rpm: Speeds(rpms),
+        param,
         revs,
         steady,
         threads,
         out,
     } = args;
     let duration = model::duration(revs, steady);
-    let model = model::load(&path)?;
+    let text = model::read(&path)?;
+    let model = DynamicModel::from_yaml(&text).map_err(|e| model::load_error(&path, e))?;
+    let rpm = match (&param, &rpms[..]) {
+        (Some(_), &[rpm]) => Some(rpm),
+        (Some(_), _) => {
+            return Err(Failure::Usage(
+                "with --param, --rpm is the one speed of every variant (--rpm R)".to_string(),
+            ))
+        }
+        (None, _) => None,
+    };
     fs::create_dir_all(&out).map_err(|e| format!("cannot create the output folder {out}: {e}"))?;
     let options = SweepOptions {
         duration,
@@ -74,44 +112,78 @@ pub fn run(args: Args) -> Result<(), Failure> {
         Duration::Revolutions(k) => format!("{k} revolutions each"),
         _ => "each to its steady state".to_string(),
     };
-    println!(
-        "{path}: {} coordinates; {} speeds from {} to {} rpm, {how_long}, on {} threads",
-        model.dof(),
-        rpms.len(),
-        rpms[0],
-        rpms[rpms.len() - 1],
-        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-    );
-    let sweep = speed_sweep(&rpms, |rpm| Ok(model::at_rpm(&model, rpm)), &options)
-        .map_err(|e| Failure::Runtime(e.to_string()))?;
-
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let csv = Path::new(&out).join("sweep.csv");
-    File::create(&csv)
+
+    let (Some(Parameter { path: key, values }), Some(rpm)) = (param, rpm) else {
+        println!(
+            "{path}: {} coordinates; {} speeds from {} to {} rpm, {how_long}, on {threads} threads",
+            model.dof(),
+            rpms.len(),
+            rpms[0],
+            rpms[rpms.len() - 1],
+        );
+        let sweep = speed_sweep(&rpms, |rpm| Ok(model::at_rpm(&model, rpm)), &options)
+            .map_err(|e| Failure::Runtime(e.to_string()))?;
+        write_table(&sweep, &csv)?;
+        let svg = Path::new(&out).join("resonance.svg");
+        figures::resonance(&sweep, &svg)?;
+        let top = rpms[rpms.len() - 1];
+        for (branch, speed) in sweep.separation_speeds() {
+            match speed {
+                Some(rpm) => {
+                    println!("branch {branch}: the follower leaves its cam from {rpm:.2} rpm")
+                }
+                None => println!("branch {branch}: keeps contact up to {top} rpm"),
+            }
+        }
+        println!("wrote {} and {}", csv.display(), svg.display());
+        return all_rows_ran(&sweep, &csv);
+    };
+
+    println!(
+        "{path}: {} coordinates; {key} from {} to {} in {} values at {rpm} rpm, {how_long}, on \
+         {threads} threads",
+        model.dof(),
+        values[0],
+        values[values.len() - 1],
+        values.len(),
+    );
+    // A value the override or the descriptor's rules refuse is a failed row, not a failed sweep.
+    let variant = |value: f64| -> Result<DynamicModel, VariantModelError> {
+        let variant = DynamicModel::from_yaml(&with_param(&text, &key, value)?)?;
+        Ok(model::at_rpm(&variant, rpm))
+    };
+    let sweep = parameter_sweep(&key, &values, variant, rpm, &options)
+        .map_err(|e| Failure::Runtime(e.to_string()))?;
+    write_table(&sweep, &csv)?;
+    println!("wrote {}", csv.display());
+    all_rows_ran(&sweep, &csv)
+}
+
+/// Writes the CSV and prints the short table, a row per variant.
+fn write_table<E: std::fmt::Display>(sweep: &Sweep<E>, csv: &Path) -> Result<(), Failure> {
+    File::create(csv)
         .map(BufWriter::new)
         .and_then(|file| sweep.write_csv(file))
         .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", csv.display())))?;
-    let svg = Path::new(&out).join("resonance.svg");
-    figures::resonance(&sweep, &svg)?;
-
     println!(
         "{:>10}  {:<10}  {:>12}  {:>22}  {:>22}",
-        "rpm", "finish", "fluctuation", "largest peak [lift]", "min contact force [N]"
+        sweep.parameter, "finish", "fluctuation", "largest peak [lift]", "min contact force [N]"
     );
     for row in &sweep.rows {
         println!("{}", table_row(row));
     }
-    let top = rpms[rpms.len() - 1];
-    for (branch, speed) in sweep.separation_speeds() {
-        match speed {
-            Some(rpm) => println!("branch {branch}: the follower leaves its cam from {rpm:.2} rpm"),
-            None => println!("branch {branch}: keeps contact up to {top} rpm"),
-        }
-    }
-    println!("wrote {} and {}", csv.display(), svg.display());
+    Ok(())
+}
+
+/// The sweep's failure when any variant failed (their errors are in the CSV).
+fn all_rows_ran<E>(sweep: &Sweep<E>, csv: &Path) -> Result<(), Failure> {
     let failed = sweep.rows.iter().filter(|r| r.result.is_err()).count();
     if failed > 0 {
         return Err(Failure::Runtime(format!(
-            "{failed} of {} speeds failed (see {})",
+            "{failed} of {} variants failed (see {})",
             sweep.rows.len(),
             csv.display()
         )));
@@ -119,9 +191,35 @@ pub fn run(args: Args) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The speeds of `FROM:TO:STEP`, TO included when it is a whole number of steps from FROM
-/// within rounding.
+/// `PATH=FROM:TO:STEP`.
+fn parameter(text: &str) -> Result<Parameter, String> {
+    let (path, range) = text
+        .split_once('=')
+        .ok_or_else(|| "expected PATH=FROM:TO:STEP".to_string())?;
+    if path.trim().is_empty() {
+        return Err("the parameter's PATH is empty".to_string());
+    }
+    Ok(Parameter {
+        path: path.trim().to_string(),
+        values: values(range)?,
+    })
+}
+
+/// The speeds of `FROM:TO:STEP` (see [`values`]), or the one speed `R`; every one positive.
 fn speeds(text: &str) -> Result<Speeds, String> {
+    let (speeds, first) = match text.trim().parse::<f64>() {
+        Ok(rpm) => (vec![rpm], "R"),
+        Err(_) => (values(text)?, "FROM"),
+    };
+    match speeds[0] {
+        rpm if rpm > 0.0 && rpm.is_finite() => Ok(Speeds(speeds)),
+        rpm => Err(format!("{first} must be positive, not {rpm}")),
+    }
+}
+
+/// The values of `FROM:TO:STEP`, TO included when it is a whole number of steps from FROM
+/// within rounding.
+fn values(text: &str) -> Result<Vec<f64>, String> {
     let parts: Vec<&str> = text.split(':').collect();
     let [from, to, step] = parts[..] else {
         return Err("expected FROM:TO:STEP".to_string());
@@ -138,9 +236,6 @@ fn speeds(text: &str) -> Result<Speeds, String> {
         number("TO", to)?,
         number("STEP", step)?,
     );
-    if from <= 0.0 {
-        return Err(format!("FROM must be positive, not {from}"));
-    }
     if step <= 0.0 {
         return Err(format!("STEP must be positive, not {step}"));
     }
@@ -148,32 +243,30 @@ fn speeds(text: &str) -> Result<Speeds, String> {
         return Err(format!("FROM ({from}) is above TO ({to})"));
     }
     let intervals = ((to - from) / step * (1.0 + 1e-12) + 1e-9).floor();
-    if intervals >= MAX_SPEEDS as f64 {
+    if intervals >= MAX_VARIANTS as f64 {
         return Err(format!(
-            "makes more than {MAX_SPEEDS} speeds; take a larger STEP"
+            "makes more than {MAX_VARIANTS} values; take a larger STEP"
         ));
     }
     let count = intervals as usize + 1;
-    Ok(Speeds(
-        (0..count)
-            .map(|k| {
-                let rpm = from + k as f64 * step;
-                // The last speed is TO itself when it is TO within rounding.
-                if (rpm - to).abs() <= 1e-9 * step {
-                    to
-                } else {
-                    rpm
-                }
-            })
-            .collect(),
-    ))
+    Ok((0..count)
+        .map(|k| {
+            let value = from + k as f64 * step;
+            // The last value is TO itself when it is TO within rounding.
+            if (value - to).abs() <= 1e-9 * step {
+                to
+            } else {
+                value
+            }
+        })
+        .collect())
 }
 
 /// One line of the short table: the worst branch's peak and contact force.
-fn table_row(row: &SweepRow) -> String {
+fn table_row<E: std::fmt::Display>(row: &SweepRow<E>) -> String {
     let result = match &row.result {
         Ok(result) => result,
-        Err(e) => return format!("{:>10}  failed: {e}", row.rpm),
+        Err(e) => return format!("{:>10}  failed: {e}", row.value),
     };
     let finish = match result.finish {
         Finish::Completed { .. } => "completed",
@@ -200,13 +293,13 @@ fn table_row(row: &SweepRow) -> String {
         });
     format!(
         "{:>10}  {finish:<10}  {:>12.4e}  {peak:>22}  {contact:>22}",
-        row.rpm, result.summary.speed.fluctuation
+        row.value, result.summary.speed.fluctuation
     )
 }
 
 #[cfg(test)]
 mod tests {
-    use super::speeds;
+    use super::{parameter, speeds};
 
     #[test]
     fn ranges_include_their_end_within_rounding() {
@@ -230,6 +323,25 @@ mod tests {
             "1:1e9:1",
         ] {
             assert!(speeds(bad).is_err(), "{bad}");
+        }
+        assert_eq!(speeds("600").ok().unwrap().0, [600.0]);
+        assert!(speeds("-600").is_err());
+    }
+
+    #[test]
+    fn a_parameter_is_a_path_and_a_range_of_any_sign() {
+        let phase = parameter("branches.2.cam.phase_deg=-90:90:90")
+            .ok()
+            .unwrap();
+        assert_eq!(phase.path, "branches.2.cam.phase_deg");
+        assert_eq!(phase.values, [-90.0, 0.0, 90.0]);
+        for bad in [
+            "branch.main.mass",
+            "=1:2:1",
+            "branch.main.mass=1:2",
+            "x=2:1:1",
+        ] {
+            assert!(parameter(bad).is_err(), "{bad}");
         }
     }
 }

@@ -342,7 +342,8 @@ fn help_lists_every_command() {
         "equations MODEL.yaml [--format text|latex|mathematica]",
         "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]",
         "stability MODEL.yaml --rpm R",
-        "sweep MODEL.yaml --rpm FROM:TO:STEP [--revs K | --steady] [--threads T] --out DIR",
+        "sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP [--revs K | \
+         --steady] [--threads T] --out DIR",
         "simulate MODEL.yaml --rpm R",
         "[--plot]",
     ] {
@@ -856,4 +857,90 @@ fn simulate_plot_writes_the_figures() {
     largest.sort_unstable();
     assert_eq!(shown, largest, "{peaks:?}");
     svg(&out.join("frequencies.svg"));
+}
+
+#[test]
+fn a_parameter_sweep_runs_each_value_at_one_speed() {
+    let out = scratch("parameter-sweep");
+    let dir = out.to_str().unwrap();
+    let output = nbm(&[
+        "sweep",
+        WEAK_SPRING,
+        "--rpm",
+        "1000",
+        "--param",
+        "branch.main.closing.force=20:100:40",
+        "--revs",
+        "2",
+        "--out",
+        dir,
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(
+        text.contains("branch.main.closing.force from 20 to 100 in 3 values at 1000 rpm"),
+        "{text}"
+    );
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (value, rpm, force) = (
+        column("branch.main.closing.force"),
+        column("rpm"),
+        column("min_contact1"),
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|line| {
+            let cells: Vec<&str> = line.split(',').collect();
+            [value, rpm, force]
+                .map(|k| cells[k].parse().unwrap())
+                .to_vec()
+        })
+        .collect();
+    assert_eq!(
+        rows.iter().map(|r| r[0]).collect::<Vec<_>>(),
+        [20.0, 60.0, 100.0]
+    );
+    assert!(rows.iter().all(|r| r[1] == 1000.0), "{csv}");
+    // Quasi-statically the preload reaches the cam through the contact spring in series with the
+    // closing spring: 40 N more preload, c₁/(c₁ + c′) · 40 N more contact force.
+    let share = 1.0e8 / (1.0e8 + 1.0e3);
+    for pair in rows.windows(2) {
+        let rise = pair[1][2] - pair[0][2];
+        assert!((rise - 40.0 * share).abs() < 0.05, "{rise} N: {csv}");
+    }
+
+    // The sweep's speed is one speed, and a path the schema lacks fails its rows, not the run.
+    let usage = nbm(&[
+        "sweep",
+        WEAK_SPRING,
+        "--rpm",
+        "600:1000:200",
+        "--param",
+        "branch.main.mass=0.2:0.4:0.1",
+        "--out",
+        dir,
+    ]);
+    assert_eq!(usage.status.code(), Some(2));
+    assert!(
+        stderr(&usage).contains("--rpm is the one speed"),
+        "{}",
+        stderr(&usage)
+    );
+    let unknown = nbm(&[
+        "sweep",
+        WEAK_SPRING,
+        "--rpm",
+        "600",
+        "--param",
+        "branch.main.masss=0.2:0.4:0.1",
+        "--revs",
+        "0.1",
+        "--out",
+        dir,
+    ]);
+    assert_eq!(unknown.status.code(), Some(1));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(csv.contains("unknown field `masss`"), "{csv}");
 }

@@ -175,6 +175,74 @@ const DESCRIPTOR_KEYS: &[&str] = &["de", "mve", "params"];
 /// Where `params` sits in a whole descriptor.
 const PARAMS_KEY: &[&str] = &["params"];
 
+/// Why a parameter cannot be set by its path.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OverrideError {
+    /// The descriptor is not YAML, or not a mapping.
+    #[error("{0}")]
+    Source(SourceError),
+    /// The path leads nowhere a number can go.
+    #[error("`{path}`: {reason}")]
+    Path { path: String, reason: String },
+}
+
+/// The descriptor `source` with one parameter set to `value`, as YAML text: `path` names it by
+/// its keys under `params`, dot-separated (`branch.main.mass`, `branches.3.cam.phase_deg`,
+/// `motor.drive.linear.torque`); a number names a branch under `branches` and an entry of a
+/// list (`branch.main.0.mass`, the first main mass where `main` is a list). Mappings on the way
+/// that are not written yet are made, so an override can start a branch of its own. Whether the
+/// result is a valid descriptor is for [`load`] to say.
+pub fn with_param(source: &str, path: &str, value: f64) -> Result<String, OverrideError> {
+    let path_error = |reason: String| OverrideError::Path {
+        path: path.to_string(),
+        reason,
+    };
+    let mut document: yaml::Value =
+        yaml::from_str(source).map_err(|e| OverrideError::Source(source_error(&e)))?;
+    if !document.is_mapping() {
+        return Err(path_error("the descriptor is not a mapping".to_string()));
+    }
+    let keys: Vec<&str> = path.split('.').collect();
+    if keys.iter().any(|key| key.is_empty()) {
+        return Err(path_error(
+            "expected keys separated by dots, such as `branch.main.mass`".to_string(),
+        ));
+    }
+    let mut node = &mut document;
+    for key in PARAMS_KEY.iter().chain(&keys) {
+        node = match node {
+            yaml::Value::Mapping(mapping) => {
+                // `branches` keys are branch numbers: YAML integers, as the schema reads them.
+                let key = match key.parse::<u64>() {
+                    Ok(number) => yaml::Value::from(number),
+                    Err(_) => yaml::Value::from(*key),
+                };
+                mapping
+                    .entry(key)
+                    .or_insert_with(|| yaml::Value::Mapping(yaml::Mapping::new()))
+            }
+            yaml::Value::Sequence(list) => {
+                let entries = list.len();
+                key.parse::<usize>()
+                    .ok()
+                    .and_then(|index| list.get_mut(index))
+                    .ok_or_else(|| {
+                        path_error(format!(
+                            "`{key}` is not an entry of a list of {entries} (counted from 0)"
+                        ))
+                    })?
+            }
+            _ => {
+                return Err(path_error(format!(
+                    "`{key}` is below a value, not a mapping"
+                )))
+            }
+        };
+    }
+    *node = yaml::Value::from(value);
+    yaml::to_string(&document).map_err(|e| path_error(e.to_string()))
+}
+
 /// The top-level keys of a document, in order.
 struct TopKeys(Vec<String>);
 
@@ -960,5 +1028,51 @@ params:
         assert!(error[0]
             .message
             .contains("instead of N = 3 (phi0, phi1, y1)"));
+    }
+
+    #[test]
+    fn a_parameter_is_set_by_its_path() {
+        let masses =
+            |src: &str| -> Vec<f64> { complete(src).mains.iter().map(|m| m.mass).collect() };
+        assert_eq!(masses(CHAIN), [0.3, 0.2, 0.2, 0.5]);
+
+        // A default, an entry of a default's list, a branch override, a branch with none yet.
+        let set = |path: &str, value: f64| with_param(CHAIN, path, value).unwrap();
+        assert_eq!(
+            masses(&set("branches.2.main.mass", 0.7)),
+            [0.3, 0.2, 0.2, 0.7]
+        );
+        assert_eq!(
+            masses(&set("branch.main.1.mass", 0.25)),
+            [0.3, 0.25, 0.25, 0.5]
+        );
+        assert_eq!(
+            masses(&set("branches.1.main.mass", 0.4)),
+            [0.4, 0.4, 0.4, 0.5]
+        );
+        let phase = complete(&set("branches.1.cam.phase_deg", 90.0)).cams[0].phase;
+        assert!((phase - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+
+        // A key the schema lacks is the loader's to report, by name.
+        let unknown = load(&set("branch.shaft.inertiaa", 0.4)).unwrap_err();
+        assert!(
+            unknown[0].message.contains("unknown field `inertiaa`"),
+            "{unknown:?}"
+        );
+
+        let error = |path: &str| with_param(CHAIN, path, 1.0).unwrap_err().to_string();
+        assert_eq!(
+            error("branch.main.5.mass"),
+            "`branch.main.5.mass`: `5` is not an entry of a list of 2 (counted from 0)"
+        );
+        assert_eq!(
+            error("motor.inertia.value"),
+            "`motor.inertia.value`: `value` is below a value, not a mapping"
+        );
+        assert!(error("branch..mass").contains("separated by dots"));
+        assert!(matches!(
+            with_param("de: [", "motor.inertia", 1.0),
+            Err(OverrideError::Source(_))
+        ));
     }
 }
