@@ -4,6 +4,7 @@
 //! fails on the way (a diverging simulation, an analysis without a steady state, an unwritable
 //! file) keeps what it computed, says why on stderr and exits with 1.
 
+mod codegen;
 mod equations;
 mod figures;
 mod model;
@@ -28,6 +29,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    Codegen(codegen::Args),
     Equations(equations::Args),
     Modes(modes::Args),
     Stability(stability::Args),
@@ -38,6 +40,7 @@ enum Command {
 /// The command line: every command's own usage (kept beside its options) listed in one.
 fn command_line() -> clap::Command {
     let usage = [
+        codegen::USAGE,
         equations::USAGE,
         modes::USAGE,
         stability::USAGE,
@@ -76,6 +79,7 @@ fn main() -> ExitCode {
         Err(status) => return status,
     };
     let outcome = match command {
+        Command::Codegen(args) => codegen::run(args),
         Command::Equations(args) => equations::run(args),
         Command::Modes(args) => modes::run(args),
         Command::Stability(args) => stability::run(args),

@@ -16,9 +16,9 @@ use crate::{figures, model, values, Failure};
 /// The most variants one sweep takes.
 const MAX_VARIANTS: usize = 100_000;
 
-pub const USAGE: &str =
-    "nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP \
-                         [--revs K | --steady] [--threads T] --out DIR";
+pub const USAGE: &str = "\
+nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
+                 [--revs K | --steady] [--threads T] --out DIR";
 
 /// Runs the model at every speed of a range, or at one speed for every value of a parameter, in
 /// parallel.

@@ -342,8 +342,9 @@ fn help_lists_every_command() {
         "equations MODEL.yaml [--format text|latex|mathematica]",
         "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]",
         "stability MODEL.yaml --rpm R",
-        "sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP [--revs K | \
-         --steady] [--threads T] --out DIR",
+        "sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP",
+        "[--revs K | --steady] [--threads T] --out DIR",
+        "codegen MODEL.yaml [--name NAME]",
         "simulate MODEL.yaml --rpm R",
         "[--plot]",
     ] {
@@ -943,4 +944,23 @@ fn a_parameter_sweep_runs_each_value_at_one_speed() {
     assert_eq!(unknown.status.code(), Some(1));
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert!(csv.contains("unknown field `masss`"), "{csv}");
+}
+
+#[test]
+fn codegen_prints_the_code_the_macro_generates() {
+    let output = nbm(&["codegen", WEAK_SPRING, "--name", "WeakSpring"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let code = stdout(&output);
+    for item in [
+        "pub struct WeakSpring {",
+        "pub struct WeakSpringParams {",
+        "impl ::nbm_runtime::Model<3> for WeakSpring {",
+        "fn acceleration(",
+        "impl ::core::default::Default for WeakSpringParams {",
+    ] {
+        assert!(code.contains(item), "{item}:\n{code}");
+    }
+    let keyword = nbm(&["codegen", WEAK_SPRING, "--name", "fn"]);
+    assert_eq!(keyword.status.code(), Some(2));
+    assert!(stderr(&keyword).contains("`fn` cannot name the model"));
 }
