@@ -88,7 +88,7 @@ fn law_derivatives_match_finite_differences() {
 }
 
 #[test]
-fn law_peaks_match_the_spec() {
+fn law_peaks_match_the_model_reference() {
     // (law, [(peak, tolerance) for |s'|, |s''|, |s'''|]): the digits of docs/model.md, "Position
     // functions", or exact values.
     let table: [(Law, [(f64, f64); 3]); 5] = [
@@ -125,7 +125,7 @@ fn law_peaks_match_the_spec() {
         for (order, (peak, (value, tolerance))) in peaks.iter().zip(expected).enumerate() {
             assert!(
                 (peak - value).abs() <= tolerance,
-                "{law:?}: peak |s^({})| is {peak}, spec says {value}",
+                "{law:?}: peak |s^({})| is {peak}, docs/model.md says {value}",
                 order + 1
             );
         }
@@ -169,7 +169,7 @@ fn piecewise_laws_are_c2_at_their_joints() {
 }
 
 #[test]
-fn modified_sine_and_trapezoid_follow_the_spec_formulas() {
+fn modified_sine_and_trapezoid_follow_the_reference_formulas() {
     // Spot values straight from the table of docs/model.md, "Position functions", one point per
     // piece.
     let k = 1.0 / (4.0 + PI);
