@@ -25,7 +25,7 @@ fn failed(path: &Path, error: PlotError) -> Failure {
     Failure::Runtime(format!("cannot write {}: {error}", path.display()))
 }
 
-pub fn resonance(sweep: &Sweep, path: &Path) -> Result<(), Failure> {
+pub fn resonance<E>(sweep: &Sweep<E>, path: &Path) -> Result<(), Failure> {
     resonance_figure(sweep, path).map_err(|e| failed(path, e))
 }
 

@@ -1,6 +1,5 @@
 //! `nbm sweep`: one simulation per speed, or per value of a parameter, in parallel; the table as
-//! CSV, and for speeds the resonance curve as SVG and the speed at which each follower leaves its
-//! cam.
+//! CSV, the resonance curve as SVG, and over speeds where each follower leaves its cam.
 
 use std::fs::{self, File};
 use std::io::BufWriter;
@@ -24,8 +23,9 @@ nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
 /// parallel.
 ///
 /// Each run starts from the rigid rotation and lasts K revolutions or until a steady state. The
-/// sweep writes DIR/sweep.csv (one row per variant). Over speeds it also writes the resonance
-/// curve DIR/resonance.svg and prints the speed at which each follower leaves its cam.
+/// sweep writes DIR/sweep.csv (one row per variant) and DIR/resonance.svg (peaks and smallest
+/// contact forces against the speed or the parameter); over speeds it prints the speed at which
+/// each follower leaves its cam.
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
@@ -115,6 +115,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let csv = Path::new(&out).join("sweep.csv");
+    let svg = Path::new(&out).join("resonance.svg");
 
     let (Some(Parameter { path: key, values }), Some(rpm)) = (param, rpm) else {
         println!(
@@ -124,10 +125,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
             rpms[0],
             rpms[rpms.len() - 1],
         );
-        let sweep = speed_sweep(&rpms, |rpm| Ok(model::at_rpm(&model, rpm)), &options)
+        let sweep: Sweep = speed_sweep(&rpms, |rpm| Ok(model::at_rpm(&model, rpm)), &options)
             .map_err(|e| Failure::Runtime(e.to_string()))?;
         write_table(&sweep, &csv)?;
-        let svg = Path::new(&out).join("resonance.svg");
         figures::resonance(&sweep, &svg)?;
         let top = rpms[rpms.len() - 1];
         for (branch, speed) in sweep.separation_speeds() {
@@ -158,7 +158,8 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let sweep = parameter_sweep(&key, &values, variant, rpm, &options)
         .map_err(|e| Failure::Runtime(e.to_string()))?;
     write_table(&sweep, &csv)?;
-    println!("wrote {}", csv.display());
+    figures::resonance(&sweep, &svg)?;
+    println!("wrote {} and {}", csv.display(), svg.display());
     all_rows_ran(&sweep, &csv)
 }
 

@@ -912,6 +912,12 @@ fn a_parameter_sweep_runs_each_value_at_one_speed() {
         assert!((rise - 40.0 * share).abs() < 0.05, "{rise} N: {csv}");
     }
 
+    let svg = std::fs::read_to_string(out.join("resonance.svg")).unwrap();
+    assert!(
+        svg.contains("Sweep over branch.main.closing.force"),
+        "{svg}"
+    );
+
     // The sweep's speed is one speed, and a path the schema lacks fails its rows, not the run.
     let usage = nbm(&[
         "sweep",
