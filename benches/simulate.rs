@@ -31,7 +31,7 @@ use nbm_runtime::integrate::{
 use nbm_runtime::nalgebra::allocator::Allocator;
 use nbm_runtime::nalgebra::{Const, DefaultAllocator, Dim};
 use nbm_runtime::simulate::{
-    coordinates_of, perturbation, rigid_rotation, Coordinate, Duration, Sample, Simulation,
+    coordinates_of, perturbation, rigid_rotation, Duration, NamedCoordinate, Sample, Simulation,
     SimulationError, SimulationOptions,
 };
 use nbm_runtime::{DynamicModel, System};
@@ -111,7 +111,7 @@ where
 /// reference; with the coordinate where it is largest. Infinite when the runs have different
 /// numbers of samples.
 fn difference<D1: Dim, D2: Dim>(
-    coordinates: &[Coordinate],
+    coordinates: &[NamedCoordinate],
     reference: &[Sample<D1>],
     run: &[Sample<D2>],
     rates: bool,

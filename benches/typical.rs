@@ -18,8 +18,8 @@ use criterion::{criterion_group, criterion_main, Bencher, BenchmarkId, Criterion
 use nbm::baseline::DenseModel;
 use nbm::handwritten::Handwritten16;
 use nbm::models::Camshaft16Params;
-use nbm_runtime::nalgebra::{DVector, SVector};
-use nbm_runtime::{nbm_model, DynamicJacobians, DynamicModel, Jacobians, Model};
+use nbm_runtime::nalgebra::{DVector, Dyn, SVector};
+use nbm_runtime::{nbm_model, DynamicModel, Jacobians, JacobiansOf, Model};
 
 mod common;
 
@@ -155,7 +155,7 @@ struct Dynamic {
     model: DynamicModel,
     at: Inputs<DVector<f64>>,
     out: DVector<f64>,
-    jacobians: DynamicJacobians,
+    jacobians: JacobiansOf<Dyn>,
 }
 
 impl Contender for Dynamic {
@@ -250,7 +250,7 @@ fn case<M: Model<N> + 'static, const N: usize>(
     let dynamic = Dynamic {
         at: dynamic_inputs(&dynamic),
         out: DVector::zeros(N),
-        jacobians: DynamicJacobians::zeros(N),
+        jacobians: JacobiansOf::<Dyn>::zeros(N),
         model: dynamic,
     };
     Case {

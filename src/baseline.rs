@@ -2,8 +2,8 @@
 //! `DMatrix` Mj, Mb, Mc and Feq from the model's terms (through `DynamicModel::matrices`) and
 //! solves `Mj q̈ = Feq − Mb q̇ − Mc q` by LU. Benchmarks measure the generated code against it.
 
-use nbm_runtime::nalgebra::DVector;
-use nbm_runtime::{DynamicMatrices, DynamicModel, LoadError};
+use nbm_runtime::nalgebra::{DVector, Dyn};
+use nbm_runtime::{DynamicModel, LoadError, MatricesOf};
 
 pub struct DenseModel {
     model: DynamicModel,
@@ -16,8 +16,8 @@ impl DenseModel {
     }
 
     /// Assembles the dense matrix form at a state.
-    pub fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>) -> DynamicMatrices {
-        let mut m = DynamicMatrices::zeros(self.model.dof());
+    pub fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>) -> MatricesOf<Dyn> {
+        let mut m = MatricesOf::<Dyn>::zeros(self.model.dof());
         self.model.matrices(t, q, qd, &mut m);
         m
     }

@@ -8,6 +8,7 @@
 //! Coordinates in the order of docs/model.md, "Coordinates": `phi0`, `phi1..16`, `y1..16`,
 //! `z1..16`, `w1..16`. The shaft stations are in series, motor first; cam j sits on station j.
 
+use nbm_runtime::coordinate::{Coordinate, Kind};
 use nbm_runtime::drive::Drive;
 use nbm_runtime::nalgebra::{SMatrix, SVector};
 use nbm_runtime::params::{self, Damping, ParamError};
@@ -181,6 +182,21 @@ impl Handwritten16 {
 impl Model<N> for Handwritten16 {
     fn coordinates(&self) -> [&'static str; N] {
         COORDINATES
+    }
+
+    /// After the motor, one block of B per kind, in branch order; each branch has one element
+    /// of every kind.
+    fn layout(&self) -> [Coordinate; N] {
+        let kinds = [Kind::Station, Kind::Main, Kind::Additional, Kind::Bending];
+        core::array::from_fn(|i| match i {
+            0 => Coordinate::MOTOR,
+            _ => Coordinate {
+                kind: kinds[(i - PHI) / B],
+                branch: (i - PHI) % B + 1,
+                index: 1,
+                count: 1,
+            },
+        })
     }
 
     fn residual(

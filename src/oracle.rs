@@ -4,8 +4,10 @@
 //! The checks run on [`Evaluate`], which generated models (through [`Generated`]) and
 //! `DynamicModel` both implement, so one set of oracles keeps both honest.
 
-use nbm_runtime::nalgebra::{DMatrix, DVector, SVector};
-use nbm_runtime::{DynamicJacobians, DynamicMatrices, DynamicModel, Jacobians, Matrices, Model};
+use nbm_runtime::nalgebra::{DMatrix, DVector, Dyn, SVector};
+use nbm_runtime::{
+    Coordinate, DynamicModel, Jacobians, JacobiansOf, Matrices, MatricesOf, Model, System,
+};
 
 /// A state `(t, q, q̇, q̈)`.
 #[derive(Clone, Debug)]
@@ -26,10 +28,12 @@ impl State {
 /// A model's methods on dynamic vectors.
 pub trait Evaluate {
     fn names(&self) -> Vec<String>;
+    /// What each coordinate is.
+    fn coordinate_layout(&self) -> Vec<Coordinate>;
     fn residual(&self, s: &State) -> DVector<f64>;
     fn acceleration(&self, s: &State) -> DVector<f64>;
-    fn matrices(&self, s: &State) -> DynamicMatrices;
-    fn jacobians(&self, s: &State) -> DynamicJacobians;
+    fn matrices(&self, s: &State) -> MatricesOf<Dyn>;
+    fn jacobians(&self, s: &State) -> JacobiansOf<Dyn>;
     fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64;
     /// The branch (1-based) of each cam.
     fn cam_branches(&self) -> Vec<usize>;
@@ -55,6 +59,10 @@ impl<const N: usize, M: Model<N>> Evaluate for Generated<'_, M, N> {
         self.0.coordinates().iter().map(|s| s.to_string()).collect()
     }
 
+    fn coordinate_layout(&self) -> Vec<Coordinate> {
+        self.0.layout().to_vec()
+    }
+
     fn residual(&self, s: &State) -> DVector<f64> {
         let mut r = SVector::<f64, N>::zeros();
         self.0
@@ -69,10 +77,10 @@ impl<const N: usize, M: Model<N>> Evaluate for Generated<'_, M, N> {
         DVector::from_column_slice(qdd.as_slice())
     }
 
-    fn matrices(&self, s: &State) -> DynamicMatrices {
+    fn matrices(&self, s: &State) -> MatricesOf<Dyn> {
         let mut m = Box::new(Matrices::<N>::zeros());
         self.0.matrices(s.t, &fixed(&s.q), &fixed(&s.qd), &mut m);
-        DynamicMatrices {
+        MatricesOf {
             mj: dynamic(&m.mj),
             mb: dynamic(&m.mb),
             mc: dynamic(&m.mc),
@@ -80,11 +88,11 @@ impl<const N: usize, M: Model<N>> Evaluate for Generated<'_, M, N> {
         }
     }
 
-    fn jacobians(&self, s: &State) -> DynamicJacobians {
+    fn jacobians(&self, s: &State) -> JacobiansOf<Dyn> {
         let mut j = Box::new(Jacobians::<N>::zeros());
         self.0
             .jacobians(s.t, &fixed(&s.q), &fixed(&s.qd), &fixed(&s.qdd), &mut j);
-        DynamicJacobians {
+        JacobiansOf {
             dr_dq: dynamic(&j.dr_dq),
             dr_dqd: dynamic(&j.dr_dqd),
             dr_dqdd: dynamic(&j.dr_dqdd),
@@ -109,6 +117,12 @@ impl Evaluate for DynamicModel {
         self.coordinates().to_vec()
     }
 
+    fn coordinate_layout(&self) -> Vec<Coordinate> {
+        (0..self.dof())
+            .map(|i| System::coordinate_layout(self, i))
+            .collect()
+    }
+
     fn residual(&self, s: &State) -> DVector<f64> {
         let mut r = DVector::zeros(self.dof());
         DynamicModel::residual(self, s.t, &s.q, &s.qd, &s.qdd, &mut r);
@@ -121,14 +135,14 @@ impl Evaluate for DynamicModel {
         qdd
     }
 
-    fn matrices(&self, s: &State) -> DynamicMatrices {
-        let mut m = DynamicMatrices::zeros(self.dof());
+    fn matrices(&self, s: &State) -> MatricesOf<Dyn> {
+        let mut m = MatricesOf::<Dyn>::zeros(self.dof());
         DynamicModel::matrices(self, s.t, &s.q, &s.qd, &mut m);
         m
     }
 
-    fn jacobians(&self, s: &State) -> DynamicJacobians {
-        let mut j = DynamicJacobians::zeros(self.dof());
+    fn jacobians(&self, s: &State) -> JacobiansOf<Dyn> {
+        let mut j = JacobiansOf::<Dyn>::zeros(self.dof());
         DynamicModel::jacobians(self, s.t, &s.q, &s.qd, &s.qdd, &mut j);
         j
     }
@@ -148,7 +162,7 @@ impl Evaluate for DynamicModel {
 
 /// The size of the terms of each row of the matrix form, `|Mj||q̈| + |Mb||q̇| + |Mc||q| + |Feq|`:
 /// the scale against which round-off in that row is judged.
-pub fn row_scales(m: &DynamicMatrices, s: &State) -> DVector<f64> {
+pub fn row_scales(m: &MatricesOf<Dyn>, s: &State) -> DVector<f64> {
     m.mj.abs() * s.qdd.abs() + m.mb.abs() * s.qd.abs() + m.mc.abs() * s.q.abs() + m.feq.abs()
 }
 
@@ -343,9 +357,10 @@ pub fn check_forced(model: &impl Evaluate, s: &State) -> Result<(), String> {
     jacobians_match_finite_differences(model, s, 1e-6)
 }
 
-/// Two models give the same residual, accelerations, matrices, Jacobians, energy and contact
-/// forces at a state, each to `tolerance` relative to its own scale; they have the same cams
-/// (by branch), and both give NaN for the contact force of a cam out of range.
+/// Two models have the same coordinates (names and layout) and give the same residual,
+/// accelerations, matrices, Jacobians, energy and contact forces at a state, each to `tolerance`
+/// relative to its own scale; they have the same cams (by branch), and both give NaN for the
+/// contact force of a cam out of range.
 pub fn agree(
     a: &impl Evaluate,
     b: &impl Evaluate,
@@ -364,6 +379,13 @@ pub fn agree(
     let names = a.names();
     if names != b.names() {
         return Err(format!("coordinates differ: {names:?} vs {:?}", b.names()));
+    }
+    let layout = a.coordinate_layout();
+    if layout != b.coordinate_layout() {
+        return Err(format!(
+            "coordinate layouts differ: {layout:?} vs {:?}",
+            b.coordinate_layout()
+        ));
     }
     let scale = row_scales(&a.matrices(s), s);
     compare_rows(

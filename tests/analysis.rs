@@ -8,6 +8,7 @@ use nbm::models::Camshaft16;
 use nbm_runtime::analysis::{
     eigenvalues, floquet, modes, monodromy, state_matrix, FloquetOptions, ModeKind, Stability,
 };
+use nbm_runtime::coordinate::{Coordinate, Kind};
 use nbm_runtime::integrate::State;
 use nbm_runtime::nalgebra::SVector;
 use nbm_runtime::simulate::rigid_rotation;
@@ -120,6 +121,15 @@ struct Mathieu {
 impl Model<2> for Mathieu {
     fn coordinates(&self) -> [&'static str; 2] {
         ["phi0", "y1"]
+    }
+    fn layout(&self) -> [Coordinate; 2] {
+        let follower = Coordinate {
+            kind: Kind::Main,
+            branch: 1,
+            index: 1,
+            count: 1,
+        };
+        [Coordinate::MOTOR, follower]
     }
     fn residual(
         &self,

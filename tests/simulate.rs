@@ -5,6 +5,7 @@
 use std::f64::consts::{PI, TAU};
 
 use nbm::models::Camshaft16;
+use nbm_runtime::coordinate::{Coordinate, Kind};
 use nbm_runtime::integrate::{
     AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
     IntegrationError, Integrator, Rk4, State, Stepping,
@@ -60,6 +61,15 @@ impl Oscillator {
 impl Model<2> for Oscillator {
     fn coordinates(&self) -> [&'static str; 2] {
         ["phi0", "y1"]
+    }
+    fn layout(&self) -> [Coordinate; 2] {
+        let follower = Coordinate {
+            kind: Kind::Main,
+            branch: 1,
+            index: 1,
+            count: 1,
+        };
+        [Coordinate::MOTOR, follower]
     }
     fn residual(
         &self,

@@ -1,7 +1,8 @@
-//! What the compiler makes of a descriptor's structure: degrees of freedom, coordinate names,
-//! the symbolic model, and the build's dependency on the descriptor file.
+//! What the compiler makes of a descriptor's structure: degrees of freedom, coordinate names and
+//! layout, the symbolic model, and the build's dependency on the descriptor file.
 
 use nbm::models::*;
+use nbm_runtime::coordinate::{Coordinate, Kind};
 
 #[test]
 fn table1_degrees_of_freedom_and_coordinates() {
@@ -51,6 +52,70 @@ fn irregular_models_name_chains_and_skip_missing_elements() {
         ["phi0", "phi1.1", "phi1.2", "phi2", "phi3", "y2", "y3", "z2"]
     );
     assert_eq!(ThreeSupports::DOF, 1 + 3 + 4 + 3 + 3);
+}
+
+/// Coordinate `kind` number `index` of `count` in `branch`.
+fn coordinate(kind: Kind, branch: usize, index: usize, count: usize) -> Coordinate {
+    Coordinate {
+        kind,
+        branch,
+        index,
+        count,
+    }
+}
+
+#[test]
+fn table1_e_coordinates_say_what_they_are() {
+    use Kind::*;
+    let expected = [
+        coordinate(Motor, 0, 1, 1),
+        coordinate(Station, 1, 1, 1),
+        coordinate(Station, 2, 1, 1),
+        coordinate(Main, 1, 1, 2),
+        coordinate(Main, 1, 2, 2),
+        coordinate(Main, 2, 1, 1),
+        coordinate(Additional, 2, 1, 1),
+    ];
+    assert_eq!(TableE::COORDINATE_LAYOUT, expected);
+    assert_eq!(
+        expected.map(|c| c.to_string()),
+        TableE::COORDINATES.map(String::from)
+    );
+}
+
+#[test]
+fn a_branch_of_several_stations_numbers_them() {
+    use Kind::*;
+    let expected = [
+        coordinate(Motor, 0, 1, 1),
+        coordinate(Station, 1, 1, 2),
+        coordinate(Station, 1, 2, 2),
+        coordinate(Station, 2, 1, 1),
+        coordinate(Station, 3, 1, 1),
+        coordinate(Main, 2, 1, 1),
+        coordinate(Main, 3, 1, 1),
+        coordinate(Additional, 2, 1, 1),
+    ];
+    assert_eq!(NoCam::COORDINATE_LAYOUT, expected);
+    assert_eq!(
+        expected.map(|c| c.to_string()),
+        NoCam::COORDINATES.map(String::from)
+    );
+}
+
+#[test]
+fn bending_stations_are_one_per_branch() {
+    let bendings: Vec<Coordinate> = TableB::COORDINATE_LAYOUT
+        .into_iter()
+        .filter(|c| c.kind == Kind::Bending)
+        .collect();
+    assert_eq!(
+        bendings,
+        [
+            coordinate(Kind::Bending, 1, 1, 1),
+            coordinate(Kind::Bending, 2, 1, 1)
+        ]
+    );
 }
 
 /// The symbolic form of Table 1 (a), checked by hand against docs/model.md, "Equations of

@@ -4,6 +4,8 @@
 //! S3 additional masses | S4 bending]`, each block by branch, then by position in the branch's
 //! chain from the cam outwards.
 
+use crate::coordinate::{Coordinate, Kind};
+
 /// What one branch column of DE (and MVE) asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BranchLayout {
@@ -74,8 +76,11 @@ pub struct Layout {
     pub branches: Vec<BranchLayout>,
     /// Whether DE has the fourth (S4) row.
     pub four_rows: bool,
-    /// Coordinate names in order (docs/model.md, "Coordinates").
+    /// Coordinate names in order (docs/model.md, "Coordinates"), written from
+    /// `coordinate_layout`.
     pub coordinates: Vec<String>,
+    /// What each coordinate is, in the same order.
+    pub coordinate_layout: Vec<Coordinate>,
     /// S1 stations, in series order (coordinates 1..=stations.len()).
     pub stations: Vec<Station>,
     pub cams: Vec<Cam>,
@@ -93,7 +98,8 @@ impl Layout {
         let mut layout = Layout {
             branches: branches.clone(),
             four_rows,
-            coordinates: vec!["phi0".to_string()],
+            coordinates: Vec::new(),
+            coordinate_layout: vec![Coordinate::MOTOR],
             stations: Vec::new(),
             cams: Vec::new(),
             mains: Vec::new(),
@@ -103,12 +109,11 @@ impl Layout {
         let first_main = 1 + station_count;
         let first_additional = first_main + main_count;
         let first_bending = first_additional + additional_count;
-        let name = |prefix: &str, branch: usize, index: usize, count: usize| {
-            if count > 1 {
-                format!("{prefix}{branch}.{index}")
-            } else {
-                format!("{prefix}{branch}")
-            }
+        let coordinate = |kind, branch, index, count| Coordinate {
+            kind,
+            branch,
+            index,
+            count,
         };
 
         // Pass 1: stations, and which station each branch's cam sits on.
@@ -122,7 +127,9 @@ impl Layout {
                     index: i,
                     coord: last_station,
                 });
-                layout.coordinates.push(name("phi", j0 + 1, i, b.stations));
+                layout
+                    .coordinate_layout
+                    .push(coordinate(Kind::Station, j0 + 1, i, b.stations));
             }
             cam_station.push(last_station);
         }
@@ -143,9 +150,9 @@ impl Layout {
                 bending,
             });
         }
-        let mut main_names = Vec::new();
-        let mut additional_names = Vec::new();
-        let mut bending_names = Vec::new();
+        let mut main_coordinates = Vec::new();
+        let mut additional_coordinates = Vec::new();
+        let mut bending_coordinates = Vec::new();
         for (cam_index, cam) in layout.cams.iter().enumerate() {
             let b = branches[cam.branch - 1];
             let first_main_of_branch = layout.mains.len();
@@ -156,7 +163,7 @@ impl Layout {
                     coord: first_main + layout.mains.len(),
                     cam: cam_index,
                 });
-                main_names.push(name("y", cam.branch, i, b.mains));
+                main_coordinates.push(coordinate(Kind::Main, cam.branch, i, b.mains));
             }
             for i in 1..=b.additionals {
                 layout.additionals.push(Additional {
@@ -166,7 +173,12 @@ impl Layout {
                     cam: cam_index,
                     anchor: first_main_of_branch + b.anchor - 1,
                 });
-                additional_names.push(name("z", cam.branch, i, b.additionals));
+                additional_coordinates.push(coordinate(
+                    Kind::Additional,
+                    cam.branch,
+                    i,
+                    b.additionals,
+                ));
             }
             if let Some(coord) = cam.bending {
                 layout.bendings.push(Bending {
@@ -174,12 +186,17 @@ impl Layout {
                     coord,
                     cam: cam_index,
                 });
-                bending_names.push(format!("w{}", cam.branch));
+                bending_coordinates.push(coordinate(Kind::Bending, cam.branch, 1, 1));
             }
         }
-        layout.coordinates.extend(main_names);
-        layout.coordinates.extend(additional_names);
-        layout.coordinates.extend(bending_names);
+        layout.coordinate_layout.extend(main_coordinates);
+        layout.coordinate_layout.extend(additional_coordinates);
+        layout.coordinate_layout.extend(bending_coordinates);
+        layout.coordinates = layout
+            .coordinate_layout
+            .iter()
+            .map(Coordinate::to_string)
+            .collect();
         layout
     }
 

@@ -6,14 +6,15 @@
 //! `symbolic` (plain text and LaTeX). The macro and the runtime's `DynamicModel` both start from
 //! here, so the rules and the equations exist once.
 //!
-//! [`values`] holds the parameter records, the one definition of every element's parameters;
-//! without the `std` feature it is all there is (with the cam laws and the beam it names), for the
-//! no_std runtime.
+//! [`values`] holds the parameter records, the one definition of every element's parameters, and
+//! [`coordinate`] what each coordinate is; without the `std` feature they are all there is (with
+//! the cam laws and the beam the records name), for the no_std runtime.
 #![cfg_attr(not(feature = "std"), no_std)]
 
 extern crate alloc;
 
 pub mod beam;
+pub mod coordinate;
 pub mod law;
 #[cfg(feature = "tokens")]
 pub mod literal;

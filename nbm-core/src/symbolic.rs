@@ -8,8 +8,9 @@
 //! (`Simplify[Mj . D[q, {t, 2}] + Mb . D[q, t] + Mc . q - Feq - r]` is zero).
 
 use std::collections::BTreeMap;
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
+use crate::coordinate::Kind;
 use crate::ir::{Block, Factor, Force, Inertial, Ir, Param, Term, Var};
 
 /// How the symbolic model is written.
@@ -37,28 +38,26 @@ struct Notation<'a> {
 }
 
 impl Notation<'_> {
-    /// The index part of a coordinate name: "1.2" for `y1.2`, "0" for `phi0`.
-    fn suffix(&self, coord: usize) -> &str {
-        let name = &self.ir.layout.coordinates[coord];
-        name.trim_start_matches(|c: char| c.is_ascii_alphabetic())
+    /// The index part of a coordinate's name: "1.2" for `y1.2`, "0" for `phi0`.
+    fn suffix(&self, coord: usize) -> impl fmt::Display {
+        self.ir.layout.coordinate_layout[coord].suffix()
     }
 
     /// A symbol with an index: `m1.2`, `m_{1.2}`, `m[1, 2]`.
-    fn symbol(&self, base: &str, index: &str) -> String {
+    fn symbol(&self, base: &str, index: impl fmt::Display) -> String {
         match self.format {
             Format::Text => format!("{base}{index}"),
             Format::Latex => format!("{base}_{{{index}}}"),
-            Format::Mathematica => format!("{base}[{}]", index.replace('.', ", ")),
+            Format::Mathematica => format!("{base}[{}]", index.to_string().replace('.', ", ")),
         }
     }
 
     /// The coordinate's letter in the output's notation.
-    fn coordinate_base(&self, coord: usize) -> &str {
-        let name = &self.ir.layout.coordinates[coord];
-        let base = name.trim_end_matches(|c: char| c.is_ascii_digit() || c == '.');
-        match (self.format, base) {
-            (Format::Latex, "phi") => "\\varphi",
-            _ => base,
+    fn coordinate_base(&self, coord: usize) -> &'static str {
+        let kind = self.ir.layout.coordinate_layout[coord].kind;
+        match (self.format, kind) {
+            (Format::Latex, Kind::Motor | Kind::Station) => "\\varphi",
+            _ => kind.letter(),
         }
     }
 

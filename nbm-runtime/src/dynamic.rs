@@ -16,9 +16,10 @@ use nbm_core::values::ResolvedParams;
 use nbm_core::yaml::{self, ParamsState};
 use nbm_core::Layout;
 
+use crate::coordinate::Coordinate;
 use crate::drive::{Drive, Torque};
 use crate::load::LoadError;
-use crate::model::{DynamicJacobians, DynamicMatrices, System};
+use crate::model::{JacobiansOf, MatricesOf, System};
 use crate::params::{self, validate_drive, ParamError};
 use crate::position::{Cam, Lift};
 
@@ -431,7 +432,7 @@ impl DynamicModel {
     }
 
     /// `Mj`, `Mb`, `Mc` and `Feq` at a state; every entry of `out` is written.
-    pub fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut DynamicMatrices) {
+    pub fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut MatricesOf<Dyn>) {
         let k = self.kinematics(t, q, qd);
         out.mj.fill(0.0);
         out.mb.fill(0.0);
@@ -459,7 +460,7 @@ impl DynamicModel {
         q: &DVector<f64>,
         qd: &DVector<f64>,
         qdd: &DVector<f64>,
-        out: &mut DynamicJacobians,
+        out: &mut JacobiansOf<Dyn>,
     ) {
         let k = self.kinematics(t, q, qd);
         out.dr_dq.fill(0.0);
@@ -553,6 +554,10 @@ impl System<Dyn> for DynamicModel {
     fn coordinate(&self, i: usize) -> &str {
         self.coordinates().get(i).map_or("", String::as_str)
     }
+    fn coordinate_layout(&self, i: usize) -> Coordinate {
+        let layout = &self.ir.layout.coordinate_layout;
+        layout.get(i).copied().unwrap_or(Coordinate::PLAIN)
+    }
     fn residual(
         &self,
         t: f64,
@@ -566,7 +571,7 @@ impl System<Dyn> for DynamicModel {
     fn acceleration(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, qdd: &mut DVector<f64>) {
         DynamicModel::acceleration(self, t, q, qd, qdd)
     }
-    fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut DynamicMatrices) {
+    fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut MatricesOf<Dyn>) {
         DynamicModel::matrices(self, t, q, qd, out)
     }
     fn jacobians(
@@ -575,7 +580,7 @@ impl System<Dyn> for DynamicModel {
         q: &DVector<f64>,
         qd: &DVector<f64>,
         qdd: &DVector<f64>,
-        out: &mut DynamicJacobians,
+        out: &mut JacobiansOf<Dyn>,
     ) {
         DynamicModel::jacobians(self, t, q, qd, qdd, out)
     }

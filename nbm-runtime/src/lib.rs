@@ -11,6 +11,8 @@ extern crate std;
 pub mod analysis;
 /// Shaft bending: influence coefficients of a beam on supports, and modal damping.
 pub use nbm_core::beam;
+/// What each coordinate is: subsystem, branch and place in the branch's chain.
+pub use nbm_core::coordinate;
 pub mod drive;
 #[cfg(feature = "std")]
 mod dynamic;
@@ -30,14 +32,13 @@ pub mod sweep;
 pub mod __private;
 
 pub use beam::{Beam, BeamError, Support, SupportKind};
+pub use coordinate::Coordinate;
 pub use drive::{Drive, DriveLaw, Torque};
 #[cfg(feature = "std")]
 pub use dynamic::DynamicModel;
 #[cfg(feature = "std")]
 pub use load::LoadError;
-pub use model::{
-    DynamicJacobians, DynamicMatrices, Jacobians, JacobiansOf, Matrices, MatricesOf, Model, System,
-};
+pub use model::{Jacobians, JacobiansOf, Matrices, MatricesOf, Model, System};
 pub use nalgebra;
 pub use nbm_macros::nbm_model;
 pub use params::ParamError;

@@ -8,6 +8,7 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SVector, U1};
 
+use crate::coordinate::Coordinate;
 use crate::position::Cam;
 
 /// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state (the canonical split of
@@ -25,8 +26,6 @@ where
 
 /// The matrix form of a generated model.
 pub type Matrices<const N: usize> = MatricesOf<Const<N>>;
-/// The matrix form of a `DynamicModel`.
-pub type DynamicMatrices = MatricesOf<Dyn>;
 
 impl<D: Dim> MatricesOf<D>
 where
@@ -49,7 +48,7 @@ impl<const N: usize> Matrices<N> {
     }
 }
 
-impl DynamicMatrices {
+impl MatricesOf<Dyn> {
     pub fn zeros(n: usize) -> Self {
         Self::zeros_in(Dyn(n))
     }
@@ -74,8 +73,6 @@ where
 
 /// The Jacobians of a generated model.
 pub type Jacobians<const N: usize> = JacobiansOf<Const<N>>;
-/// The Jacobians of a `DynamicModel`.
-pub type DynamicJacobians = JacobiansOf<Dyn>;
 
 impl<D: Dim> JacobiansOf<D>
 where
@@ -97,7 +94,7 @@ impl<const N: usize> Jacobians<N> {
     }
 }
 
-impl DynamicJacobians {
+impl JacobiansOf<Dyn> {
     pub fn zeros(n: usize) -> Self {
         Self::zeros_in(Dyn(n))
     }
@@ -112,8 +109,8 @@ impl<const N: usize> Default for Jacobians<N> {
 /// An n-BM with N degrees of freedom, `r(t, q, q̇, q̈) = 0`.
 ///
 /// Implementations allocate nothing and never panic on finite input. The cam methods default to
-/// a system without cams, so that any second-order system can be integrated; generated models
-/// always provide them.
+/// a system without cams and `layout` to a system that is no n-BM, so that any second-order
+/// system can be integrated and simulated; generated models always provide them.
 pub trait Model<const N: usize> {
     /// Coordinate names in order (docs/model.md, "Coordinates").
     fn coordinates(&self) -> [&'static str; N];
@@ -148,6 +145,11 @@ pub trait Model<const N: usize> {
     /// Total mechanical energy, kinetic plus potential (docs/model.md, "Energy").
     fn energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64;
 
+    /// What each coordinate is, in the order of [`Model::coordinates`]. By default every
+    /// coordinate is [`Coordinate::PLAIN`].
+    fn layout(&self) -> [Coordinate; N] {
+        [Coordinate::PLAIN; N]
+    }
     /// The position function of each cam, in branch order.
     fn cams(&self) -> &[Cam] {
         &[]
@@ -173,8 +175,10 @@ where
 {
     /// The number of degrees of freedom, as a dimension.
     fn dim(&self) -> D;
-    /// The name of coordinate `i` (docs/model.md, "Coordinates").
+    /// The name of coordinate `i` (docs/model.md, "Coordinates"); empty out of range.
     fn coordinate(&self, i: usize) -> &str;
+    /// What coordinate `i` is; [`Coordinate::PLAIN`] out of range.
+    fn coordinate_layout(&self, i: usize) -> Coordinate;
     fn residual(
         &self,
         t: f64,
@@ -211,6 +215,9 @@ impl<M: Model<N> + ?Sized, const N: usize> System<Const<N>> for M {
     }
     fn coordinate(&self, i: usize) -> &str {
         self.coordinates().get(i).copied().unwrap_or("")
+    }
+    fn coordinate_layout(&self, i: usize) -> Coordinate {
+        self.layout().get(i).copied().unwrap_or(Coordinate::PLAIN)
     }
     fn residual(
         &self,

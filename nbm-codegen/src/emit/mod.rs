@@ -119,6 +119,10 @@ impl<'a> Emitter<'a> {
                     Self::COORDINATES
                 }
 
+                fn layout(&self) -> [::nbm_runtime::coordinate::Coordinate; #n] {
+                    Self::COORDINATE_LAYOUT
+                }
+
                 #residual
                 #acceleration
                 #matrices

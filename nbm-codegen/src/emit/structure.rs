@@ -1,7 +1,8 @@
 //! The structs of a model, `<Name>Params` and `<Name>`, and the constants that describe its
-//! structure: coordinates, equations, descriptor and cam branches.
+//! structure: coordinates and their layout, equations, descriptor and cam branches.
 
 use nbm_core::ir::Ir;
+use nbm_core::literal::Literal as _;
 use nbm_core::symbolic::{self, Format};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
@@ -97,6 +98,7 @@ pub fn constants(ir: &Ir) -> TokenStream {
     let l = &ir.layout;
     let Sizes { n, c, .. } = Sizes::of(ir);
     let coordinates = &l.coordinates;
+    let coordinate_layout = l.coordinate_layout.iter().map(|c| c.literal());
     let cam_branches = l.cams.iter().map(|cam| index(cam.branch));
     let text = symbolic::render(ir, Format::Text);
     let latex = symbolic::render(ir, Format::Latex);
@@ -107,6 +109,9 @@ pub fn constants(ir: &Ir) -> TokenStream {
         pub const DOF: usize = #n;
         /// Coordinate names in order (docs/model.md, "Coordinates").
         pub const COORDINATES: [&'static str; #n] = [#(#coordinates),*];
+        /// What each coordinate is, in the same order.
+        pub const COORDINATE_LAYOUT: [::nbm_runtime::coordinate::Coordinate; #n] =
+            [#(#coordinate_layout),*];
         /// The symbolic model (element forces, residual, Mj, Mb, Mc, Feq) as plain text.
         pub const EQUATIONS_TEXT: &'static str = #text;
         /// The symbolic model as LaTeX.

@@ -43,10 +43,11 @@ use nalgebra::{DefaultAllocator, Dim};
 use plotters::drawing::DrawingAreaErrorKind;
 
 use crate::analysis::Modes;
+use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
 use crate::simulate::{
-    degrees_in_revolution, perturbation, Coordinate, Direction, EventSource, Finish, Kind, Sample,
+    degrees_in_revolution, perturbation, Direction, EventSource, Finish, NamedCoordinate, Sample,
     Simulation,
 };
 use crate::sweep::{Sweep, VariantResult};
@@ -92,7 +93,7 @@ struct Run<'s, D: Dim>
 where
     DefaultAllocator: Allocator<D>,
 {
-    coordinates: &'s [Coordinate],
+    coordinates: &'s [NamedCoordinate],
     window: &'s [Sample<D>],
     cam_branches: &'s [usize],
     crossings: &'s [crate::simulate::Crossing],
@@ -132,11 +133,15 @@ where
 
     /// The branches the model has (1..=n).
     fn branch_count(&self) -> usize {
-        self.coordinates.iter().map(|c| c.branch).max().unwrap_or(0)
+        self.coordinates
+            .iter()
+            .map(|c| c.layout.branch)
+            .max()
+            .unwrap_or(0)
     }
 
     fn check_branch(&self, branch: usize) -> Result<(), PlotError> {
-        if branch == 0 || !self.coordinates.iter().any(|c| c.branch == branch) {
+        if branch == 0 || !self.coordinates.iter().any(|c| c.layout.branch == branch) {
             let n = self.branch_count();
             return Err(PlotError::InvalidInput(if n == 0 {
                 format!("branch {branch}: the model has no branches")
@@ -152,7 +157,7 @@ where
         self.coordinates
             .iter()
             .enumerate()
-            .filter(|(_, c)| c.branch == branch && c.kind == kind)
+            .filter(|(_, c)| c.layout.branch == branch && c.layout.kind == kind)
             .map(|(i, _)| i)
             .collect()
     }
@@ -160,7 +165,7 @@ where
     fn lift(&self, branch: usize) -> Option<f64> {
         self.coordinates
             .iter()
-            .filter(|c| c.branch == branch)
+            .filter(|c| c.layout.branch == branch)
             .find_map(|c| c.lift)
     }
 
@@ -180,7 +185,7 @@ where
     /// Coordinate `i`'s perturbation (`rate`: its rate) in display units: mrad and rad/s for
     /// station twists, µm and mm/s for deflections.
     fn perturbation(&self, i: usize, rate: bool) -> Vec<Vec<(f64, f64)>> {
-        let station = self.coordinates[i].kind == Kind::Station;
+        let station = self.coordinates[i].layout.kind == Kind::Station;
         let scale = match (station, rate) {
             (true, false) => 1e3,
             (true, true) => 1.0,
@@ -267,10 +272,11 @@ where
 }
 
 /// A legend name: `phi3.2` as `φ3.2`.
-fn pretty(name: &str) -> String {
-    match name.strip_prefix("phi") {
-        Some(rest) => format!("φ{rest}"),
-        None => name.to_string(),
+fn pretty(coordinate: &NamedCoordinate) -> String {
+    if coordinate.is_shaft_angle() {
+        format!("φ{}", coordinate.layout.suffix())
+    } else {
+        coordinate.name.clone()
     }
 }
 
@@ -319,9 +325,9 @@ fn units(subsystem: &Subsystem) -> (String, String) {
 }
 
 /// The legend names of coordinate `i`'s perturbation and rate.
-fn names(coordinate: &Coordinate) -> (String, String) {
-    let name = pretty(&coordinate.name);
-    if coordinate.kind == Kind::Station {
+fn names(coordinate: &NamedCoordinate) -> (String, String) {
+    let name = pretty(coordinate);
+    if coordinate.layout.kind == Kind::Station {
         (format!("{name} − φ0"), format!("d({name} − φ0)/dt"))
     } else {
         (name.clone(), format!("d{name}/dt"))
@@ -558,7 +564,7 @@ where
         .filter_map(|(k, &b)| {
             let i = point(b, Kind::Main)?;
             let h = run.lift(b)?;
-            let name = pretty(&run.coordinates[i].name);
+            let name = pretty(&run.coordinates[i]);
             Some(Curve::line(
                 format!("branch {b}: {name}/h, h = {} mm", number(h * 1e3)),
                 color(k),

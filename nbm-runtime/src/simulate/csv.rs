@@ -9,7 +9,8 @@ use std::vec::Vec;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
-use super::{normalized_perturbation, perturbation, Kind, Simulation};
+use super::{normalized_perturbation, perturbation, Simulation};
+use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
 
@@ -48,7 +49,7 @@ where
             "phi0_dot".to_string(),
         ];
         let moving: Vec<usize> = (0..coordinates.len())
-            .filter(|&i| coordinates[i].kind != Kind::Motor)
+            .filter(|&i| coordinates[i].layout.kind != Kind::Motor)
             .collect();
         let lifted: Vec<usize> = moving
             .iter()

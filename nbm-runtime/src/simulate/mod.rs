@@ -39,10 +39,11 @@ use core::fmt;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector};
 
+use crate::coordinate::Kind;
 use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
-pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, Coordinate, Kind};
+pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, NamedCoordinate};
 pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation};
 
 /// How long to run.
@@ -311,7 +312,7 @@ where
     integrator: I,
     state: State<D>,
     options: SimulationOptions,
-    coordinates: Vec<Coordinate>,
+    coordinates: Vec<NamedCoordinate>,
     events: Vec<Event<'a, D>>,
     /// The event functions at `state`: one per cam, then one per user event.
     values: Vec<f64>,
@@ -402,7 +403,7 @@ where
         self
     }
 
-    pub fn coordinates(&self) -> &[Coordinate] {
+    pub fn coordinates(&self) -> &[NamedCoordinate] {
         &self.coordinates
     }
 
@@ -523,7 +524,7 @@ where
     /// Whether the state is within the perturbation bounds.
     fn check_bounds(&self) -> Result<(), SimulationError> {
         for (i, coordinate) in self.coordinates.iter().enumerate() {
-            let bound = match coordinate.kind {
+            let bound = match coordinate.layout.kind {
                 Kind::Motor => continue,
                 Kind::Station => self.options.max_twist,
                 Kind::Main | Kind::Additional | Kind::Bending => self.options.max_deflection,

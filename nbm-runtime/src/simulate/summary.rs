@@ -9,9 +9,10 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
 use super::{
-    degrees_in_revolution, normalized_perturbation, perturbation, Crossing, EventSource, Kind,
-    Sample, Simulation,
+    degrees_in_revolution, normalized_perturbation, perturbation, Crossing, EventSource,
+    NamedCoordinate, Sample, Simulation,
 };
+use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
 
@@ -78,7 +79,11 @@ where
         let window = self.window();
         let (from, to) = self.window_span();
         let coordinates = self.coordinates();
-        let branch_count = coordinates.iter().map(|c| c.branch).max().unwrap_or(0);
+        let branch_count = coordinates
+            .iter()
+            .map(|c| c.layout.branch)
+            .max()
+            .unwrap_or(0);
         let cam_branches = self.model().cam_branches();
         let branches = (1..=branch_count)
             .map(|branch| {
@@ -86,7 +91,9 @@ where
                     coordinates
                         .iter()
                         .enumerate()
-                        .filter(|(_, c)| c.branch == branch && kinds.contains(&c.kind))
+                        .filter(|(_, c)| {
+                            c.layout.branch == branch && kinds.contains(&c.layout.kind)
+                        })
                         .map(|(i, _)| i)
                         .collect::<Vec<_>>()
                 };
@@ -126,7 +133,7 @@ where
 /// where there is one.
 fn peak<D: Dim>(
     samples: &[Sample<D>],
-    coordinates: &[super::Coordinate],
+    coordinates: &[NamedCoordinate],
     indices: &[usize],
 ) -> Option<Extreme>
 where
