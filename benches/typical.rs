@@ -15,8 +15,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Bencher, BenchmarkId, Criterion, Throughput};
-use nbm_runtime::nalgebra::{DVector, SVector};
-use nbm_runtime::{nbm_model, DynamicJacobians, DynamicModel, Jacobians, Model};
+use nbm_runtime::nalgebra::{DVector, Dyn, SVector};
+use nbm_runtime::{nbm_model, DynamicModel, Jacobians, JacobiansOf, Model};
 use nbm_testkit::baseline::DenseModel;
 use nbm_testkit::handwritten::Handwritten16;
 use nbm_testkit::models::Camshaft16Params;
@@ -155,7 +155,7 @@ struct Dynamic {
     model: DynamicModel,
     at: Inputs<DVector<f64>>,
     out: DVector<f64>,
-    jacobians: DynamicJacobians,
+    jacobians: JacobiansOf<Dyn>,
 }
 
 impl Contender for Dynamic {
@@ -250,7 +250,7 @@ fn case<M: Model<N> + 'static, const N: usize>(
     let dynamic = Dynamic {
         at: dynamic_inputs(&dynamic),
         out: DVector::zeros(N),
-        jacobians: DynamicJacobians::zeros(N),
+        jacobians: JacobiansOf::<Dyn>::zeros(N),
         model: dynamic,
     };
     Case {

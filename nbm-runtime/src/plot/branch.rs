@@ -11,7 +11,8 @@ use super::panel::{color, number, Curve, Figure, Panel, GREEN, RED};
 use super::PlotError;
 use crate::integrate::Integrator;
 use crate::model::System;
-use crate::simulate::{Direction, Kind, Simulation};
+use crate::coordinate::Kind;
+use crate::simulate::{Direction, Simulation};
 
 /// The paper's Figs 5.2–5.5 for one branch: for each subsystem the branch has (S1 shaft
 /// torsion, S2 main masses, S3 additional masses, S4 bending), a row with the dynamic

@@ -11,7 +11,8 @@ use super::panel::{color, number, Curve, Figure, Panel};
 use super::PlotError;
 use crate::integrate::Integrator;
 use crate::model::System;
-use crate::simulate::{Kind, Simulation};
+use crate::coordinate::Kind;
+use crate::simulate::Simulation;
 
 /// The paper's Fig. 5.6: branches compared, one colour per branch, over the cam angle. A row for
 /// each of the shaft twist at the branch's cam station (S1, mrad), the first main mass (S2, µm)
@@ -130,7 +131,7 @@ where
         .filter_map(|(k, &b)| {
             let i = point(b, Kind::Main)?;
             let h = run.lift(b)?;
-            let name = pretty(&run.coordinates[i].name);
+            let name = pretty(&run.coordinates[i]);
             Some(Curve::line(
                 format!("branch {b}: {name}/h, h = {} mm", number(h * 1e3)),
                 color(k),

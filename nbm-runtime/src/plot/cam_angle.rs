@@ -11,9 +11,10 @@ use super::panel::{angle_segments, number, Curve, Panel, REFERENCE};
 use super::PlotError;
 use crate::integrate::Integrator;
 use crate::model::System;
+use crate::coordinate::Kind;
 use crate::simulate::{
-    degrees_in_revolution, perturbation, Coordinate, Crossing, Direction, EventSource, Finish,
-    Kind, Sample, Simulation,
+    degrees_in_revolution, perturbation, Crossing, Direction, EventSource, Finish,
+    NamedCoordinate, Sample, Simulation,
 };
 
 pub(crate) const CAM_ANGLE: &str = "cam angle φ0 within the revolution (°)";
@@ -26,7 +27,7 @@ pub(crate) struct Run<'s, D: Dim>
 where
     DefaultAllocator: Allocator<D>,
 {
-    pub(crate) coordinates: &'s [Coordinate],
+    pub(crate) coordinates: &'s [NamedCoordinate],
     window: &'s [Sample<D>],
     cam_branches: &'s [usize],
     crossings: &'s [Crossing],
@@ -68,11 +69,15 @@ where
 
     /// The branches the model has (1..=n).
     fn branch_count(&self) -> usize {
-        self.coordinates.iter().map(|c| c.branch).max().unwrap_or(0)
+        self.coordinates
+            .iter()
+            .map(|c| c.layout.branch)
+            .max()
+            .unwrap_or(0)
     }
 
     pub(crate) fn check_branch(&self, branch: usize) -> Result<(), PlotError> {
-        if branch == 0 || !self.coordinates.iter().any(|c| c.branch == branch) {
+        if branch == 0 || !self.coordinates.iter().any(|c| c.layout.branch == branch) {
             let n = self.branch_count();
             return Err(PlotError::InvalidInput(if n == 0 {
                 format!("branch {branch}: the model has no branches")
@@ -88,7 +93,7 @@ where
         self.coordinates
             .iter()
             .enumerate()
-            .filter(|(_, c)| c.branch == branch && c.kind == kind)
+            .filter(|(_, c)| c.layout.branch == branch && c.layout.kind == kind)
             .map(|(i, _)| i)
             .collect()
     }
@@ -96,7 +101,7 @@ where
     pub(crate) fn lift(&self, branch: usize) -> Option<f64> {
         self.coordinates
             .iter()
-            .filter(|c| c.branch == branch)
+            .filter(|c| c.layout.branch == branch)
             .find_map(|c| c.lift)
     }
 
@@ -119,7 +124,7 @@ where
     /// Coordinate `i`'s perturbation (`rate`: its rate) in display units: mrad and rad/s for
     /// station twists, µm and mm/s for deflections.
     pub(crate) fn perturbation(&self, i: usize, rate: bool) -> Vec<Vec<(f64, f64)>> {
-        let station = self.coordinates[i].kind == Kind::Station;
+        let station = self.coordinates[i].layout.kind == Kind::Station;
         let scale = match (station, rate) {
             (true, false) => 1e3,
             (true, true) => 1.0,
@@ -206,10 +211,11 @@ where
 }
 
 /// A legend name: `phi3.2` as `φ3.2`.
-pub(crate) fn pretty(name: &str) -> String {
-    match name.strip_prefix("phi") {
-        Some(rest) => format!("φ{rest}"),
-        None => name.to_string(),
+pub(crate) fn pretty(coordinate: &NamedCoordinate) -> String {
+    if coordinate.is_shaft_angle() {
+        format!("φ{}", coordinate.layout.suffix())
+    } else {
+        coordinate.name.clone()
     }
 }
 
@@ -258,9 +264,9 @@ pub(crate) fn units(subsystem: &Subsystem) -> (String, String) {
 }
 
 /// The legend names of coordinate `i`'s perturbation and rate.
-pub(crate) fn names(coordinate: &Coordinate) -> (String, String) {
-    let name = pretty(&coordinate.name);
-    if coordinate.kind == Kind::Station {
+pub(crate) fn names(coordinate: &NamedCoordinate) -> (String, String) {
+    let name = pretty(coordinate);
+    if coordinate.layout.kind == Kind::Station {
         (format!("{name} − φ0"), format!("d({name} − φ0)/dt"))
     } else {
         (name.clone(), format!("d{name}/dt"))
