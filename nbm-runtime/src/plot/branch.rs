@@ -9,9 +9,9 @@ use super::axis::{Axis, Zero};
 use super::cam_angle::{names, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS, WIDTH};
 use super::panel::{color, number, Curve, Figure, Panel, GREEN, RED};
 use super::PlotError;
+use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
-use crate::coordinate::Kind;
 use crate::simulate::{Direction, Simulation};
 
 /// The paper's Figs 5.2–5.5 for one branch: for each subsystem the branch has (S1 shaft

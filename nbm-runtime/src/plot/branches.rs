@@ -9,9 +9,9 @@ use super::axis::{Axis, Zero};
 use super::cam_angle::{names, pretty, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS, WIDTH};
 use super::panel::{color, number, Curve, Figure, Panel};
 use super::PlotError;
+use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
-use crate::coordinate::Kind;
 use crate::simulate::Simulation;
 
 /// The paper's Fig. 5.6: branches compared, one colour per branch, over the cam angle. A row for

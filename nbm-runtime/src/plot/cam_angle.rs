@@ -9,12 +9,12 @@ use nalgebra::{DefaultAllocator, Dim};
 use super::axis::{Axis, Zero};
 use super::panel::{angle_segments, number, Curve, Panel, REFERENCE};
 use super::PlotError;
+use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
-use crate::coordinate::Kind;
 use crate::simulate::{
-    degrees_in_revolution, perturbation, Crossing, Direction, EventSource, Finish,
-    NamedCoordinate, Sample, Simulation,
+    degrees_in_revolution, perturbation, Crossing, Direction, EventSource, Finish, NamedCoordinate,
+    Sample, Simulation,
 };
 
 pub(crate) const CAM_ANGLE: &str = "cam angle φ0 within the revolution (°)";
