@@ -17,7 +17,7 @@ fn camshaft16(c: &mut Criterion) {
     let dense = DenseModel::from_yaml(include_str!("../examples/models/camshaft16.yaml"))
         .expect("valid descriptor");
     let mut rng = rand::rngs::StdRng::seed_from_u64(16);
-    let state = nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATES);
+    let state = nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATE_LAYOUT);
     let (q, qd, qdd) = (state.q.clone(), state.qd.clone(), state.qdd.clone());
     let (fq, fqd, fqdd) = state.fixed::<65>();
     let t = state.t;

@@ -77,7 +77,7 @@ fn main() {
     let params = Camshaft16Params::default();
     let generated = Camshaft16::new(params.clone()).expect("valid parameters");
     let hand = Handwritten16::new(&params).expect("valid parameters");
-    let state = common::state(&Camshaft16::COORDINATES);
+    let state = common::state(&Camshaft16::COORDINATE_LAYOUT);
     let (q, qd, qdd) = state.fixed::<65>();
     let at = Inputs {
         t: state.t,

@@ -85,7 +85,7 @@ struct Static<M, const N: usize> {
 
 impl<M: Model<N>, const N: usize> Static<M, N> {
     fn new(model: M) -> Self {
-        let state = common::state(&model.coordinates());
+        let state = common::state(&model.layout());
         let (q, qd, qdd) = state.fixed::<N>();
         Static {
             model,
@@ -141,7 +141,7 @@ impl<M: Model<N>, const N: usize> Contender for Static<M, N> {
 }
 
 fn dynamic_inputs(model: &DynamicModel) -> Inputs<DVector<f64>> {
-    let state = common::state(model.coordinates());
+    let state = common::state(&model.layout().coordinate_layout);
     Inputs {
         t: state.t,
         q: state.q,

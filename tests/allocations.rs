@@ -16,7 +16,7 @@ fn evaluating_the_16bm_allocates_nothing() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     let states: Vec<_> = (0..50)
         .map(|_| {
-            let s = nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATES);
+            let s = nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATE_LAYOUT);
             (s.t, s.fixed::<65>())
         })
         .collect();

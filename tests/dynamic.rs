@@ -14,7 +14,7 @@ fn dense_lu_agrees_with_forward_substitution() {
     let dense = DenseModel::from_yaml(CAMSHAFT16).unwrap();
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     for _ in 0..20 {
-        let s = nbm_testkit::random::state(&mut rng, model.coordinates());
+        let s = nbm_testkit::random::state(&mut rng, &model.layout().coordinate_layout);
         let mut qdd = DVector::zeros(model.dof());
         model.acceleration(s.t, &s.q, &s.qd, &mut qdd);
         let by_lu = dense.acceleration(s.t, &s.q, &s.qd).expect("Mj is regular");

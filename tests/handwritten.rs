@@ -11,7 +11,7 @@ use rand::SeedableRng;
 fn states(seed: u64, count: usize) -> Vec<State> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     (0..count)
-        .map(|_| nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATES))
+        .map(|_| nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATE_LAYOUT))
         .collect()
 }
 

@@ -26,7 +26,7 @@ branches:
 fn residuals_agree<const N: usize, M: Model<N>>(a: &M, b: &M) {
     let mut rng = rand::rngs::StdRng::seed_from_u64(9);
     for _ in 0..20 {
-        let s = nbm_testkit::random::state(&mut rng, &a.coordinates());
+        let s = nbm_testkit::random::state(&mut rng, &a.layout());
         let (q, qd, qdd) = s.fixed::<N>();
         let (mut ra, mut rb) = (SVector::zeros(), SVector::zeros());
         a.residual(s.t, &q, &qd, &qdd, &mut ra);

@@ -48,7 +48,7 @@ fn check_forced<const N: usize, M: Model<N>>(
         let generated = from_yaml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
         let dynamic = DynamicModel::from_yaml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
         for _ in 0..STATES_PER_SET {
-            let s = nbm_testkit::random::state(&mut rng, &generated.coordinates());
+            let s = nbm_testkit::random::state(&mut rng, &generated.layout());
             let checks = [
                 oracle::check_forced(&Generated(&generated), &s),
                 oracle::check_forced(&dynamic, &s),
@@ -76,8 +76,7 @@ fn check_conservative<const N: usize, M: Model<N>>(
         let text = descriptor(&mut rng, structure, Regime::Conservative, bearings);
         let generated = from_yaml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
         for _ in 0..STATES_PER_SET {
-            let s =
-                nbm_testkit::random::state_at_speed(&mut rng, &generated.coordinates(), 2.0..10.0);
+            let s = nbm_testkit::random::state_at_speed(&mut rng, &generated.layout(), 2.0..10.0);
             if let Err(e) = oracle::energy_is_conserved(&Generated(&generated), &s, 1e-8) {
                 panic!("{e}\nat {s:?}\nparameters:\n{text}");
             }
@@ -135,7 +134,7 @@ fn camshaft16_with_its_own_parameters() {
     let dynamic = DynamicModel::from_yaml(text).unwrap();
     let mut rng = StdRng::seed_from_u64(11);
     for _ in 0..100 {
-        let s = nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATES);
+        let s = nbm_testkit::random::state(&mut rng, &Camshaft16::COORDINATE_LAYOUT);
         oracle::check_forced(&Generated(&generated), &s).unwrap();
         oracle::agree(&Generated(&generated), &dynamic, &s, 1e-12).unwrap();
     }
@@ -250,7 +249,7 @@ fn check_contact_forces<const N: usize, M: Model<N>>(
         [("generated", &Generated(&generated)), ("dynamic", &dynamic)];
     let mut rng = StdRng::seed_from_u64(seed);
     for _ in 0..STATES_PER_SET {
-        let s = nbm_testkit::random::state(&mut rng, &names);
+        let s = nbm_testkit::random::state(&mut rng, &generated.layout());
         for (label, model) in models {
             assert_eq!(model.cam_branches(), branches, "{label}: cam branches");
             for (cam, &j) in branches.iter().enumerate() {
@@ -314,7 +313,7 @@ fn a_model_without_cams_has_no_contact_force() {
     assert!(generated.cams().is_empty() && generated.cam_branches().is_empty());
     assert!(dynamic.cams().is_empty() && dynamic.cam_branches().is_empty());
     for _ in 0..STATES_PER_SET {
-        let s = nbm_testkit::random::state(&mut rng, &Flywheels::COORDINATES);
+        let s = nbm_testkit::random::state(&mut rng, &Flywheels::COORDINATE_LAYOUT);
         let (q, qd, _) = s.fixed::<{ Flywheels::DOF }>();
         assert!(generated.contact_force(0, &q, &qd).is_nan());
         oracle::agree(&Generated(&generated), &dynamic, &s, 1e-12).unwrap();

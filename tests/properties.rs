@@ -38,7 +38,7 @@ proptest! {
         let text = random_descriptor(&mut rng, BRANCHES, Regime::Forced);
         let model = DynamicModel::from_yaml(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         for _ in 0..3 {
-            let s = nbm_testkit::random::state(&mut rng, model.coordinates());
+            let s = nbm_testkit::random::state(&mut rng, &model.layout().coordinate_layout);
             oracle::check_forced(&model, &s).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         }
     }
@@ -49,7 +49,7 @@ proptest! {
         let text = random_descriptor(&mut rng, BRANCHES, Regime::Conservative);
         let model = DynamicModel::from_yaml(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         for _ in 0..3 {
-            let s = nbm_testkit::random::state_at_speed(&mut rng, model.coordinates(), 2.0..10.0);
+            let s = nbm_testkit::random::state_at_speed(&mut rng, &model.layout().coordinate_layout, 2.0..10.0);
             oracle::energy_is_conserved(&model, &s, 1e-8)
                 .map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         }

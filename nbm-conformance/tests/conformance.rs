@@ -37,7 +37,7 @@ fn compare<const N: usize, M: Model<N>>(
     let dynamic = DynamicModel::from_yaml(descriptor).map_err(|e| format!("dynamic: {e}"))?;
     let mut rng = StdRng::seed_from_u64(seed);
     for _ in 0..STATES {
-        let s = nbm_testkit::random::state(&mut rng, dynamic.coordinates());
+        let s = nbm_testkit::random::state(&mut rng, &dynamic.layout().coordinate_layout);
         oracle::agree(&Generated(&generated), &dynamic, &s, 1e-12)
             .map_err(|e| format!("{e}\nat {s:?}"))?;
     }

@@ -2,6 +2,7 @@
 
 use std::f64::consts::PI;
 
+use nbm_core::coordinate::{Coordinate, Kind};
 use nbm_core::Layout;
 use nbm_runtime::nalgebra::DVector;
 use rand::Rng;
@@ -11,14 +12,14 @@ use crate::oracle::State;
 
 /// A state at which every coordinate has a plausible value: the shaft anywhere on the revolution
 /// at a few hundred rpm, twisted by milliradians; deviations of a fraction of a millimetre.
-pub fn state<R: Rng>(rng: &mut R, coordinates: &[impl AsRef<str>]) -> State {
+pub fn state<R: Rng>(rng: &mut R, coordinates: &[Coordinate]) -> State {
     state_at_speed(rng, coordinates, 20.0..80.0)
 }
 
 /// As [`state`], with the shaft turning at a speed drawn from `speeds` [rad/s].
 pub fn state_at_speed<R: Rng>(
     rng: &mut R,
-    coordinates: &[impl AsRef<str>],
+    coordinates: &[Coordinate],
     speeds: std::ops::Range<f64>,
 ) -> State {
     let n = coordinates.len();
@@ -30,8 +31,8 @@ pub fn state_at_speed<R: Rng>(
         qd: DVector::zeros(n),
         qdd: DVector::zeros(n),
     };
-    for (i, name) in coordinates.iter().enumerate() {
-        if name.as_ref().starts_with("phi") {
+    for (i, coordinate) in coordinates.iter().enumerate() {
+        if matches!(coordinate.kind, Kind::Motor | Kind::Station) {
             s.q[i] = angle + rng.gen_range(-2e-3..2e-3);
             s.qd[i] = speed + rng.gen_range(-0.5..0.5);
             s.qdd[i] = rng.gen_range(-500.0..500.0);
