@@ -44,20 +44,47 @@ where
         )));
     }
     run.check()?;
-    // The point of each branch a row shows: its cam station, its first main mass, its bending.
-    let point = |b: usize, kind: Kind| -> Option<usize> {
-        let indices = run.of_kind(b, kind);
-        match kind {
-            Kind::Station => indices.last().copied(),
-            _ => indices.first().copied(),
-        }
-    };
+    let mut rows = subsystem_rows(&run, &chosen);
+    rows.push(bottom_row(&run, &chosen));
+    let list: Vec<String> = chosen.iter().map(|b| b.to_string()).collect();
+    Figure {
+        title: format!(
+            "Branches {} compared: dynamic perturbations and perturbed speeds",
+            list.join(", ")
+        ),
+        subtitle: run.description(),
+        width: WIDTH,
+        row_height: ROW_HEIGHT,
+        rows,
+    }
+    .save(path.as_ref())
+}
+
+/// The point of branch `b` that a row of subsystem `kind` shows: its cam station, its first main
+/// mass, its bending station.
+fn point<D: Dim>(run: &Run<'_, D>, b: usize, kind: Kind) -> Option<usize>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let indices = run.of_kind(b, kind);
+    match kind {
+        Kind::Station => indices.last().copied(),
+        _ => indices.first().copied(),
+    }
+}
+
+/// A row per subsystem (but S3) that a chosen branch has: the perturbation on the left, the
+/// perturbed speed on the right, a curve per branch.
+fn subsystem_rows<D: Dim>(run: &Run<'_, D>, chosen: &[usize]) -> Vec<Vec<Panel>>
+where
+    DefaultAllocator: Allocator<D>,
+{
     let mut rows = Vec::new();
     for subsystem in SUBSYSTEMS.iter().filter(|s| s.kind != Kind::Additional) {
         let shown: Vec<(usize, usize, usize)> = chosen
             .iter()
             .enumerate()
-            .filter_map(|(k, &b)| point(b, subsystem.kind).map(|i| (k, b, i)))
+            .filter_map(|(k, &b)| point(run, b, subsystem.kind).map(|i| (k, b, i)))
             .collect();
         if shown.is_empty() {
             continue;
@@ -99,6 +126,15 @@ where
             ),
         ]);
     }
+    rows
+}
+
+/// The last row: the contact forces and the main masses in proportion to their lifts, or the
+/// motor speed where the branches have neither.
+fn bottom_row<D: Dim>(run: &Run<'_, D>, chosen: &[usize]) -> Vec<Panel>
+where
+    DefaultAllocator: Allocator<D>,
+{
     let mut bottom = Vec::new();
     let forces: Vec<Curve> = chosen
         .iter()
@@ -129,7 +165,7 @@ where
         .iter()
         .enumerate()
         .filter_map(|(k, &b)| {
-            let i = point(b, Kind::Main)?;
+            let i = point(run, b, Kind::Main)?;
             let h = run.lift(b)?;
             let name = pretty(&run.coordinates[i]);
             Some(Curve::line(
@@ -154,17 +190,5 @@ where
     if bottom.is_empty() {
         bottom.push(run.motor_speed_panel());
     }
-    rows.push(bottom);
-    let list: Vec<String> = chosen.iter().map(|b| b.to_string()).collect();
-    Figure {
-        title: format!(
-            "Branches {} compared: dynamic perturbations and perturbed speeds",
-            list.join(", ")
-        ),
-        subtitle: run.description(),
-        width: WIDTH,
-        row_height: ROW_HEIGHT,
-        rows,
-    }
-    .save(path.as_ref())
+    bottom
 }

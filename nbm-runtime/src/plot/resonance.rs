@@ -5,7 +5,7 @@ use std::path::Path;
 use super::axis::{self, Axis, Zero};
 use super::panel::{color, number, segments, Curve, Figure, Panel, RED};
 use super::PlotError;
-use crate::simulate::Extreme;
+use crate::simulate::{BranchSummary, Extreme};
 use crate::sweep::{Sweep, VariantResult};
 
 /// The resonance curve of a sweep: the peak follower perturbation of each branch (in % of its
@@ -45,47 +45,7 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
         .filter(|x| axis::plottable(*x))
         .collect();
     let branches = sweep.branches();
-    let branch =
-        |r: &'_ VariantResult, b: usize| r.summary.branches.iter().find(|s| s.branch == b).cloned();
-    let peaks: Vec<Option<Extreme>> = ok
-        .iter()
-        .flat_map(|(_, r)| {
-            branches
-                .iter()
-                .map(|&b| branch(r, b).and_then(|s| s.peak_follower))
-        })
-        .collect();
-    let normalized = peaks.iter().flatten().next().is_some()
-        && peaks
-            .iter()
-            .flatten()
-            .all(|p| p.normalized.is_some_and(f64::is_finite));
-    let mut peak_curves = Vec::new();
-    let mut force_curves = Vec::new();
-    let many = ok.len() <= 60;
-    for (k, &b) in branches.iter().enumerate() {
-        let peak = ok.iter().map(|&(x, r)| {
-            let p = branch(r, b).and_then(|s| s.peak_follower);
-            let y = match p {
-                Some(p) if normalized => p.normalized.map_or(f64::NAN, |n| 100.0 * n.abs()),
-                Some(p) => 1e6 * p.value.abs(),
-                None => f64::NAN,
-            };
-            (x, y)
-        });
-        let peak = segments(peak);
-        if !peak.is_empty() {
-            peak_curves.push(Curve::line(format!("branch {b}"), color(k), peak).with_points(many));
-        }
-        let force = segments(ok.iter().map(|&(x, r)| {
-            let f = branch(r, b).and_then(|s| s.min_contact_force);
-            (x, f.map_or(f64::NAN, |f| f.value))
-        }));
-        if !force.is_empty() {
-            force_curves
-                .push(Curve::line(format!("branch {b}"), color(k), force).with_points(many));
-        }
-    }
+    let (peak_curves, force_curves, normalized) = curves(&ok, &branches);
     let xs: Vec<f64> = ok
         .iter()
         .map(|p| p.0)
@@ -123,19 +83,11 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
     )
     .zero_line("F = 0: the follower leaves the cam below")
     .x_desc(&x_desc);
-    let mut separations = Vec::new();
-    if speed {
-        for (k, (b, at)) in sweep.separation_speeds().into_iter().enumerate() {
-            let Some(at) = at.filter(|x| axis::plottable(*x)) else {
-                continue;
-            };
-            let k = branches.iter().position(|&x| x == b).unwrap_or(k);
-            let label = format!("branch {b} leaves the cam at ≈ {} rpm", number(at));
-            top.vertical_line(at, String::new(), color(k));
-            bottom.vertical_line(at, label, color(k));
-            separations.push(format!("branch {b} at {} rpm", number(at)));
-        }
-    }
+    let separations = if speed {
+        mark_separations(sweep, &branches, &mut top, &mut bottom)
+    } else {
+        Vec::new()
+    };
     if !failed.is_empty() {
         let y = top.y.at(0.04);
         top.curves.push(Curve::markers(
@@ -170,4 +122,75 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
         rows: vec![vec![top], vec![bottom]],
     }
     .save(path.as_ref())
+}
+
+/// A variant's summary of branch `b`.
+fn branch_summary(r: &VariantResult, b: usize) -> Option<BranchSummary> {
+    r.summary.branches.iter().find(|s| s.branch == b).cloned()
+}
+
+/// Each branch's peak follower perturbation and smallest contact force over the variants (`ok`,
+/// sorted by x), and whether the peaks are in proportion to the lift (when every variant has one).
+fn curves(ok: &[(f64, &VariantResult)], branches: &[usize]) -> (Vec<Curve>, Vec<Curve>, bool) {
+    let peaks: Vec<Option<Extreme>> = ok
+        .iter()
+        .flat_map(|(_, r)| {
+            branches
+                .iter()
+                .map(|&b| branch_summary(r, b).and_then(|s| s.peak_follower))
+        })
+        .collect();
+    let normalized = peaks.iter().flatten().next().is_some()
+        && peaks
+            .iter()
+            .flatten()
+            .all(|p| p.normalized.is_some_and(f64::is_finite));
+    let mut peak_curves = Vec::new();
+    let mut force_curves = Vec::new();
+    let many = ok.len() <= 60;
+    for (k, &b) in branches.iter().enumerate() {
+        let peak = ok.iter().map(|&(x, r)| {
+            let p = branch_summary(r, b).and_then(|s| s.peak_follower);
+            let y = match p {
+                Some(p) if normalized => p.normalized.map_or(f64::NAN, |n| 100.0 * n.abs()),
+                Some(p) => 1e6 * p.value.abs(),
+                None => f64::NAN,
+            };
+            (x, y)
+        });
+        let peak = segments(peak);
+        if !peak.is_empty() {
+            peak_curves.push(Curve::line(format!("branch {b}"), color(k), peak).with_points(many));
+        }
+        let force = segments(ok.iter().map(|&(x, r)| {
+            let f = branch_summary(r, b).and_then(|s| s.min_contact_force);
+            (x, f.map_or(f64::NAN, |f| f.value))
+        }));
+        if !force.is_empty() {
+            force_curves
+                .push(Curve::line(format!("branch {b}"), color(k), force).with_points(many));
+        }
+    }
+    (peak_curves, force_curves, normalized)
+}
+
+/// Dashed lines at the speeds where followers first leave their cams; their descriptions.
+fn mark_separations<E>(
+    sweep: &Sweep<E>,
+    branches: &[usize],
+    top: &mut Panel,
+    bottom: &mut Panel,
+) -> Vec<String> {
+    let mut separations = Vec::new();
+    for (k, (b, at)) in sweep.separation_speeds().into_iter().enumerate() {
+        let Some(at) = at.filter(|x| axis::plottable(*x)) else {
+            continue;
+        };
+        let k = branches.iter().position(|&x| x == b).unwrap_or(k);
+        let label = format!("branch {b} leaves the cam at ≈ {} rpm", number(at));
+        top.vertical_line(at, String::new(), color(k));
+        bottom.vertical_line(at, label, color(k));
+        separations.push(format!("branch {b} at {} rpm", number(at)));
+    }
+    separations
 }
