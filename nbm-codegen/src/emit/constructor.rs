@@ -4,12 +4,12 @@
 //! coordinate names: the code is the same size for any number of branches, and the elements are
 //! checked in the same order as unrolled (coordinate order, kind after kind).
 
-use nbm_core::ir::Ir;
+use nbm_core::ir::{Ir, Param};
 use nbm_core::layout::Layout;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-use super::terms::index;
+use super::terms::{field, index};
 
 /// The runtime's support for generated code.
 fn private() -> TokenStream {
@@ -181,8 +181,8 @@ fn springs(l: &Layout, blocks: &Blocks) -> TokenStream {
         label: "",
         first: blocks.stations,
         count: l.stations.len(),
-        stiffness: "shaft_stiffness",
-        damping: "shaft_damping",
+        stiffness: Param::ShaftStiffness,
+        damping: Param::ShaftDamping,
     };
     let chains = Springs {
         records: quote!(mains),
@@ -190,8 +190,8 @@ fn springs(l: &Layout, blocks: &Blocks) -> TokenStream {
         label: "",
         first: blocks.mains,
         count: l.mains.len(),
-        stiffness: "chain_stiffness",
-        damping: "chain_damping",
+        stiffness: Param::ChainStiffness,
+        damping: Param::ChainDamping,
     };
     let closings = Springs {
         records: quote!(mains),
@@ -199,8 +199,8 @@ fn springs(l: &Layout, blocks: &Blocks) -> TokenStream {
         label: "closing.",
         first: blocks.mains,
         count: l.mains.len(),
-        stiffness: "closing_stiffness",
-        damping: "closing_damping",
+        stiffness: Param::ClosingStiffness,
+        damping: Param::ClosingDamping,
     };
     let additionals = Springs {
         records: quote!(additionals),
@@ -208,8 +208,8 @@ fn springs(l: &Layout, blocks: &Blocks) -> TokenStream {
         label: "",
         first: blocks.additionals,
         count: l.additionals.len(),
-        stiffness: "additional_stiffness",
-        damping: "additional_damping",
+        stiffness: Param::AdditionalStiffness,
+        damping: Param::AdditionalDamping,
     };
     let validations = [shafts, chains, closings, additionals].map(|springs| springs.validation());
     quote! { #(#validations)* }
@@ -226,9 +226,9 @@ struct Springs<'a> {
     /// The coordinate of the first element, whose inertia sets the damping from ζ.
     first: usize,
     count: usize,
-    /// The model's fields.
-    stiffness: &'a str,
-    damping: &'a str,
+    /// The parameters, and so the model's fields.
+    stiffness: fn(usize) -> Param,
+    damping: fn(usize) -> Param,
 }
 
 impl Springs<'_> {
@@ -239,8 +239,8 @@ impl Springs<'_> {
         let Springs {
             records, member, ..
         } = self;
-        let stiffness_field = format_ident!("{}", self.stiffness);
-        let damping_field = format_ident!("{}", self.damping);
+        let (stiffness_field, _) = field((self.stiffness)(0));
+        let (damping_field, _) = field((self.damping)(0));
         let stiffness_label = format!("{}stiffness", self.label);
         let damping_label = format!("{}damping", self.label);
         let (first, count) = (index(self.first), index(self.count));

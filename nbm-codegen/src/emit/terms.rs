@@ -93,33 +93,46 @@ pub fn var(var: Var) -> Option<TokenStream> {
     }
 }
 
+/// The model's field holding the parameters of `param`'s kind, one per element, and `param`'s
+/// index in it. The bending matrices, stored as arrays of columns, have a field each of their
+/// own.
+pub(super) fn field(param: Param) -> (Ident, usize) {
+    let (name, i) = match param {
+        Param::Inertia(k) => ("inertia", k),
+        Param::ShaftStiffness(s) => ("shaft_stiffness", s),
+        Param::ShaftDamping(s) => ("shaft_damping", s),
+        Param::ChainStiffness(i) => ("chain_stiffness", i),
+        Param::ChainDamping(i) => ("chain_damping", i),
+        Param::ClosingStiffness(i) => ("closing_stiffness", i),
+        Param::ClosingDamping(i) => ("closing_damping", i),
+        Param::ClosingForce(i) => ("closing_force", i),
+        Param::AdditionalStiffness(a) => ("additional_stiffness", a),
+        Param::AdditionalDamping(a) => ("additional_damping", a),
+        Param::BendingStiffness(a, _) => ("bending_stiffness", a),
+        Param::BendingDamping(a, _) => ("bending_damping", a),
+    };
+    (format_ident!("{name}"), i)
+}
+
 impl Emitter<'_> {
     /// The field of the model holding a parameter.
     pub(super) fn param(&self, param: Param) -> TokenStream {
-        let (field, i) = match param {
-            Param::Inertia(k) => ("inertia", k),
-            Param::ShaftStiffness(s) => ("shaft_stiffness", s),
-            Param::ShaftDamping(s) => ("shaft_damping", s),
-            Param::ChainStiffness(i) => ("chain_stiffness", i),
-            Param::ChainDamping(i) => ("chain_damping", i),
-            Param::ClosingStiffness(i) => ("closing_stiffness", i),
-            Param::ClosingDamping(i) => ("closing_damping", i),
-            Param::ClosingForce(i) => ("closing_force", i),
-            Param::AdditionalStiffness(a) => ("additional_stiffness", a),
-            Param::AdditionalDamping(a) => ("additional_damping", a),
+        match param {
             // K and B are stored by column (nalgebra's layout): entry (a, b) is `[b][a]`.
             Param::BendingStiffness(a, b) => {
                 let (a, b) = (index(a), index(b));
-                return quote! { self.bending_stiffness[#b][#a] };
+                quote! { self.bending_stiffness[#b][#a] }
             }
             Param::BendingDamping(a, b) => {
                 let (a, b) = (index(a), index(b));
-                return quote! { self.bending_damping[#b][#a] };
+                quote! { self.bending_damping[#b][#a] }
             }
-        };
-        let field = format_ident!("{field}");
-        let i = index(i);
-        quote! { self.#field[#i] }
+            _ => {
+                let (field, i) = field(param);
+                let i = index(i);
+                quote! { self.#field[#i] }
+            }
+        }
     }
 
     /// The terms of a row, without those of the bending forces where the loop writes them.
