@@ -41,6 +41,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     // The equations depend on the structure only: parameters may be missing.
     let loaded = nbm_core::yaml::load(&model::read(path)?)
         .map_err(|errors| model::source_errors(path, &errors))?;
-    print!("{}", symbolic::render(&Ir::new(loaded.layout), format));
+    print!(
+        "{}",
+        symbolic::render(&Ir::new(loaded.layout, &loaded.contacts), format)
+    );
     Ok(())
 }

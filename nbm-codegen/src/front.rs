@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use nbm_core::ir::Ir;
+use nbm_core::values::ContactLaw;
 use nbm_core::yaml::{self, ParamsState, SourceError};
 use nbm_core::{DescriptorError, ResolvedParams, Site};
 use proc_macro2::Span;
@@ -43,11 +44,15 @@ fn lower_inline(input: &Input, inline: &Inline) -> Result<Lowered, Vec<Error>> {
     };
     let mve_values = inline.mve.as_ref().map(SpannedMatrix::values);
     match nbm_core::validate::validate(&de.values(), mve_values.as_deref()) {
-        Ok(layout) => Ok(Lowered {
-            ir: Ir::new(layout),
-            params: None,
-            file: None,
-        }),
+        Ok(layout) => {
+            // An inline descriptor has no `params`, so nothing chooses another contact law.
+            let laws = vec![ContactLaw::default(); layout.cams.len()];
+            Ok(Lowered {
+                ir: Ir::new(layout, &laws),
+                params: None,
+                file: None,
+            })
+        }
         Err(errors) => Err(errors
             .iter()
             .map(|e| Error::new(site_span(e, de, inline), &e.message))
@@ -117,7 +122,7 @@ fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Fai
 pub fn lower_yaml(source: &str) -> Result<Lowered, Vec<SourceError>> {
     let loaded = yaml::load(source)?;
     Ok(Lowered {
-        ir: Ir::new(loaded.layout),
+        ir: Ir::new(loaded.layout, &loaded.contacts),
         params: match loaded.params {
             ParamsState::Complete(params) => Some(params),
             ParamsState::Absent | ParamsState::Incomplete(_) => None,

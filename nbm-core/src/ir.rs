@@ -5,6 +5,7 @@
 //! the force form, the matrices and Jacobians use the terms, and the symbolic printer shows both.
 
 use crate::layout::Layout;
+use crate::values::ContactLaw;
 
 /// A parameter symbol. Each is one runtime value of the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -132,16 +133,36 @@ pub struct Ends {
     pub to: usize,
 }
 
+/// A cam's contact with its follower: the element between them and the law by which that
+/// element transmits force (docs/model.md, "Contact").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Contact {
+    /// Index into `Layout::cams`.
+    pub cam: usize,
+    /// The chain element of the cam's first main mass, whose force `F_{j,1}` is the contact
+    /// force.
+    pub element: Force,
+    pub law: ContactLaw,
+}
+
 /// The model IR.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Ir {
     pub layout: Layout,
     /// One row per coordinate, in coordinate order.
     pub rows: Vec<Row>,
+    /// One per cam, in cam order.
+    pub contacts: Vec<Contact>,
 }
 
 impl Ir {
-    pub fn new(layout: Layout) -> Ir {
+    /// The IR of `layout` whose cams' contacts follow `laws`, one per cam in cam order.
+    pub fn new(layout: Layout, laws: &[ContactLaw]) -> Ir {
+        assert_eq!(
+            laws.len(),
+            layout.cams.len(),
+            "nbm-core: an IR needs one contact law per cam"
+        );
         let n = layout.dof();
         let mut rows: Vec<Row> = (0..n)
             .map(|coord| Row {
@@ -197,7 +218,27 @@ impl Ir {
                 cam: additional.cam,
             };
         }
-        Ir { layout, rows }
+        // A branch has a cam exactly when it has main masses, so every cam has a first one.
+        let contacts = laws
+            .iter()
+            .enumerate()
+            .filter_map(|(cam, &law)| {
+                let first = layout
+                    .mains
+                    .iter()
+                    .position(|main| main.cam == cam && main.index == 1)?;
+                Some(Contact {
+                    cam,
+                    element: Force::Chain(first),
+                    law,
+                })
+            })
+            .collect();
+        Ir {
+            layout,
+            rows,
+            contacts,
+        }
     }
 
     pub fn dof(&self) -> usize {
@@ -220,13 +261,14 @@ impl Ir {
         self.layout.cams[cam].station
     }
 
-    /// The contact force of cam c: the chain element of its first main mass.
-    pub fn contact(&self, cam: usize) -> Option<Force> {
-        self.layout
-            .mains
-            .iter()
-            .position(|main| main.cam == cam && main.index == 1)
-            .map(Force::Chain)
+    /// The contact whose element `force` is, if it is one: a law then decides what of the
+    /// element's force it transmits.
+    pub fn contact_of(&self, force: Force) -> Option<&Contact> {
+        let Force::Chain(i) = force else {
+            return None;
+        };
+        let main = self.layout.mains.get(i).filter(|main| main.index == 1)?;
+        self.contacts.get(main.cam)
     }
 
     /// The endpoints of an elastic force element (not of `Drive`, `Closing` or `Bending`).
@@ -380,5 +422,42 @@ impl Ir {
             }
         }
         terms
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::validate::validate;
+
+    #[test]
+    fn each_cam_touches_its_follower_through_the_first_main_chain_element() {
+        // Branch 1: two main masses; branch 2: a station without a cam; branch 3: one main mass
+        // on a bending station.
+        let de = [
+            vec![1, 1, 1, 1],
+            vec![0, 2, 0, 1],
+            vec![0, 0, 0, 0],
+            vec![0, 0, 0, 1],
+        ];
+        let ir = Ir::new(validate(&de, None).unwrap(), &[ContactLaw::Bilateral; 2]);
+        let contact = |cam, element| Contact {
+            cam,
+            element,
+            law: ContactLaw::Bilateral,
+        };
+        assert_eq!(
+            ir.contacts,
+            [contact(0, Force::Chain(0)), contact(1, Force::Chain(2))]
+        );
+        assert_eq!(ir.contact_of(Force::Chain(2)), Some(&ir.contacts[1]));
+        for other in [
+            Force::Chain(1),
+            Force::Shaft(0),
+            Force::Bending(0),
+            Force::Drive,
+        ] {
+            assert_eq!(ir.contact_of(other), None, "{other:?}");
+        }
     }
 }

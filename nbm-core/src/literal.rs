@@ -7,7 +7,7 @@ use nalgebra::DMatrix;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use crate::values::{Law, SupportKind};
+use crate::values::{ContactLaw, Law, SupportKind};
 
 /// A value as an expression that builds it in generated code.
 pub trait Literal {
@@ -69,4 +69,4 @@ macro_rules! unit_enum_literal {
         }
     )*};
 }
-unit_enum_literal!(Law, SupportKind);
+unit_enum_literal!(ContactLaw, Law, SupportKind);

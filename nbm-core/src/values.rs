@@ -253,6 +253,28 @@ impl PartialEq for PositionLaw {
     }
 }
 
+/// How the contact element of a cam, the chain element between the cam and its first main mass,
+/// transmits force (docs/model.md, "Contact"). Chosen per branch (`contact` in the `params`
+/// schema); what each law does is nbm-runtime's `contact` module.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ContactLaw {
+    /// The follower is held on its cam, as in a groove: the element transmits its whole force,
+    /// pulling as well as pushing.
+    #[default]
+    Bilateral,
+}
+
+impl ContactLaw {
+    pub const ALL: [ContactLaw; 1] = [ContactLaw::Bilateral];
+
+    /// The name used in descriptors.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ContactLaw::Bilateral => "bilateral",
+        }
+    }
+}
+
 record! {
     /// The motor: S1 station 0.
     #[derive(Clone, Debug, PartialEq)]

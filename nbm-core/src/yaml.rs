@@ -19,9 +19,9 @@ use yaml_serde as yaml;
 
 use crate::error::{DescriptorError, Site};
 use crate::layout::Layout;
-use crate::params::{resolve, ParamsSpec, ResolveError};
+use crate::params::{contact_laws, resolve, ParamsSpec, ResolveError};
 use crate::validate::validate;
-use crate::values::ResolvedParams;
+use crate::values::{ContactLaw, ResolvedParams};
 
 /// A problem in a YAML descriptor at a 1-based line and column (line and column 0 only when the
 /// position is truly unknown).
@@ -54,6 +54,8 @@ pub enum ParamsState {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Loaded {
     pub layout: Layout,
+    /// The contact law of each cam, in cam order (bilateral where `params` names none).
+    pub contacts: Vec<ContactLaw>,
     pub params: ParamsState,
 }
 
@@ -122,9 +124,14 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
         },
         _ => ParamsState::Absent,
     };
-    match (de, layout) {
-        (Some(_), Some(layout)) if errors.is_empty() => Ok(Loaded {
+    // A `contact` naming no law is among `resolve`'s errors.
+    let contacts = layout
+        .as_ref()
+        .and_then(|layout| contact_laws(params.as_ref().unwrap_or(&ParamsSpec::default()), layout));
+    match (de, layout, contacts) {
+        (Some(_), Some(layout), Some(contacts)) if errors.is_empty() => Ok(Loaded {
             layout,
+            contacts,
             params: state,
         }),
         _ => Err(sorted(errors)),
@@ -927,6 +934,58 @@ params:
         assert_eq!(
             incomplete(&cam(profile)),
             ["9:24: cam profile segment 1 (rise): `lift` is not given"]
+        );
+    }
+
+    #[test]
+    fn contact_laws_default_to_bilateral_and_follow_branch_and_branches() {
+        assert_eq!(
+            loaded("de: [[1, 1, 1, 1], [0, 1, 0, 2], [0, 0, 0, 1]]").contacts,
+            [ContactLaw::Bilateral; 2]
+        );
+        assert_eq!(loaded(CHAIN).contacts, [ContactLaw::Bilateral; 2]);
+        let named = CHAIN
+            .replace("  branch:\n", "  branch:\n    contact: bilateral\n")
+            .replace("    2: {", "    2: { contact: bilateral,");
+        assert_eq!(loaded(&named).contacts, [ContactLaw::Bilateral; 2]);
+        assert_eq!(complete(&named), complete(CHAIN));
+        // The laws do not wait for the values: a model is built with them either way.
+        let incomplete = named.replace("  motor: { inertia: 0.5, drive: { constant: 10 } }\n", "");
+        let loaded = loaded(&incomplete);
+        assert!(matches!(loaded.params, ParamsState::Incomplete(_)));
+        assert_eq!(loaded.contacts, [ContactLaw::Bilateral; 2]);
+    }
+
+    #[test]
+    fn an_unknown_contact_law_is_an_error_at_its_key_listing_the_laws() {
+        let default = CHAIN.replace("  branch:\n", "  branch:\n    contact: unilateral\n");
+        assert_eq!(
+            errors(&default),
+            ["8:5: unknown contact law `unilateral`; the contact laws are: bilateral"]
+        );
+        let over = CHAIN.replace(
+            "    2: {",
+            "    2: { contact: { unilateral: { lash: 1e-4 } },",
+        );
+        assert_eq!(
+            errors(&over),
+            ["14:19: params.branches.2.contact: invalid type: map, expected a string"]
+        );
+        let over = CHAIN.replace("    2: {", "    2: { contact: groove,");
+        assert_eq!(
+            errors(&over),
+            ["14:10: unknown contact law `groove`; the contact laws are: bilateral"]
+        );
+        let camless = "\
+de: [[1, 1, 1], [0, 1, 0], [0, 0, 0]]
+params:
+  branches:
+    2: { contact: bilateral }
+";
+        assert_eq!(
+            errors(camless),
+            ["4:10: branch 2 has no main mass, hence no cam (DE[1][2] = 0), so `contact` cannot \
+              apply to it"]
         );
     }
 

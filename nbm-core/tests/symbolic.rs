@@ -4,11 +4,8 @@ use nbm_core::ir::Ir;
 use nbm_core::symbolic::{render, Format};
 
 fn ir(descriptor: &str) -> Ir {
-    Ir::new(
-        nbm_core::yaml::load(descriptor)
-            .expect("valid descriptor")
-            .layout,
-    )
+    let loaded = nbm_core::yaml::load(descriptor).expect("valid descriptor");
+    Ir::new(loaded.layout, &loaded.contacts)
 }
 
 /// Table 1 (e) with bending under branch 1: two main masses, an additional mass, a bending

@@ -3,6 +3,8 @@
 pub use alloc::vec::Vec;
 pub use nbm_core::values;
 
+pub use crate::contact;
+
 pub use crate::params::{
     bending, cam, damping_coefficient, finite, non_negative, positive, validate_drive, Bending,
 };

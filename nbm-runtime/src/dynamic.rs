@@ -16,6 +16,7 @@ use nbm_core::values::ResolvedParams;
 use nbm_core::yaml::{self, ParamsState};
 use nbm_core::Layout;
 
+use crate::contact::{self, ContactLaw};
 use crate::drive::{Drive, Torque};
 use crate::load::LoadError;
 use crate::model::{DynamicJacobians, DynamicMatrices, System};
@@ -44,11 +45,14 @@ pub struct DynamicModel {
     bending_damping: DMatrix<f64>,
     cams: Vec<Cam>,
     cam_branches: Vec<usize>,
-    /// Per cam, the index in `forces` of its contact force.
+    contact_laws: Vec<ContactLaw>,
+    /// Per cam, the index in `forces` of its contact element.
     contacts: Vec<usize>,
     drive: Drive,
     forces: Vec<Force>,
     force_terms: Vec<Vec<Term>>,
+    /// Per force, the law of the contact it is the element of.
+    force_laws: Vec<Option<ContactLaw>>,
     row_forces: Vec<Vec<RowForce>>,
     row_terms: Vec<Vec<Term>>,
 }
@@ -66,7 +70,7 @@ impl DynamicModel {
     pub fn from_yaml(source: &str) -> Result<DynamicModel, LoadError> {
         let loaded = yaml::load(source).map_err(LoadError::Source)?;
         match loaded.params {
-            ParamsState::Complete(values) => Self::new(loaded.layout, &values),
+            ParamsState::Complete(values) => Self::new(loaded.layout, &loaded.contacts, &values),
             ParamsState::Incomplete(missing) => Err(LoadError::Source(missing)),
             ParamsState::Absent => Err(LoadError::Structure(
                 "the descriptor has no `params`: a DynamicModel needs every parameter (or use \
@@ -76,18 +80,30 @@ impl DynamicModel {
         }
     }
 
-    /// A model from a descriptor (its structure; any `params` in it are ignored) and parameters
-    /// given apart, as a bare `params` mapping or a whole descriptor.
+    /// A model from a descriptor (its structure, with its contact laws; any other `params` in it
+    /// are ignored) and parameters given apart, as a bare `params` mapping or a whole
+    /// descriptor.
     pub fn with_params(descriptor: &str, params: &str) -> Result<DynamicModel, LoadError> {
-        let layout = yaml::load(descriptor).map_err(LoadError::Source)?.layout;
-        let values = yaml::load_params(params, &layout).map_err(LoadError::Source)?;
-        Self::new(layout, &values)
+        let loaded = yaml::load(descriptor).map_err(LoadError::Source)?;
+        let values = yaml::load_params(params, &loaded.layout).map_err(LoadError::Source)?;
+        Self::new(loaded.layout, &loaded.contacts, &values)
     }
 
     /// Validates the parameters (naming the element, as the generated `new` does) and prepares
-    /// the evaluation.
-    pub fn new(layout: Layout, values: &ResolvedParams) -> Result<DynamicModel, LoadError> {
-        let ir = Ir::new(layout);
+    /// the evaluation; `contacts` has the law of each cam's contact, in cam order.
+    pub fn new(
+        layout: Layout,
+        contacts: &[ContactLaw],
+        values: &ResolvedParams,
+    ) -> Result<DynamicModel, LoadError> {
+        if contacts.len() != layout.cams.len() {
+            return Err(LoadError::Structure(format!(
+                "{} contact law(s) for a model with {} cam(s)",
+                contacts.len(),
+                layout.cams.len()
+            )));
+        }
+        let ir = Ir::new(layout, contacts);
         let l = &ir.layout;
         let name = |coord: usize| l.coordinates[coord].as_str();
         let count_error = |what: &str, expected: usize, found: usize| {
@@ -178,6 +194,10 @@ impl DynamicModel {
 
         let forces = ir.forces();
         let force_terms = forces.iter().map(|&f| ir.force_terms(f)).collect();
+        let force_laws = forces
+            .iter()
+            .map(|&f| ir.contact_of(f).map(|contact| contact.law))
+            .collect();
         let row_forces = ir
             .rows
             .iter()
@@ -193,10 +213,13 @@ impl DynamicModel {
             })
             .collect();
         let row_terms = ir.rows.iter().map(|row| ir.row_terms(row)).collect();
-        let contacts = (0..l.cams.len())
-            .map(|cam| {
-                ir.contact(cam)
-                    .and_then(|contact| forces.iter().position(|&f| f == contact))
+        let contacts = ir
+            .contacts
+            .iter()
+            .map(|contact| {
+                forces
+                    .iter()
+                    .position(|&f| f == contact.element)
                     .unwrap_or(0)
             })
             .collect();
@@ -212,10 +235,12 @@ impl DynamicModel {
             bending_damping,
             cams,
             cam_branches,
+            contact_laws: ir.contacts.iter().map(|contact| contact.law).collect(),
             contacts,
             drive: motor.drive.clone(),
             forces,
             force_terms,
+            force_laws,
             row_forces,
             row_terms,
             ir,
@@ -260,8 +285,14 @@ impl DynamicModel {
         &self.cam_branches
     }
 
+    /// The law of each cam's contact, in the order of [`DynamicModel::cams`].
+    pub fn contact_laws(&self) -> &[ContactLaw] {
+        &self.contact_laws
+    }
+
     /// The contact force `F_{j,1}` between cam `cam` and its follower (N, positive while the
-    /// follower presses on the cam); NaN for an index out of range.
+    /// follower presses on the cam): what its law transmits of the element's force; NaN for an
+    /// index out of range.
     pub fn contact_force(&self, cam: usize, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         let Some(&force) = self.contacts.get(cam) else {
             return f64::NAN;
@@ -269,7 +300,7 @@ impl DynamicModel {
         // A chain element's terms carry no kinematic factor: stiffness or damping times a
         // displacement or a rate.
         let none = DVector::zeros(0);
-        self.force_terms[force]
+        let element = self.force_terms[force]
             .iter()
             .map(|t| {
                 let value =
@@ -280,7 +311,17 @@ impl DynamicModel {
                     value
                 }
             })
-            .sum()
+            .sum();
+        self.transmitted(force, element)
+    }
+
+    /// What force `force` (an index into `forces`) transmits of `element`, its element's own
+    /// force: a contact element's law decides, any other element transmits it all.
+    fn transmitted(&self, force: usize, element: f64) -> f64 {
+        match self.force_laws[force] {
+            Some(law) => contact::transmitted(law, element),
+            None => element,
+        }
     }
 
     fn param(&self, param: Param) -> f64 {
@@ -349,12 +390,16 @@ impl DynamicModel {
         self.forces
             .iter()
             .zip(&self.force_terms)
-            .map(|(force, terms)| match force {
+            .enumerate()
+            .map(|(f, (force, terms))| match force {
                 Force::Drive => k.drive.value,
-                _ => terms
-                    .iter()
-                    .map(|t| self.coefficient(k, qd, t) * Self::variable(t.var, q, qd, &none))
-                    .sum(),
+                _ => {
+                    let element = terms
+                        .iter()
+                        .map(|t| self.coefficient(k, qd, t) * Self::variable(t.var, q, qd, &none))
+                        .sum();
+                    self.transmitted(f, element)
+                }
             })
             .collect()
     }
@@ -587,6 +632,9 @@ impl System<Dyn> for DynamicModel {
     }
     fn cam_branches(&self) -> &[usize] {
         DynamicModel::cam_branches(self)
+    }
+    fn contact_laws(&self) -> &[ContactLaw] {
+        DynamicModel::contact_laws(self)
     }
     fn contact_force(&self, cam: usize, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         DynamicModel::contact_force(self, cam, q, qd)

@@ -11,6 +11,7 @@ extern crate std;
 pub mod analysis;
 /// Shaft bending: influence coefficients of a beam on supports, and modal damping.
 pub use nbm_core::beam;
+pub mod contact;
 pub mod drive;
 #[cfg(feature = "std")]
 mod dynamic;
@@ -30,6 +31,7 @@ pub mod sweep;
 pub mod __private;
 
 pub use beam::{Beam, BeamError, Support, SupportKind};
+pub use contact::ContactLaw;
 pub use drive::{Drive, DriveLaw, Torque};
 #[cfg(feature = "std")]
 pub use dynamic::DynamicModel;

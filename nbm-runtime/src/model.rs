@@ -8,6 +8,7 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SVector, U1};
 
+use crate::contact::ContactLaw;
 use crate::position::Cam;
 
 /// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state (the canonical split of
@@ -156,9 +157,15 @@ pub trait Model<const N: usize> {
     fn cam_branches(&self) -> &[usize] {
         &[]
     }
-    /// The contact force `F_{j,1} = c₁ (w − y₁) + b₁ (ẇ − ẏ₁)` between cam `cam` (an index into
-    /// [`Model::cams`]) and its follower, N, positive while the follower presses on the cam; NaN
-    /// for an index out of range.
+    /// The law of each cam's contact, in the order of [`Model::cams`]; a cam without one is
+    /// bilateral.
+    fn contact_laws(&self) -> &[ContactLaw] {
+        &[]
+    }
+    /// The contact force `F_{j,1}` between cam `cam` (an index into [`Model::cams`]) and its
+    /// follower: what the cam's contact law transmits of the element force
+    /// `c₁ (w − y₁) + b₁ (ẇ − ẏ₁)`, N, positive while the follower presses on the cam; NaN for an
+    /// index out of range.
     fn contact_force(&self, cam: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
         let _ = (cam, q, qd);
         f64::NAN
@@ -202,6 +209,7 @@ where
     fn energy(&self, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64;
     fn cams(&self) -> &[Cam];
     fn cam_branches(&self) -> &[usize];
+    fn contact_laws(&self) -> &[ContactLaw];
     fn contact_force(&self, cam: usize, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64;
 }
 
@@ -252,6 +260,9 @@ impl<M: Model<N> + ?Sized, const N: usize> System<Const<N>> for M {
     }
     fn cam_branches(&self) -> &[usize] {
         Model::cam_branches(self)
+    }
+    fn contact_laws(&self) -> &[ContactLaw] {
+        Model::contact_laws(self)
     }
     fn contact_force(&self, cam: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
         Model::contact_force(self, cam, q, qd)

@@ -4,6 +4,7 @@
 use std::collections::BTreeSet;
 
 use nbm_core::ir::{Force, Row};
+use nbm_core::literal::Literal;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
@@ -56,7 +57,8 @@ impl Emitter<'_> {
     }
 
     /// The value of an element force other than the drive: the signed sum of its terms, each
-    /// `param * factor * var`, in the IR's order.
+    /// `param * factor * var`, in the IR's order; for a contact element, what its law transmits
+    /// of that.
     pub(super) fn force_value(&self, force: Force) -> TokenStream {
         let terms: Vec<(bool, TokenStream)> = self
             .ir
@@ -73,7 +75,14 @@ impl Emitter<'_> {
                 )
             })
             .collect();
-        signed_sum(&terms)
+        let value = signed_sum(&terms);
+        match self.ir.contact_of(force) {
+            Some(contact) => {
+                let law = contact.law.literal();
+                quote! { ::nbm_runtime::__private::contact::transmitted(#law, #value) }
+            }
+            None => value,
+        }
     }
 
     /// One binding per element force the rows use; the drive as `drive`.

@@ -1,6 +1,7 @@
 //! The shapes the emitter relies on for compile time: the bending loop and the split.
 
 use nbm_core::ir::{Ir, Param};
+use nbm_core::values::ContactLaw;
 
 use super::bending::{BendingLoop, BENDING_LOOP_MIN};
 use super::Emitter;
@@ -16,7 +17,9 @@ fn typical(n: usize, bending: bool) -> Ir {
     if bending {
         de.push(row(0));
     }
-    Ir::new(nbm_core::validate::validate(&de, None).expect("valid descriptor"))
+    let layout = nbm_core::validate::validate(&de, None).expect("valid descriptor");
+    let laws = vec![ContactLaw::Bilateral; layout.cams.len()];
+    Ir::new(layout, &laws)
 }
 
 #[test]

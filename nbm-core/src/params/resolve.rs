@@ -26,13 +26,13 @@ pub struct ResolveError {
 /// coordinate name and key; inconsistent values are `invalid`. Sites are
 /// [`Site::Params`] paths from `params`; a missing key's path is where it would be written.
 pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, ResolveError> {
-    let mut r = Resolver {
-        spec,
-        layout,
-        missing: Vec::new(),
-        invalid: Vec::new(),
-    };
+    let mut r = Resolver::new(spec, layout);
     r.check_overrides();
+    // The contact laws are the model's structure, not values ([`super::contact_laws`]); a
+    // mapping read at run time is held to the same names all the same.
+    for cam in &layout.cams {
+        r.contact(cam.branch);
+    }
     let motor = r.motor();
     let stations: Vec<_> = layout
         .stations
@@ -131,6 +131,15 @@ pub(super) struct Resolver<'a> {
 }
 
 impl<'a> Resolver<'a> {
+    pub(super) fn new(spec: &'a ParamsSpec, layout: &'a Layout) -> Resolver<'a> {
+        Resolver {
+            spec,
+            layout,
+            missing: Vec::new(),
+            invalid: Vec::new(),
+        }
+    }
+
     pub(super) fn missing(&mut self, path: Path, message: String) {
         self.missing
             .push(DescriptorError::new(Site::Params(path), message));
@@ -156,7 +165,7 @@ impl<'a> Resolver<'a> {
     }
 
     /// The override of branch `branch`, if any.
-    fn override_of(&self, branch: usize) -> Option<&'a BranchSpec> {
+    pub(super) fn override_of(&self, branch: usize) -> Option<&'a BranchSpec> {
         i64::try_from(branch)
             .ok()
             .and_then(|key| self.spec.branches.get(&key))
@@ -303,6 +312,13 @@ impl<'a> Resolver<'a> {
                 (
                     "cam",
                     over.cam.is_some(),
+                    b.mains,
+                    1,
+                    "main mass, hence no cam",
+                ),
+                (
+                    "contact",
+                    over.contact.is_some(),
                     b.mains,
                     1,
                     "main mass, hence no cam",
@@ -771,6 +787,7 @@ mod tests {
                     stiffness: Some(1.0e7),
                     ..AdditionalSpec::default()
                 })),
+                ..BranchSpec::default()
             }),
             ..ParamsSpec::default()
         }

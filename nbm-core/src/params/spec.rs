@@ -126,13 +126,18 @@ pub struct LinearDriveSpec {
 #[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "a branch mapping (keys `shaft`, `cam`, `main`, `additional`)"
+    expecting = "a branch mapping (keys `shaft`, `cam`, `main`, `additional`, `contact`)"
 )]
 pub struct BranchSpec {
     pub shaft: Option<OneOrList<ShaftSpec>>,
     pub cam: Option<CamSpec>,
     pub main: Option<OneOrList<MainSpec>>,
     pub additional: Option<OneOrList<AdditionalSpec>>,
+    /// The contact law of the branch's cam, a name of [`ContactLaw::as_str`] (bilateral when
+    /// not given).
+    ///
+    /// [`ContactLaw::as_str`]: crate::values::ContactLaw::as_str
+    pub contact: Option<String>,
 }
 
 /// An S1 station and the shaft segment leading into it.

@@ -23,6 +23,11 @@
 //! The driver keeps everything it has recorded: when a run fails (a diverging model, a stalled
 //! motor) the samples and crossings up to the failure stay available, and the error says when
 //! and in which coordinate.
+//!
+//! Where the model's equations switch from one branch to another (a contact law's switching
+//! surface, or a user event marked [`Event::switching`]) the motion is not smooth, and an
+//! integrator stepping across the switch would lose its order. The driver locates the switch,
+//! moves the state there and restarts the integrator from it.
 
 mod coordinates;
 #[cfg(feature = "std")]
@@ -39,6 +44,7 @@ use core::fmt;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector};
 
+use crate::contact::{self, Surface};
 use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
@@ -137,15 +143,27 @@ pub enum Direction {
 /// An event function of the state, type-erased so that events of any closure can sit together.
 pub type EventFunction<'a, D> = Box<dyn Fn(f64, &OVector<f64, D>, &OVector<f64, D>) -> f64 + 'a>;
 
-/// A user event: where `function` changes sign in `direction`, located on the dense output. A
-/// stopping event ends the run there, with the state at the event.
+/// What the driver does where an event occurs, besides recording it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventAction {
+    /// Nothing more: the run goes on.
+    Record,
+    /// End the run there, with the state at the event.
+    Stop,
+    /// The model's equations switch branch there (a kink or jump in the model, such as a contact
+    /// law's switch): move the state to the event and restart the integrator from it.
+    Switch,
+}
+
+/// A user event: where `function` changes sign in `direction`, located on the dense output, and
+/// what the driver does there.
 pub struct Event<'a, D: Dim>
 where
     DefaultAllocator: Allocator<D>,
 {
     pub name: String,
     pub direction: Direction,
-    pub stop: bool,
+    pub action: EventAction,
     pub function: EventFunction<'a, D>,
 }
 
@@ -162,15 +180,65 @@ where
         Event {
             name: name.into(),
             direction,
-            stop: false,
+            action: EventAction::Record,
             function: Box::new(function),
         }
     }
 
     /// The same event, ending the run where it occurs.
     pub fn stopping(self) -> Self {
-        Event { stop: true, ..self }
+        Event {
+            action: EventAction::Stop,
+            ..self
+        }
     }
+
+    /// The same event, where the run goes on from a restart of the integrator (see
+    /// [`EventAction::Switch`]).
+    pub fn switching(self) -> Self {
+        Event {
+            action: EventAction::Switch,
+            ..self
+        }
+    }
+}
+
+/// A function of the state whose sign changes the driver locates.
+#[derive(Clone, Copy, Debug)]
+enum Watched {
+    /// The contact force of a cam, reported both ways (see [`EventSource::Contact`]).
+    ContactForce { cam: usize },
+    /// A switching surface of the contact law of a cam.
+    LawSurface(Surface),
+    /// The user event at this index.
+    User { index: usize },
+}
+
+/// The functions every run of `model` watches: each cam's contact force, then the switching
+/// surfaces of each cam's contact law. This is where a contact law's switches become events.
+fn built_in_watches<D: Dim, M: System<D> + ?Sized>(model: &M) -> Vec<Watched>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let cams = 0..model.cams().len();
+    let law = |cam| model.contact_laws().get(cam).copied().unwrap_or_default();
+    cams.clone()
+        .map(|cam| Watched::ContactForce { cam })
+        .chain(cams.flat_map(|cam| {
+            contact::surfaces(law(cam))
+                .iter()
+                .map(|&surface| Watched::LawSurface(surface))
+        }))
+        .collect()
+}
+
+/// A sign change located in a step, with what the driver does there.
+#[derive(Clone, Copy, Debug)]
+struct Located {
+    /// Index into `Simulation::watched`.
+    watch: usize,
+    action: EventAction,
+    crossing: Crossing,
 }
 
 /// What crossed zero.
@@ -313,7 +381,10 @@ where
     options: SimulationOptions,
     coordinates: Vec<Coordinate>,
     events: Vec<Event<'a, D>>,
-    /// The event functions at `state`: one per cam, then one per user event.
+    /// The functions whose sign changes are located: each cam's contact force, each cam's
+    /// contact law's switching surfaces, then the user events.
+    watched: Vec<Watched>,
+    /// The watched functions at `state`.
     values: Vec<f64>,
     /// The buffer the next step's event values go into (swapped with `values`).
     next_values: Vec<f64>,
@@ -373,6 +444,7 @@ where
             return invalid("the motor must turn forward at the start (phi0_dot > 0)");
         }
         let coordinates = coordinates_of(model);
+        let watched = built_in_watches(model);
         let mut simulation = Simulation {
             model,
             integrator,
@@ -381,6 +453,7 @@ where
             options,
             coordinates,
             events: Vec::new(),
+            watched,
             values: Vec::new(),
             next_values: Vec::new(),
             samples: Vec::new(),
@@ -397,6 +470,9 @@ where
 
     /// Adds a user event (before [`Simulation::run`]).
     pub fn with_event(mut self, event: Event<'a, D>) -> Self {
+        self.watched.push(Watched::User {
+            index: self.events.len(),
+        });
         self.events.push(event);
         self.values = self.event_values(&self.state);
         self
@@ -558,26 +634,47 @@ where
         values
     }
 
-    /// The event functions at `state` into `values`, reusing its storage.
+    /// The watched functions at `state` into `values`, reusing its storage.
     fn fill_event_values(&self, state: &State<D>, values: &mut Vec<f64>) {
-        let cams = self.model.cams().len();
         values.clear();
         values.extend(
-            (0..cams)
-                .map(|cam| self.model.contact_force(cam, &state.q, &state.qd))
-                .chain(
-                    self.events
-                        .iter()
-                        .map(|event| (event.function)(state.t, &state.q, &state.qd)),
-                ),
+            self.watched
+                .iter()
+                .map(|&watched| self.watched_value(watched, state.t, &state.q, &state.qd)),
         );
     }
 
-    fn event_value(&self, index: usize, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64 {
-        let cams = self.model.cams().len();
-        match index.checked_sub(cams) {
-            None => self.model.contact_force(index, q, qd),
-            Some(user) => (self.events[user].function)(t, q, qd),
+    fn watched_value(
+        &self,
+        watched: Watched,
+        t: f64,
+        q: &OVector<f64, D>,
+        qd: &OVector<f64, D>,
+    ) -> f64 {
+        match watched {
+            Watched::ContactForce { cam } => self.model.contact_force(cam, q, qd),
+            Watched::LawSurface(surface) => match surface {},
+            Watched::User { index } => (self.events[index].function)(t, q, qd),
+        }
+    }
+
+    /// What a sign change of a watched function is, the directions it counts in, and what the
+    /// driver does there.
+    fn meaning(&self, watched: Watched) -> (EventSource, Direction, EventAction) {
+        match watched {
+            Watched::ContactForce { cam } => (
+                EventSource::Contact {
+                    branch: self.model.cam_branches().get(cam).copied().unwrap_or(0),
+                },
+                Direction::Either,
+                EventAction::Record,
+            ),
+            Watched::LawSurface(surface) => match surface {},
+            Watched::User { index } => (
+                EventSource::User { index },
+                self.events[index].direction,
+                self.events[index].action,
+            ),
         }
     }
 
@@ -609,17 +706,19 @@ where
         )
     }
 
-    /// Everything that happened in the step just taken from `t0` (`values`: the event functions
-    /// at its end): event crossings, samples, revolution boundaries, and whether the run ends in
-    /// it, with the state then moved back to where it ends.
+    /// Everything that happened in the step just taken from `t0` (`values`: the watched
+    /// functions at its end): event crossings, samples, revolution boundaries, and whether the
+    /// run ends in it, with the state then moved back to where it ends; or, at a switch, to the
+    /// switch, where the next step restarts the integrator.
     fn after_step(&mut self, t0: f64, phi0_start: f64, values: Vec<f64>) -> Option<Finish> {
         let t1 = self.state.t;
-        let mut crossings = self.step_crossings(t0, &values);
-        let stop = crossings.iter().find_map(|c| match c.source {
-            EventSource::User { index } if self.events[index].stop => Some((c.t, index)),
-            _ => None,
-        });
-        let t_stop = stop.map_or(f64::INFINITY, |(t, _)| t);
+        let mut located = self.step_crossings(t0, &values);
+        // The step's dense output holds up to the first stop or switch, no further.
+        let cut = located
+            .iter()
+            .find(|l| l.action != EventAction::Record)
+            .copied();
+        let t_cut = cut.map_or(f64::INFINITY, |l| l.crossing.t);
 
         // Samples, revolution boundaries and the end, in angle order. Positions along the run
         // are counted in ticks of one sample, so that a boundary and the sample on it are the
@@ -642,7 +741,7 @@ where
             let Some(t) = self.angle_time(angle, lower, t1) else {
                 break;
             };
-            if t > t_stop {
+            if t > t_cut {
                 break;
             }
             lower = (t, angle);
@@ -669,10 +768,18 @@ where
             }
         }
 
-        let finish = finish.or(stop.map(|(t, event)| (t, Finish::Stopped { event, t })));
-        let t_end = finish.map_or(f64::INFINITY, |(t, _)| t);
-        crossings.retain(|c| c.t <= t_end);
-        self.crossings.extend(crossings);
+        let stop = cut.filter(|l| l.action == EventAction::Stop).and_then(|l| {
+            match self.watched[l.watch] {
+                Watched::User { index } => {
+                    let t = l.crossing.t;
+                    Some((t, Finish::Stopped { event: index, t }))
+                }
+                Watched::ContactForce { .. } | Watched::LawSurface(_) => None,
+            }
+        });
+        let finish = finish.or(stop);
+        let t_end = finish.map_or(t_cut, |(t, _)| t);
+        located.retain(|l| l.crossing.t <= t_end);
         self.next_values = core::mem::replace(&mut self.values, values);
         if t_end < t1 {
             if let Some(at) = self.dense_state(t_end) {
@@ -680,15 +787,25 @@ where
                 self.values = self.event_values(&self.state);
             }
         }
+        // Moved to a switch inside the step, the state is a new start for the integrator; at a
+        // switch on the step's end it is where the step ended, and the next step starts from an
+        // acceleration evaluated there all the same.
+        if finish.is_none() && cut.is_some_and(|l| l.action == EventAction::Switch) {
+            // The restart is on every surface crossed at the switch: rounding must not make
+            // the next step find them crossed again (and restart there forever).
+            for l in located.iter().filter(|l| l.crossing.t == t_end) {
+                self.values[l.watch] = 0.0;
+            }
+        }
+        self.crossings
+            .extend(located.into_iter().map(|l| l.crossing));
         finish.map(|(_, finish)| finish)
     }
 
-    /// The sign changes of the event functions in the step `[t0, state.t]`, by time.
-    fn step_crossings(&self, t0: f64, values: &[f64]) -> Vec<Crossing> {
-        let cams = self.model.cams().len();
-        let branches = self.model.cam_branches();
+    /// The sign changes of the watched functions in the step `[t0, state.t]`, by time.
+    fn step_crossings(&self, t0: f64, values: &[f64]) -> Vec<Located> {
         let mut found = Vec::new();
-        for (index, (&before, &after)) in self.values.iter().zip(values).enumerate() {
+        for (watch, (&before, &after)) in self.values.iter().zip(values).enumerate() {
             let direction = if before > 0.0 && after <= 0.0 {
                 Direction::Falling
             } else if before < 0.0 && after >= 0.0 {
@@ -696,24 +813,14 @@ where
             } else {
                 continue;
             };
-            let (source, wanted) = match index.checked_sub(cams) {
-                None => (
-                    EventSource::Contact {
-                        branch: branches.get(index).copied().unwrap_or(0),
-                    },
-                    Direction::Either,
-                ),
-                Some(user) => (
-                    EventSource::User { index: user },
-                    self.events[user].direction,
-                ),
-            };
+            let watched = self.watched[watch];
+            let (source, wanted, action) = self.meaning(watched);
             if wanted != Direction::Either && wanted != direction {
                 continue;
             }
             let value_at = |t: f64| {
                 let (q, qd) = self.integrator.dense(t)?;
-                Some(self.event_value(index, t, &q, &qd))
+                Some(self.watched_value(watched, t, &q, &qd))
             };
             let Some(t) = roots::sign_change(value_at, (t0, before), (self.state.t, after)) else {
                 continue;
@@ -722,14 +829,18 @@ where
                 .integrator
                 .dense(t)
                 .map_or(self.state.q[0], |(q, _)| q[0]);
-            found.push(Crossing {
-                source,
-                direction,
-                t,
-                angle,
+            found.push(Located {
+                watch,
+                action,
+                crossing: Crossing {
+                    source,
+                    direction,
+                    t,
+                    angle,
+                },
             });
         }
-        found.sort_by(|a, b| a.t.total_cmp(&b.t));
+        found.sort_by(|a, b| a.crossing.t.total_cmp(&b.crossing.t));
         found
     }
 
