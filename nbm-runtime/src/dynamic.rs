@@ -640,3 +640,39 @@ impl System<Dyn> for DynamicModel {
         DynamicModel::contact_force(self, cam, q, qd)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ONE_BRANCH: &str = "\
+de: [[1, 1], [0, 1], [0, 0]]
+params:
+  motor: { inertia: 0.5, drive: { constant: 1.0 } }
+  branch:
+    shaft: { inertia: 2.0e-3, stiffness: 5.0e4 }
+    cam: { linear: { ratio: 0.01 } }
+    main: { mass: 0.3, stiffness: 5.0e6, b: 20.0 }
+    contact: bilateral
+";
+
+    #[test]
+    fn the_contact_laws_come_one_per_cam() {
+        let model = DynamicModel::from_yaml(ONE_BRANCH).unwrap();
+        assert_eq!(model.contact_laws(), [ContactLaw::Bilateral]);
+        // The bilateral contact transmits the element's whole force, pulling too.
+        let q = DVector::from_vec(vec![0.0, 0.0, 1e-5]);
+        let qd = DVector::from_vec(vec![1.0, 1.0, 2e-3]);
+        assert_eq!(model.contact_force(0, &q, &qd), -5.0e6 * 1e-5 - 20.0 * 2e-3);
+
+        let loaded = yaml::load(ONE_BRANCH).unwrap();
+        let ParamsState::Complete(values) = loaded.params else {
+            panic!("{:?}", loaded.params);
+        };
+        let error = DynamicModel::new(loaded.layout, &[], &values).unwrap_err();
+        assert_eq!(
+            error,
+            LoadError::Structure("0 contact law(s) for a model with 1 cam(s)".to_string())
+        );
+    }
+}

@@ -43,7 +43,7 @@ impl Resolver<'_> {
 }
 
 /// The contact law of every cam of `layout`, in cam order. `None` when a `contact` names no law:
-/// [`super::resolve`] reports that, with every other fault of the mapping.
+/// [`super::resolve()`] reports that, with every other fault of the mapping.
 pub fn contact_laws(spec: &ParamsSpec, layout: &Layout) -> Option<Vec<ContactLaw>> {
     let mut resolver = Resolver::new(spec, layout);
     layout
