@@ -11,6 +11,7 @@ pub mod analysis;
 pub use nbm_core::beam;
 /// What each coordinate is: subsystem, branch and place in the branch's chain.
 pub use nbm_core::coordinate;
+pub mod contact;
 pub mod drive;
 #[cfg(feature = "std")]
 mod dynamic;
@@ -31,6 +32,7 @@ pub mod __private;
 
 pub use beam::{Beam, BeamError, Support, SupportKind};
 pub use coordinate::Coordinate;
+pub use contact::ContactLaw;
 pub use drive::{Drive, DriveLaw, Torque};
 #[cfg(feature = "std")]
 pub use dynamic::DynamicModel;
