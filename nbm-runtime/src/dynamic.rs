@@ -64,6 +64,176 @@ struct Kinematics {
     drive: Torque,
 }
 
+/// The validated spring elements of every kind: stiffness and damping coefficient, and for the
+/// closing springs their constant force.
+struct Springs {
+    shaft: Vec<(f64, f64)>,
+    chain: Vec<(f64, f64)>,
+    closing: Vec<(f64, f64, f64)>,
+    additional: Vec<(f64, f64)>,
+}
+
+/// The IR's forces and rows as the evaluation walks them.
+struct ForceTables {
+    forces: Vec<Force>,
+    force_terms: Vec<Vec<Term>>,
+    force_laws: Vec<Option<ContactLaw>>,
+    row_forces: Vec<Vec<RowForce>>,
+    row_terms: Vec<Vec<Term>>,
+    contacts: Vec<usize>,
+}
+
+/// Every chain of parameters as long as the layout's (the bending stations: see [`inertias`]).
+fn check_counts(l: &Layout, values: &ResolvedParams) -> Result<(), LoadError> {
+    for (what, expected, found) in [
+        ("shaft stations", l.stations.len(), values.stations.len()),
+        ("cams", l.cams.len(), values.cams.len()),
+        ("main masses", l.mains.len(), values.mains.len()),
+        (
+            "additional masses",
+            l.additionals.len(),
+            values.additionals.len(),
+        ),
+    ] {
+        if expected != found {
+            return Err(count_error(what, expected, found));
+        }
+    }
+    Ok(())
+}
+
+fn count_error(what: &str, expected: usize, found: usize) -> LoadError {
+    LoadError::Structure(format!(
+        "the parameters have {found} {what} for a model with {expected}"
+    ))
+}
+
+/// Every coordinate's inertia, in coordinate order, and the bending stiffness and damping
+/// matrices (empty without bending).
+struct Inertias {
+    inertia: Vec<f64>,
+    bending_stiffness: DMatrix<f64>,
+    bending_damping: DMatrix<f64>,
+}
+
+/// The inertias, positive, and the bending subsystem the parameters must have where the model
+/// bends.
+fn inertias(l: &Layout, values: &ResolvedParams) -> Result<Inertias, LoadError> {
+    let name = |coord: usize| l.coordinates[coord].as_str();
+    let mut inertia = vec![params::positive(values.motor.inertia, "phi0", "inertia")?];
+    for (station, v) in l.stations.iter().zip(&values.stations) {
+        inertia.push(params::positive(v.inertia, name(station.coord), "inertia")?);
+    }
+    for (main, v) in l.mains.iter().zip(&values.mains) {
+        inertia.push(params::positive(v.mass, name(main.coord), "mass")?);
+    }
+    for (additional, v) in l.additionals.iter().zip(&values.additionals) {
+        inertia.push(params::positive(v.mass, name(additional.coord), "mass")?);
+    }
+    if l.bendings.is_empty() {
+        return Ok(Inertias {
+            inertia,
+            bending_stiffness: DMatrix::zeros(0, 0),
+            bending_damping: DMatrix::zeros(0, 0),
+        });
+    }
+    let bending = values.bending.as_ref().ok_or_else(|| {
+        LoadError::Structure("the model bends but the parameters have no `bending`".to_string())
+    })?;
+    if bending.stations.len() != l.bendings.len() {
+        return Err(count_error(
+            "bending stations",
+            l.bendings.len(),
+            bending.stations.len(),
+        ));
+    }
+    let names: Vec<&str> = l.bendings.iter().map(|w| name(w.coord)).collect();
+    let matrices =
+        params::bending_matrices(&bending.stations, &bending.shaft, bending.zeta, &names)?;
+    inertia.extend(&matrices.masses);
+    Ok(Inertias {
+        inertia,
+        bending_stiffness: matrices.stiffness,
+        bending_damping: matrices.damping,
+    })
+}
+
+/// The spring elements, each damping from ζ on the inertia of the coordinate it leads to.
+fn springs(l: &Layout, values: &ResolvedParams, inertia: &[f64]) -> Result<Springs, ParamError> {
+    let name = |coord: usize| l.coordinates[coord].as_str();
+    let spring = |stiffness: f64,
+                  damping,
+                  coord: usize,
+                  labels: (&'static str, &'static str)|
+     -> Result<(f64, f64), ParamError> {
+        let k = params::non_negative(stiffness, name(coord), labels.0)?;
+        let b = params::damping_coefficient(damping, k, inertia[coord], name(coord), labels.1)?;
+        Ok((k, b))
+    };
+    let plain = ("stiffness", "damping");
+    let mut springs = Springs {
+        shaft: Vec::new(),
+        chain: Vec::new(),
+        closing: Vec::new(),
+        additional: Vec::new(),
+    };
+    for (station, p) in l.stations.iter().zip(&values.stations) {
+        springs
+            .shaft
+            .push(spring(p.stiffness, p.damping, station.coord, plain)?);
+    }
+    for (main, p) in l.mains.iter().zip(&values.mains) {
+        springs
+            .chain
+            .push(spring(p.stiffness, p.damping, main.coord, plain)?);
+        let labels = ("closing.stiffness", "closing.damping");
+        let (c, b) = spring(p.closing.stiffness, p.closing.damping, main.coord, labels)?;
+        let g = params::finite(p.closing.force, name(main.coord), "closing.force")?;
+        springs.closing.push((c, b, g));
+    }
+    for (a, p) in l.additionals.iter().zip(&values.additionals) {
+        springs
+            .additional
+            .push(spring(p.stiffness, p.damping, a.coord, plain)?);
+    }
+    Ok(springs)
+}
+
+impl ForceTables {
+    fn of(ir: &Ir) -> ForceTables {
+        let forces = ir.forces();
+        let index_of = |force: Force| forces.iter().position(|&f| f == force).unwrap_or(0);
+        ForceTables {
+            force_terms: forces.iter().map(|&f| ir.force_terms(f)).collect(),
+            force_laws: forces
+                .iter()
+                .map(|&f| ir.contact_of(f).map(|contact| contact.law))
+                .collect(),
+            row_forces: ir
+                .rows
+                .iter()
+                .map(|row| {
+                    row.forces
+                        .iter()
+                        .map(|usage| RowForce {
+                            negative: usage.negative,
+                            force: index_of(usage.force),
+                            through_cam: usage.through_cam,
+                        })
+                        .collect()
+                })
+                .collect(),
+            row_terms: ir.rows.iter().map(|row| ir.row_terms(row)).collect(),
+            contacts: ir
+                .contacts
+                .iter()
+                .map(|contact| index_of(contact.element))
+                .collect(),
+            forces,
+        }
+    }
+}
+
 impl DynamicModel {
     /// A model from a whole descriptor whose `params` give every value. Errors are those of the
     /// macro, as values: line and column in the YAML and the rule broken, or the element whose
@@ -106,125 +276,31 @@ impl DynamicModel {
         }
         let ir = Ir::new(layout, contacts);
         let l = &ir.layout;
-        let name = |coord: usize| l.coordinates[coord].as_str();
-        let count_error = |what: &str, expected: usize, found: usize| {
-            LoadError::Structure(format!(
-                "the parameters have {found} {what} for a model with {expected}"
-            ))
-        };
-        for (what, expected, found) in [
-            ("shaft stations", l.stations.len(), values.stations.len()),
-            ("cams", l.cams.len(), values.cams.len()),
-            ("main masses", l.mains.len(), values.mains.len()),
-            (
-                "additional masses",
-                l.additionals.len(),
-                values.additionals.len(),
-            ),
-        ] {
-            if expected != found {
-                return Err(count_error(what, expected, found));
-            }
-        }
-
-        let motor = &values.motor;
-        validate_drive(&motor.drive, "phi0")?;
-        let mut inertia = vec![params::positive(motor.inertia, "phi0", "inertia")?];
-        for (station, v) in l.stations.iter().zip(&values.stations) {
-            inertia.push(params::positive(v.inertia, name(station.coord), "inertia")?);
-        }
-        for (main, v) in l.mains.iter().zip(&values.mains) {
-            inertia.push(params::positive(v.mass, name(main.coord), "mass")?);
-        }
-        for (additional, v) in l.additionals.iter().zip(&values.additionals) {
-            inertia.push(params::positive(v.mass, name(additional.coord), "mass")?);
-        }
-        let (mut bending_stiffness, mut bending_damping) =
-            (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0));
-        if !l.bendings.is_empty() {
-            let bending = values.bending.as_ref().ok_or_else(|| {
-                LoadError::Structure(
-                    "the model bends but the parameters have no `bending`".to_string(),
-                )
-            })?;
-            if bending.stations.len() != l.bendings.len() {
-                return Err(count_error(
-                    "bending stations",
-                    l.bendings.len(),
-                    bending.stations.len(),
-                ));
-            }
-            let names: Vec<&str> = l.bendings.iter().map(|w| name(w.coord)).collect();
-            let matrices =
-                params::bending_matrices(&bending.stations, &bending.shaft, bending.zeta, &names)?;
-            inertia.extend(&matrices.masses);
-            bending_stiffness = matrices.stiffness;
-            bending_damping = matrices.damping;
-        }
-
-        let spring = |stiffness: f64,
-                      damping,
-                      coord: usize,
-                      labels: (&'static str, &'static str)|
-         -> Result<(f64, f64), ParamError> {
-            let k = params::non_negative(stiffness, name(coord), labels.0)?;
-            let b = params::damping_coefficient(damping, k, inertia[coord], name(coord), labels.1)?;
-            Ok((k, b))
-        };
-        let plain = ("stiffness", "damping");
-        let mut shaft = Vec::new();
-        for (station, p) in l.stations.iter().zip(&values.stations) {
-            shaft.push(spring(p.stiffness, p.damping, station.coord, plain)?);
-        }
-        let (mut chain, mut closing) = (Vec::new(), Vec::new());
-        for (main, p) in l.mains.iter().zip(&values.mains) {
-            chain.push(spring(p.stiffness, p.damping, main.coord, plain)?);
-            let labels = ("closing.stiffness", "closing.damping");
-            let (c, b) = spring(p.closing.stiffness, p.closing.damping, main.coord, labels)?;
-            let g = params::finite(p.closing.force, name(main.coord), "closing.force")?;
-            closing.push((c, b, g));
-        }
-        let mut additional = Vec::new();
-        for (a, p) in l.additionals.iter().zip(&values.additionals) {
-            additional.push(spring(p.stiffness, p.damping, a.coord, plain)?);
-        }
+        check_counts(l, values)?;
+        validate_drive(&values.motor.drive, "phi0")?;
+        let Inertias {
+            inertia,
+            bending_stiffness,
+            bending_damping,
+        } = inertias(l, values)?;
+        let Springs {
+            shaft,
+            chain,
+            closing,
+            additional,
+        } = springs(l, values, &inertia)?;
         let mut cams = Vec::new();
         for (cam, p) in l.cams.iter().zip(&values.cams) {
             cams.push(params::cam(p, &format!("cam{}", cam.branch))?);
         }
-
-        let forces = ir.forces();
-        let force_terms = forces.iter().map(|&f| ir.force_terms(f)).collect();
-        let force_laws = forces
-            .iter()
-            .map(|&f| ir.contact_of(f).map(|contact| contact.law))
-            .collect();
-        let row_forces = ir
-            .rows
-            .iter()
-            .map(|row| {
-                row.forces
-                    .iter()
-                    .map(|usage| RowForce {
-                        negative: usage.negative,
-                        force: forces.iter().position(|&f| f == usage.force).unwrap_or(0),
-                        through_cam: usage.through_cam,
-                    })
-                    .collect()
-            })
-            .collect();
-        let row_terms = ir.rows.iter().map(|row| ir.row_terms(row)).collect();
-        let contacts = ir
-            .contacts
-            .iter()
-            .map(|contact| {
-                forces
-                    .iter()
-                    .position(|&f| f == contact.element)
-                    .unwrap_or(0)
-            })
-            .collect();
-        let cam_branches = l.cams.iter().map(|cam| cam.branch).collect();
+        let ForceTables {
+            forces,
+            force_terms,
+            force_laws,
+            row_forces,
+            row_terms,
+            contacts,
+        } = ForceTables::of(&ir);
         Ok(DynamicModel {
             inv_inertia: inertia.iter().map(|i| 1.0 / i).collect(),
             inertia,
@@ -235,10 +311,10 @@ impl DynamicModel {
             bending_stiffness,
             bending_damping,
             cams,
-            cam_branches,
+            cam_branches: l.cams.iter().map(|cam| cam.branch).collect(),
             contact_laws: ir.contacts.iter().map(|contact| contact.law).collect(),
             contacts,
-            drive: motor.drive.clone(),
+            drive: values.motor.drive.clone(),
             forces,
             force_terms,
             force_laws,

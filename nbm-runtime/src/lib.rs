@@ -31,8 +31,8 @@ pub mod sweep;
 pub mod __private;
 
 pub use beam::{Beam, BeamError, Support, SupportKind};
-pub use coordinate::Coordinate;
 pub use contact::ContactLaw;
+pub use coordinate::Coordinate;
 pub use drive::{Drive, DriveLaw, Torque};
 #[cfg(feature = "std")]
 pub use dynamic::DynamicModel;

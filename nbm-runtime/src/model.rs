@@ -8,8 +8,8 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SVector, U1};
 
-use crate::coordinate::Coordinate;
 use crate::contact::ContactLaw;
+use crate::coordinate::Coordinate;
 use crate::position::Cam;
 
 /// The matrix form `Mj q̈ + Mb q̇ + Mc q = Feq` at one state (the canonical split of

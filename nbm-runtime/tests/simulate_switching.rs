@@ -10,7 +10,7 @@ use nbm_runtime::nalgebra::{Const, SVector};
 use nbm_runtime::simulate::{
     rigid_rotation, Direction, Duration, Event, EventSource, Finish, Simulation, SimulationOptions,
 };
-use nbm_runtime::{ContactLaw, DynamicModel, Jacobians, Matrices, Model, System};
+use nbm_runtime::{ContactLaw, Coordinate, DynamicModel, Jacobians, Matrices, Model, System};
 
 /// A motor turning freely at 2π rad/s beside an oscillator `x″ = −ω² x` started at `x = 1`, so
 /// that `x = cos ωt` falls through zero at `t = (2k + ½) π / ω`. Every evaluation of the
@@ -32,6 +32,9 @@ impl Oscillator {
 impl Model<2> for Oscillator {
     fn coordinates(&self) -> [&'static str; 2] {
         ["phi0", "x"]
+    }
+    fn layout(&self) -> [Coordinate; 2] {
+        [Coordinate::MOTOR, Coordinate::PLAIN]
     }
     fn residual(
         &self,
