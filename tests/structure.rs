@@ -171,14 +171,15 @@ fn the_descriptor_file_is_a_build_dependency() {
         .filter_map(Result::ok)
         .filter(|entry| {
             let name = entry.file_name().to_string_lossy().into_owned();
-            name.starts_with("libnbm-") || name.starts_with("nbm-")
+            name.starts_with("nbm_testkit-")
         })
         .filter(|entry| entry.path().extension().is_some_and(|e| e == "d"))
         .filter_map(|entry| std::fs::read_to_string(entry.path()).ok())
         .any(|depinfo| depinfo.contains("examples/models/camshaft16.yaml"));
     assert!(
         listed,
-        "no dep-info of the nbm library in {} lists the descriptor",
+        "no dep-info of the nbm-testkit library (which compiles the 16-BM) in {} lists the \
+         descriptor",
         deps.display()
     );
 }
