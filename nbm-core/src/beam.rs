@@ -18,7 +18,7 @@ pub enum SupportKind {
 record! {
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Support {
-        /// Position along the shaft [m], in [0, length].
+        /// Position along the shaft (m), from 0 to the length.
         pub at: f64,
         pub kind: SupportKind,
     }
@@ -28,7 +28,7 @@ record! {
     /// An Euler–Bernoulli shaft; ends without a support are free.
     #[derive(Clone, Debug, PartialEq)]
     pub struct Beam {
-        /// [m]
+        /// (m)
         pub length: f64,
         /// Bending stiffness [N m²].
         pub ei: f64,

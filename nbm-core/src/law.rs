@@ -36,7 +36,7 @@ impl Law {
         }
     }
 
-    /// s(u)/h and its derivatives d/du, d²/du², d³/du³ for u in [0,1] (normalized: h = 1).
+    /// s(u)/h and its derivatives d/du, d²/du², d³/du³ for u in \[0, 1\] (normalized: h = 1).
     /// The formulas of docs/model.md, "Position functions".
     pub fn eval(self, u: f64) -> [f64; 4] {
         match self {

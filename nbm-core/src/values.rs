@@ -310,7 +310,7 @@ record! {
     pub struct ClosingParams {
         pub stiffness: f64,
         pub damping: Damping,
-        /// Constant force g [N] (preload plus weight), acting against the lift.
+        /// Constant force g (N; preload plus weight), acting against the lift.
         pub force: f64,
     }
 }
@@ -337,7 +337,7 @@ record! {
 }
 
 record! {
-    /// An S4 bending station: its mass and its axial position x [m].
+    /// An S4 bending station: its mass and its axial position x (m).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct BendingStation {
         pub mass: f64,

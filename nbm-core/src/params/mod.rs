@@ -1,10 +1,11 @@
-//! The `params` schema of docs/model.md, "YAML schema" (serde types) and its resolution into [`ResolvedParams`].
+//! The `params` schema of docs/model.md, "YAML schema" (serde types) and its resolution into
+//! [`ResolvedParams`](crate::values::ResolvedParams).
 //!
 //! The schema types mirror the YAML as written: every value is optional, so that a value left
-//! unset is reported by [`resolve`] as *missing* (naming the element) rather than failing to parse,
+//! unset is reported by [`resolve()`] as *missing* (naming the element) rather than failing to parse,
 //! and every mapping denies unknown keys. Alternatives that exclude each other (`zeta` | `b`,
 //! `angle` | `angle_deg`, the cam's position functions, …) are separate optional keys, checked by
-//! [`resolve`], so that each is reported at its own key.
+//! [`resolve()`], so that each is reported at its own key.
 //!
 //! Defaults and overrides: `branch` applies to every branch and `branches.<j>` to branch j. For a
 //! chain (`shaft`, `main`, `additional`), both are expanded to the chain's length (a mapping is

@@ -19,7 +19,7 @@ pub struct ParamsSpec {
     /// Defaults for every branch.
     pub branch: Option<BranchSpec>,
     /// Per-branch overrides by branch number (1..=n). Kept signed so that a key out of range is
-    /// reported by [`resolve`] with the range, rather than as a type error.
+    /// reported by [`resolve`](super::resolve()) with the range, rather than as a type error.
     #[serde(default)]
     pub branches: BTreeMap<i64, BranchSpec>,
     /// Only with a 4-row DE.
@@ -240,7 +240,7 @@ pub struct DwellSpec {
     expecting = "a `rise` mapping (keys `law`, `angle` or `angle_deg`, `lift`)"
 )]
 pub struct RiseSpec {
-    /// A name of [`Law::as_str`].
+    /// A name of [`Law::as_str`](crate::values::Law::as_str).
     pub law: Option<String>,
     pub angle: Option<f64>,
     pub angle_deg: Option<f64>,
