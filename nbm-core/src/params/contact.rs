@@ -1,7 +1,7 @@
 //! The contact law of each cam (docs/model.md, "Contact"): `contact` of its branch's override,
 //! else of `branch`, else the default law.
 
-use super::resolve::{join, Resolver};
+use super::resolve::{join, named, Resolver};
 use super::spec::ParamsSpec;
 use crate::layout::Layout;
 use crate::values::ContactLaw;
@@ -27,18 +27,14 @@ impl Resolver<'_> {
         else {
             return Some(ContactLaw::default());
         };
-        let law = ContactLaw::ALL.into_iter().find(|law| law.as_str() == name);
-        if law.is_none() {
-            let names: Vec<&str> = ContactLaw::ALL.iter().map(|law| law.as_str()).collect();
-            self.invalid(
-                path,
-                format!(
-                    "unknown contact law `{name}`; the contact laws are: {}",
-                    names.join(", ")
-                ),
-            );
-        }
-        law
+        named(&ContactLaw::ALL, name, ContactLaw::as_str)
+            .map_err(|names| {
+                self.invalid(
+                    path,
+                    format!("unknown contact law `{name}`; the contact laws are: {names}"),
+                )
+            })
+            .ok()
     }
 }
 

@@ -704,19 +704,33 @@ impl<'a> Resolver<'a> {
             self.missing(path, format!("{element}: `law` is not given"));
             return None;
         };
-        let law = Law::ALL.into_iter().find(|law| law.as_str() == name);
-        if law.is_none() {
-            let names: Vec<&str> = Law::ALL.iter().map(|law| law.as_str()).collect();
-            self.invalid(
-                path,
-                format!(
-                    "{element}: unknown law `{name}`; the laws are {}",
-                    names.join(", ")
-                ),
-            );
-        }
-        law
+        named(&Law::ALL, name, Law::as_str)
+            .map_err(|names| {
+                self.invalid(
+                    path,
+                    format!("{element}: unknown law `{name}`; the laws are {names}"),
+                )
+            })
+            .ok()
     }
+}
+
+/// The one of `all` whose descriptor name is `name`, or every name, comma-separated, for the
+/// message.
+pub(super) fn named<T: Copy>(
+    all: &[T],
+    name: &str,
+    as_str: fn(T) -> &'static str,
+) -> Result<T, String> {
+    all.iter()
+        .copied()
+        .find(|&item| as_str(item) == name)
+        .ok_or_else(|| {
+            all.iter()
+                .map(|&item| as_str(item))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
 }
 
 /// The position functions a cam mapping names, in schema order.
