@@ -27,6 +27,12 @@ pub enum Param {
     /// Entry (a, b) of the bending stiffness K = α⁻¹ (indices into `Layout::bendings`).
     BendingStiffness(usize, usize),
     BendingDamping(usize, usize),
+    /// The lash of cam c's unilateral contact.
+    Lash(usize),
+    /// Seat s (index into `Ir::seats`): its stiffness, damping and position.
+    SeatStiffness(usize),
+    SeatDamping(usize),
+    SeatPosition(usize),
 }
 
 /// A kinematic factor: a function of the state through a cam's position function or the drive.
@@ -51,15 +57,21 @@ pub enum Var {
     Pos(usize),
     /// A forcing term (goes to `Feq` with its sign flipped).
     One,
+    /// A forcing term proportional to a second parameter: the lash L in the contact force's
+    /// `c₁ L`, the seat's position in `k_s · position`.
+    Constant(Param),
 }
 
-/// `sign × param × factor × var` (a missing param is 1).
+/// `sign × param × factor × var` (a missing param is 1), times the engagement (1 or 0) of the
+/// unilateral element `gate` when it is one's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Term {
     pub negative: bool,
     pub param: Option<Param>,
     pub factor: Factor,
     pub var: Var,
+    /// Index into `Ir::switches`.
+    pub gate: Option<usize>,
 }
 
 /// Which of the matrices `Mj q̈ + Mb q̇ + Mc q = Feq` a term belongs to (the canonical split of
@@ -79,7 +91,7 @@ impl Term {
             Var::Acc(k) => (Block::Mj, Some(k)),
             Var::Vel(k) => (Block::Mb, Some(k)),
             Var::Pos(k) => (Block::Mc, Some(k)),
-            Var::One => (Block::Feq, None),
+            Var::One | Var::Constant(_) => (Block::Feq, None),
         }
     }
 }
@@ -99,6 +111,8 @@ pub enum Force {
     Additional(usize),
     /// Σ_l K_bl w_l + B_bl ẇ_l, the shaft's elastic and damping force on bending station b.
     Bending(usize),
+    /// S_s, seat s (index into `Ir::seats`) pushing its main mass up.
+    Seat(usize),
 }
 
 /// How a row's inertia enters: `I q̈` or, for a follower mass, `I (P̈ + q̈)`.
@@ -145,6 +159,60 @@ pub struct Contact {
     pub law: ContactLaw,
 }
 
+/// A seat: a unilateral stop under the last main mass of a branch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Seat {
+    /// Index into `Layout::cams`: the seated branch's cam.
+    pub cam: usize,
+    /// Index into `Layout::mains`: the mass it stops.
+    pub main: usize,
+}
+
+/// What a unilateral element is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SwitchKind {
+    /// A cam's contact under the unilateral law.
+    Contact,
+    Seat,
+}
+
+/// A unilateral element (docs/model.md, "Contact"): it transmits its spring-damper force
+/// `c δ + b δ̇` while that is positive and the compression δ is, and nothing otherwise. The
+/// equations switch where that changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Switch {
+    pub kind: SwitchKind,
+    /// Index into `Layout::cams`: the branch's cam.
+    pub cam: usize,
+    pub element: Force,
+}
+
+/// The structure of a model's contacts, one entry per cam in cam order: its contact law, and
+/// whether its branch's last main mass sits on a seat.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct ContactStructure {
+    pub laws: Vec<ContactLaw>,
+    pub seated: Vec<bool>,
+}
+
+impl ContactStructure {
+    /// Every one of `cams` cams bilateral, none seated: the paper's model.
+    pub fn bilateral(cams: usize) -> ContactStructure {
+        ContactStructure {
+            laws: vec![ContactLaw::Bilateral; cams],
+            seated: vec![false; cams],
+        }
+    }
+
+    /// The same structure with every contact under `law`.
+    pub fn with_law(&self, law: ContactLaw) -> ContactStructure {
+        ContactStructure {
+            laws: vec![law; self.laws.len()],
+            seated: self.seated.clone(),
+        }
+    }
+}
+
 /// The model IR.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Ir {
@@ -153,15 +221,20 @@ pub struct Ir {
     pub rows: Vec<Row>,
     /// One per cam, in cam order.
     pub contacts: Vec<Contact>,
+    /// In cam order.
+    pub seats: Vec<Seat>,
+    /// The unilateral elements: the unilateral contacts and the seats, in cam order, a branch's
+    /// contact before its seat.
+    pub switches: Vec<Switch>,
 }
 
 impl Ir {
-    /// The IR of `layout` whose cams' contacts follow `laws`, one per cam in cam order.
-    pub fn new(layout: Layout, laws: &[ContactLaw]) -> Ir {
-        assert_eq!(
-            laws.len(),
-            layout.cams.len(),
-            "nbm-core: an IR needs one contact law per cam"
+    /// The IR of `layout` whose cams' contacts and seats are `structure`'s.
+    pub fn new(layout: Layout, structure: &ContactStructure) -> Ir {
+        let cams = layout.cams.len();
+        assert!(
+            structure.laws.len() == cams && structure.seated.len() == cams,
+            "nbm-core: an IR needs one contact law and one seat flag per cam"
         );
         let n = layout.dof();
         let mut rows: Vec<Row> = (0..n)
@@ -218,26 +291,51 @@ impl Ir {
                 cam: additional.cam,
             };
         }
-        // A branch has a cam exactly when it has main masses, so every cam has a first one.
-        let contacts = laws
-            .iter()
-            .enumerate()
-            .filter_map(|(cam, &law)| {
-                let first = layout
-                    .mains
-                    .iter()
-                    .position(|main| main.cam == cam && main.index == 1)?;
-                Some(Contact {
+        // A branch has a cam exactly when it has main masses, so every cam has a first and a
+        // last one.
+        let mains_of = |cam: usize| {
+            let mains = &layout.mains;
+            let first = mains.iter().position(|main| main.cam == cam)?;
+            let last = mains.iter().rposition(|main| main.cam == cam)?;
+            Some((first, last))
+        };
+        let mut contacts = Vec::new();
+        let mut seats = Vec::new();
+        let mut switches = Vec::new();
+        for (cam, (&law, &seated)) in structure.laws.iter().zip(&structure.seated).enumerate() {
+            let Some((first, last)) = mains_of(cam) else {
+                continue;
+            };
+            let element = Force::Chain(first);
+            contacts.push(Contact { cam, element, law });
+            if law == ContactLaw::Unilateral {
+                switches.push(Switch {
+                    kind: SwitchKind::Contact,
                     cam,
-                    element: Force::Chain(first),
-                    law,
-                })
-            })
-            .collect();
+                    element,
+                });
+            }
+            if seated {
+                let s = seats.len();
+                seats.push(Seat { cam, main: last });
+                rows[layout.mains[last].coord].forces.push(ForceUse {
+                    negative: true,
+                    force: Force::Seat(s),
+                    through_cam: None,
+                });
+                switches.push(Switch {
+                    kind: SwitchKind::Seat,
+                    cam,
+                    element: Force::Seat(s),
+                });
+            }
+        }
         Ir {
             layout,
             rows,
             contacts,
+            seats,
+            switches,
         }
     }
 
@@ -269,6 +367,45 @@ impl Ir {
         };
         let main = self.layout.mains.get(i).filter(|main| main.index == 1)?;
         self.contacts.get(main.cam)
+    }
+
+    /// The index in `switches` of the unilateral element whose force `force` is, if it is one.
+    pub fn switch_of(&self, force: Force) -> Option<usize> {
+        self.switches.iter().position(|s| s.element == force)
+    }
+
+    /// The compression δ of unilateral element `k` as terms (m, no parameter but the lash or
+    /// the seat's position): `w − y₁ − L` for a contact, `position − P − y_R` for a seat.
+    pub fn compression_terms(&self, k: usize) -> Vec<Term> {
+        let switch = self.switches[k];
+        let term = |negative, param, factor, var| Term {
+            negative,
+            param,
+            factor,
+            var,
+            gate: None,
+        };
+        match switch.element {
+            Force::Seat(s) => {
+                let y = self.layout.mains[self.seats[s].main].coord;
+                vec![
+                    term(false, None, Factor::One, Var::Constant(Param::SeatPosition(s))),
+                    term(true, None, Factor::Lift(switch.cam), Var::One),
+                    term(true, None, Factor::One, Var::Pos(y)),
+                ]
+            }
+            element => {
+                let ends = self.ends(element).expect("a contact is elastic");
+                let mut terms: Vec<Term> = ends
+                    .from
+                    .map(|w| term(false, None, Factor::One, Var::Pos(w)))
+                    .into_iter()
+                    .collect();
+                terms.push(term(true, None, Factor::One, Var::Pos(ends.to)));
+                terms.push(term(true, None, Factor::One, Var::Constant(Param::Lash(switch.cam))));
+                terms
+            }
+        }
     }
 
     /// The endpoints of an elastic force element (not of `Drive`, `Closing` or `Bending`).
@@ -303,7 +440,7 @@ impl Ir {
                     to: additional.coord,
                 })
             }
-            Force::Drive | Force::Closing(_) | Force::Bending(_) => None,
+            Force::Drive | Force::Closing(_) | Force::Bending(_) | Force::Seat(_) => None,
         }
     }
 
@@ -316,17 +453,21 @@ impl Ir {
             Force::Additional(a) => {
                 Some((Param::AdditionalStiffness(a), Param::AdditionalDamping(a)))
             }
+            Force::Seat(s) => Some((Param::SeatStiffness(s), Param::SeatDamping(s))),
             Force::Drive | Force::Bending(_) => None,
         }
     }
 
-    /// An element force as terms.
+    /// An element force as terms; for a unilateral element, its spring-damper force before the
+    /// law, each term gated by the element's engagement.
     pub fn force_terms(&self, force: Force) -> Vec<Term> {
+        let gate = self.switch_of(force);
         let term = |negative, param, factor, var| Term {
             negative,
             param,
             factor,
             var,
+            gate,
         };
         let mut terms = Vec::new();
         match force {
@@ -360,6 +501,19 @@ impl Ir {
                     terms.push(term(false, d, Factor::One, Var::Vel(other.coord)));
                 }
             }
+            Force::Seat(s) => {
+                // S = k (position − P − y) − b (Ṗ + ẏ)
+                let (seat, y) = (self.seats[s], self.layout.mains[self.seats[s].main].coord);
+                let k = Some(Param::SeatStiffness(s));
+                let b = Some(Param::SeatDamping(s));
+                let phi = self.cam_coord(seat.cam);
+                let position = Var::Constant(Param::SeatPosition(s));
+                terms.push(term(false, k, Factor::One, position));
+                terms.push(term(true, k, Factor::Lift(seat.cam), Var::One));
+                terms.push(term(true, k, Factor::One, Var::Pos(y)));
+                terms.push(term(true, b, Factor::Slope(seat.cam), Var::Vel(phi)));
+                terms.push(term(true, b, Factor::One, Var::Vel(y)));
+            }
             Force::Shaft(_) | Force::Chain(_) | Force::Additional(_) => {
                 let ends = self.ends(force).expect("elastic element");
                 let (c, b) = self.spring(force).expect("elastic element");
@@ -368,6 +522,11 @@ impl Ir {
                         terms.push(term(false, Some(param), Factor::One, var(from)));
                     }
                     terms.push(term(true, Some(param), Factor::One, var(ends.to)));
+                }
+                if let Some(k) = gate {
+                    // c₁ (w − y₁ − L): the lash of a unilateral contact.
+                    let lash = Var::Constant(Param::Lash(self.switches[k].cam));
+                    terms.push(term(true, Some(c), Factor::One, lash));
                 }
             }
         }
@@ -382,6 +541,7 @@ impl Ir {
             param: inertia,
             factor: Factor::One,
             var: Var::Acc(row.coord),
+            gate: None,
         };
         match row.inertial {
             Inertial::Plain => vec![own],
@@ -440,7 +600,7 @@ mod tests {
             vec![0, 0, 0, 0],
             vec![0, 0, 0, 1],
         ];
-        let ir = Ir::new(validate(&de, None).unwrap(), &[ContactLaw::Bilateral; 2]);
+        let ir = Ir::new(validate(&de, None).unwrap(), &ContactStructure::bilateral(2));
         let contact = |cam, element| Contact {
             cam,
             element,

@@ -107,7 +107,17 @@ impl Notation<'_> {
             Param::AdditionalDamping(a) => self.symbol("ba", self.suffix(l.additionals[a].coord)),
             Param::BendingStiffness(a, b) => self.matrix_symbol("K", a, b),
             Param::BendingDamping(a, b) => self.matrix_symbol("B", a, b),
+            Param::Lash(c) => self.symbol("L", l.cams[c].branch),
+            Param::SeatStiffness(s) => self.symbol("ks", self.seat_suffix(s)),
+            Param::SeatDamping(s) => self.symbol("bs", self.seat_suffix(s)),
+            Param::SeatPosition(s) => self.symbol("xs", self.seat_suffix(s)),
         }
+    }
+
+    /// The suffix of the main mass seat `s` stops.
+    fn seat_suffix(&self, s: usize) -> impl fmt::Display {
+        let main = self.ir.seats[s].main;
+        self.suffix(self.ir.layout.mains[main].coord)
     }
 
     fn matrix_symbol(&self, base: &str, a: usize, b: usize) -> String {
@@ -177,6 +187,23 @@ impl Notation<'_> {
             Force::Closing(i) => self.symbol("H", self.suffix(l.mains[i].coord)),
             Force::Additional(a) => self.symbol("G", self.suffix(l.additionals[a].coord)),
             Force::Bending(b) => self.symbol("S", self.suffix(l.bendings[b].coord)),
+            Force::Seat(s) => self.symbol("Fs", self.seat_suffix(s)),
+        }
+    }
+
+    /// The symbols of unilateral element `k`'s compression δ and engagement e (1 while it
+    /// transmits force, else 0), suffixed as its force is.
+    fn switch_symbols(&self, k: usize) -> (String, String) {
+        let name = self.force_name(self.ir.switches[k].element);
+        let (base, suffix) = name.split_at(name.find(|c: char| !c.is_alphabetic()).unwrap_or(0));
+        let symbol = |letter: &str| match self.format {
+            Format::Text => format!("{letter}{base}{suffix}"),
+            Format::Latex => format!("{letter}^{{{base}}}{suffix}"),
+            Format::Mathematica => format!("{letter}{base}{suffix}"),
+        };
+        match self.format {
+            Format::Latex => (symbol("\\delta"), symbol("e")),
+            _ => (symbol("d"), symbol("e")),
         }
     }
 
@@ -214,15 +241,22 @@ impl Notation<'_> {
             Var::Vel(k) => Some(self.derivative(k, 1)),
             Var::Pos(k) => Some(self.derivative(k, 0)),
             Var::One => None,
+            Var::Constant(param) => Some(self.param(param)),
         }
     }
 
+    /// A term as the element force writes it (no engagement: the law applies to the sum).
     fn term(&self, t: &Term) -> String {
         self.product([
             t.param.map(|p| self.param(p)),
             self.factor(t.factor),
             self.var(t.var),
         ])
+    }
+
+    /// The engagement a gated term carries in the matrices.
+    fn gate(&self, t: &Term) -> Option<String> {
+        t.gate.map(|k| self.switch_symbols(k).1)
     }
 
     fn line(&self, out: &mut String, lhs: &str, rhs: &str) {
@@ -298,9 +332,43 @@ impl Notation<'_> {
                 .iter()
                 .map(|t| (t.negative, self.term(t)))
                 .collect();
-            self.line(out, &self.force_name(force), &self.sum(&items));
+            let value = self.sum(&items);
+            match self.ir.switch_of(force) {
+                Some(k) => self.unilateral(out, k, &value),
+                None => self.line(out, &self.force_name(force), &value),
+            }
         }
         self.end_section(out);
+    }
+
+    /// A unilateral element's law (docs/model.md, "Contact"): its compression, the clamped force
+    /// while compressed, and the engagement that gates its terms in the matrices.
+    fn unilateral(&self, out: &mut String, k: usize, value: &str) {
+        let (delta, engaged) = self.switch_symbols(k);
+        let compression: Vec<(bool, String)> = self
+            .ir
+            .compression_terms(k)
+            .iter()
+            .map(|t| (t.negative, self.term(t)))
+            .collect();
+        let force = self.force_name(self.ir.switches[k].element);
+        self.line(out, &delta, &self.sum(&compression));
+        let (law, gate) = match self.format {
+            Format::Text => (
+                format!("max(0, {value}) if {delta} > 0, else 0"),
+                format!("1 if {force} > 0, else 0"),
+            ),
+            Format::Latex => (
+                format!("\\begin{{cases}} \\max(0,\\ {value}) & {delta} > 0 \\\\ 0 & \\text{{otherwise}} \\end{{cases}}"),
+                format!("[{force} > 0]"),
+            ),
+            Format::Mathematica => (
+                format!("If[{delta} > 0, Max[0, {value}], 0]"),
+                format!("If[{force} > 0, 1, 0]"),
+            ),
+        };
+        self.line(out, &force, &law);
+        self.line(out, &engaged, &gate);
     }
 
     /// The left side of row `row` of a vector or entry `(row, col)` of a matrix.
@@ -376,8 +444,16 @@ impl Notation<'_> {
         for row in &self.ir.rows {
             for t in self.ir.row_terms(row) {
                 let (block, col) = t.block();
-                let coefficient =
-                    self.product([t.param.map(|p| self.param(p)), self.factor(t.factor)]);
+                let constant = match t.var {
+                    Var::Constant(param) => Some(self.param(param)),
+                    _ => None,
+                };
+                let coefficient = self.product([
+                    self.gate(&t),
+                    t.param.map(|p| self.param(p)),
+                    self.factor(t.factor),
+                    constant,
+                ]);
                 // Feq collects the forcing terms with the sign of the right-hand side.
                 let negative = t.negative ^ (block == Block::Feq);
                 entries

@@ -262,15 +262,19 @@ pub enum ContactLaw {
     /// pulling as well as pushing.
     #[default]
     Bilateral,
+    /// The follower can only be pushed: the element transmits its spring-damper force, clamped at
+    /// zero, while it is compressed beyond the lash ([`CamParams::lash`]), and nothing otherwise.
+    Unilateral,
 }
 
 impl ContactLaw {
-    pub const ALL: [ContactLaw; 1] = [ContactLaw::Bilateral];
+    pub const ALL: [ContactLaw; 2] = [ContactLaw::Bilateral, ContactLaw::Unilateral];
 
     /// The name used in descriptors.
     pub fn as_str(self) -> &'static str {
         match self {
             ContactLaw::Bilateral => "bilateral",
+            ContactLaw::Unilateral => "unilateral",
         }
     }
 }
@@ -301,6 +305,9 @@ record! {
         pub position: PositionLaw,
         /// Phase in radians.
         pub phase: f64,
+        /// Lash of the cam's contact (m): how far the follower must be pushed before a unilateral
+        /// contact transmits force. Always 0 for a bilateral contact.
+        pub lash: f64,
     }
 }
 
@@ -323,6 +330,17 @@ record! {
         pub stiffness: f64,
         pub damping: Damping,
         pub closing: ClosingParams,
+    }
+}
+
+record! {
+    /// The seat of a branch's last main mass: a unilateral stop at the absolute position
+    /// `position` (m, along the lift), pushing the mass up while it is below it.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct SeatParams {
+        pub stiffness: f64,
+        pub damping: Damping,
+        pub position: f64,
     }
 }
 
@@ -370,6 +388,8 @@ pub struct ResolvedParams {
     pub cams: Vec<CamParams>,
     pub mains: Vec<MainParams>,
     pub additionals: Vec<AdditionalParams>,
+    /// One per seated branch, in cam order (docs/model.md, "Contact").
+    pub seats: Vec<SeatParams>,
     /// Present exactly when DE has four rows.
     pub bending: Option<BendingParams<Vec<BendingStation>>>,
 }

@@ -18,10 +18,11 @@ use serde::{Deserialize, Deserializer};
 use yaml_serde as yaml;
 
 use crate::error::{DescriptorError, Site};
+use crate::ir::ContactStructure;
 use crate::layout::Layout;
-use crate::params::{contact_laws, resolve, ParamsSpec, ResolveError};
+use crate::params::{contact_structure, resolve, ParamsSpec, ResolveError};
 use crate::validate::validate;
-use crate::values::{ContactLaw, ResolvedParams};
+use crate::values::ResolvedParams;
 
 /// A problem in a YAML descriptor at a 1-based line and column (line and column 0 only when the
 /// position is truly unknown).
@@ -47,8 +48,9 @@ pub enum ParamsState {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Loaded {
     pub layout: Layout,
-    /// The contact law of each cam, in cam order (bilateral where `params` names none).
-    pub contacts: Vec<ContactLaw>,
+    /// The contact law of each cam and whether its branch is seated, in cam order (bilateral and
+    /// unseated where `params` says nothing).
+    pub contacts: ContactStructure,
     pub params: ParamsState,
 }
 
@@ -120,7 +122,7 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
     // A `contact` naming no law is among `resolve`'s errors.
     let contacts = layout
         .as_ref()
-        .and_then(|layout| contact_laws(params.as_ref().unwrap_or(&ParamsSpec::default()), layout));
+        .and_then(|layout| contact_structure(params.as_ref().unwrap_or(&ParamsSpec::default()), layout));
     match (de, layout, contacts) {
         (Some(_), Some(layout), Some(contacts)) if errors.is_empty() => Ok(Loaded {
             layout,
@@ -643,6 +645,7 @@ fn sorted(mut errors: Vec<SourceError>) -> Vec<SourceError> {
 
 #[cfg(test)]
 mod tests {
+    use crate::values::ContactLaw;
     use super::*;
     use crate::values::{Damping, PositionLaw};
 
@@ -846,7 +849,7 @@ params:
             [
                 "2:1: unknown field `model`, expected one of `de`, `mve`, `params`",
                 "5:24: params.branch.main: unknown field `stifness`, expected one of `mass`, \
-                 `stiffness`, `zeta`, `b`, `closing`",
+                 `stiffness`, `zeta`, `b`, `closing`, `seat`",
             ]
         );
         assert_eq!(
@@ -1001,41 +1004,43 @@ params:
     #[test]
     fn contact_laws_default_to_bilateral_and_follow_branch_and_branches() {
         assert_eq!(
-            loaded("de: [[1, 1, 1, 1], [0, 1, 0, 2], [0, 0, 0, 1]]").contacts,
+            loaded("de: [[1, 1, 1, 1], [0, 1, 0, 2], [0, 0, 0, 1]]").contacts.laws,
             [ContactLaw::Bilateral; 2]
         );
-        assert_eq!(loaded(CHAIN).contacts, [ContactLaw::Bilateral; 2]);
+        assert_eq!(loaded(CHAIN).contacts.laws, [ContactLaw::Bilateral; 2]);
         let named = CHAIN
             .replace("  branch:\n", "  branch:\n    contact: bilateral\n")
             .replace("    2: {", "    2: { contact: bilateral,");
-        assert_eq!(loaded(&named).contacts, [ContactLaw::Bilateral; 2]);
+        assert_eq!(loaded(&named).contacts.laws, [ContactLaw::Bilateral; 2]);
         assert_eq!(complete(&named), complete(CHAIN));
         // The laws do not wait for the values: a model is built with them either way.
         let incomplete = named.replace("  motor: { inertia: 0.5, drive: { constant: 10 } }\n", "");
         let loaded = loaded(&incomplete);
         assert!(matches!(loaded.params, ParamsState::Incomplete(_)));
-        assert_eq!(loaded.contacts, [ContactLaw::Bilateral; 2]);
+        assert_eq!(loaded.contacts.laws, [ContactLaw::Bilateral; 2]);
     }
 
     #[test]
     fn an_unknown_contact_law_is_an_error_at_its_key_listing_the_laws() {
-        let default = CHAIN.replace("  branch:\n", "  branch:\n    contact: unilateral\n");
+        let default = CHAIN.replace("  branch:\n", "  branch:\n    contact: glued\n");
         assert_eq!(
             errors(&default),
-            ["8:5: unknown contact law `unilateral`; the contact laws are: bilateral"]
+            ["8:5: unknown contact law `glued`; the contact laws are: bilateral, unilateral"]
         );
-        let over = CHAIN.replace(
-            "    2: {",
-            "    2: { contact: { unilateral: { lash: 1e-4 } },",
-        );
+        let over = CHAIN.replace("    2: {", "    2: { contact: { sticky: { lash: 1e-4 } },");
         assert_eq!(
             errors(&over),
-            ["14:19: params.branches.2.contact: invalid type: map, expected a string"]
+            ["14:19: params.branches.2.contact: unknown field `sticky`, expected `unilateral`"]
+        );
+        let over = CHAIN.replace("    2: {", "    2: { contact: { unilateral: { lash: -1e-4 } },");
+        assert_eq!(
+            errors(&over),
+            ["14:35: the lash is -0.0001; it must be a finite length ≥ 0 (m)"]
         );
         let over = CHAIN.replace("    2: {", "    2: { contact: groove,");
         assert_eq!(
             errors(&over),
-            ["14:10: unknown contact law `groove`; the contact laws are: bilateral"]
+            ["14:10: unknown contact law `groove`; the contact laws are: bilateral, unilateral"]
         );
         let camless = "\
 de: [[1, 1, 1], [0, 1, 0], [0, 0, 0]]

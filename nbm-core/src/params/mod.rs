@@ -15,15 +15,15 @@
 //! function (an override naming a law replaces the default's law, one naming only a phase keeps it).
 //!
 //! [`spec`] is the schema, [`resolve()`] applies the rules above to it, and the bending subsystem's
-//! part of the resolution is in its own file. The contact laws ([`contact_laws`]) are resolved
-//! apart: they shape the equations, so a model is built with them even when its values are to be
-//! given at run time.
+//! part of the resolution is in its own file. The contact structure ([`contact_structure`]: the
+//! contact laws, the seats) is resolved apart: it shapes the equations, so a model is built with
+//! it even when its values are to be given at run time.
 
 mod bending;
 mod contact;
 pub mod resolve;
 pub mod spec;
 
-pub use contact::contact_laws;
+pub use contact::contact_structure;
 pub use resolve::{resolve, ResolveError};
 pub use spec::*;

@@ -28,11 +28,9 @@ pub struct ResolveError {
 pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, ResolveError> {
     let mut r = Resolver::new(spec, layout);
     r.check_overrides();
-    // The contact laws are the model's structure, not values ([`super::contact_laws`]); a
-    // mapping read at run time is held to the same names all the same.
-    for cam in &layout.cams {
-        r.contact(cam.branch);
-    }
+    r.check_seats();
+    // The contact laws and seats are the model's structure ([`super::contact_structure`]); their
+    // values (the lash, the seats' springs) are resolved here with the cams and mains.
     let motor = r.motor();
     let stations: Vec<_> = layout
         .stations
@@ -50,6 +48,11 @@ pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, Res
         .iter()
         .map(|a| r.additional(a.branch, a.index, a.coord))
         .collect();
+    let seats: Vec<_> = layout
+        .cams
+        .iter()
+        .filter_map(|cam| r.seat(cam.branch))
+        .collect();
     let bending = r.bending();
 
     let resolved = (|| {
@@ -59,6 +62,7 @@ pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, Res
             cams: cams.into_iter().collect::<Option<_>>()?,
             mains: mains.into_iter().collect::<Option<_>>()?,
             additionals: additionals.into_iter().collect::<Option<_>>()?,
+            seats: seats.into_iter().collect::<Option<_>>()?,
             bending: bending?,
         })
     })();
@@ -103,15 +107,15 @@ enum Angle {
 /// Where one chain element's entries are, most specific first (the branch override, then the
 /// default), each with its path; `home` is where a missing key is reported: the most specific
 /// entry that exists, or the default's place when there is none.
-struct Layers<'s, T> {
-    found: Vec<(&'s T, Path)>,
-    home: Path,
+pub(super) struct Layers<'s, T> {
+    pub(super) found: Vec<(&'s T, Path)>,
+    pub(super) home: Path,
     /// Prefix of key names in messages (`closing.` for the closing spring).
-    label: &'static str,
+    pub(super) label: &'static str,
 }
 
 impl<'s, T> Layers<'s, T> {
-    fn get<V>(&self, value: impl Fn(&'s T) -> Option<V>) -> Option<V> {
+    pub(super) fn get<V>(&self, value: impl Fn(&'s T) -> Option<V>) -> Option<V> {
         self.found.iter().find_map(|&(entry, _)| value(entry))
     }
 
@@ -172,7 +176,7 @@ impl<'a> Resolver<'a> {
     }
 
     /// The entries of chain element `index` (1-based) of `branch` in section `name`.
-    fn chain<T>(
+    pub(super) fn chain<T>(
         &self,
         branch: usize,
         index: usize,
@@ -206,7 +210,7 @@ impl<'a> Resolver<'a> {
         }
     }
 
-    fn required<T>(
+    pub(super) fn required<T>(
         &mut self,
         layers: &Layers<'a, T>,
         element: &str,
@@ -221,7 +225,7 @@ impl<'a> Resolver<'a> {
     /// ζ or b from the most specific entry giving either; undamped when none does. A conflict
     /// is reported once for the entry, not per element it applies to, so the message names no
     /// element.
-    fn damping<T>(
+    pub(super) fn damping<T>(
         &mut self,
         layers: &Layers<'a, T>,
         pair: impl Fn(&'a T) -> (Option<f64>, Option<f64>),
@@ -452,7 +456,7 @@ impl<'a> Resolver<'a> {
         })
     }
 
-    fn coordinate(&self, coord: usize) -> &str {
+    pub(super) fn coordinate(&self, coord: usize) -> &str {
         self.layout
             .coordinates
             .get(coord)
@@ -587,9 +591,11 @@ impl<'a> Resolver<'a> {
             Angle::Given(phase) => Some(phase),
             Angle::Absent | Angle::Invalid => None,
         };
+        let lash = self.contact(branch).map(|(_, lash)| lash);
         Some(CamParams {
             position: position?,
             phase: phase?,
+            lash: lash?,
         })
     }
 

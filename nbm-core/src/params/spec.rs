@@ -133,11 +133,76 @@ pub struct BranchSpec {
     pub cam: Option<CamSpec>,
     pub main: Option<OneOrList<MainSpec>>,
     pub additional: Option<OneOrList<AdditionalSpec>>,
-    /// The contact law of the branch's cam, a name of [`ContactLaw::as_str`] (bilateral when
-    /// not given).
-    ///
-    /// [`ContactLaw::as_str`]: crate::values::ContactLaw::as_str
-    pub contact: Option<String>,
+    /// The contact law of the branch's cam (bilateral when not given).
+    pub contact: Option<ContactSpec>,
+}
+
+/// A contact law: its name ([`ContactLaw::as_str`]), or `{ unilateral: { lash: L } }`.
+///
+/// [`ContactLaw::as_str`]: crate::values::ContactLaw::as_str
+#[derive(Clone, Debug, PartialEq)]
+pub enum ContactSpec {
+    Name(String),
+    Unilateral(UnilateralSpec),
+}
+
+impl<'de> Deserialize<'de> for ContactSpec {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct ContactVisitor;
+
+        // By hand rather than untagged, so that a wrong value is reported at itself, with
+        // what was expected.
+        impl<'de> Visitor<'de> for ContactVisitor {
+            type Value = ContactSpec;
+
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a contact law: `bilateral`, `unilateral` or `{ unilateral: { lash: L } }`",
+                )
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(ContactSpec::Name(v.to_string()))
+            }
+
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                match map.next_key::<String>()?.as_deref() {
+                    Some("unilateral") => {}
+                    Some(other) => return Err(de::Error::unknown_field(other, &["unilateral"])),
+                    None => return Err(de::Error::invalid_length(0, &self)),
+                }
+                let spec = map.next_value::<UnilateralSpec>()?;
+                match map.next_key::<String>()? {
+                    None => Ok(ContactSpec::Unilateral(spec)),
+                    Some(_) => Err(de::Error::invalid_length(2, &self)),
+                }
+            }
+        }
+
+        deserializer.deserialize_any(ContactVisitor)
+    }
+}
+
+/// The unilateral law's values.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a `unilateral` mapping (key `lash`)")]
+pub struct UnilateralSpec {
+    /// Defaults to 0 (m).
+    pub lash: Option<f64>,
+}
+
+/// The seat of a branch's last main mass.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a `seat` mapping (keys `stiffness`, `zeta` or `b`, `position`)"
+)]
+pub struct SeatSpec {
+    pub stiffness: Option<f64>,
+    pub zeta: Option<f64>,
+    pub b: Option<f64>,
+    /// Defaults to 0 (m).
+    pub position: Option<f64>,
 }
 
 /// An S1 station and the shaft segment leading into it.
@@ -156,7 +221,7 @@ pub struct ShaftSpec {
 #[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "a `main` mapping (keys `mass`, `stiffness`, `zeta` or `b`, `closing`)"
+    expecting = "a `main` mapping (keys `mass`, `stiffness`, `zeta` or `b`, `closing`, `seat`)"
 )]
 pub struct MainSpec {
     pub mass: Option<f64>,
@@ -165,6 +230,8 @@ pub struct MainSpec {
     pub b: Option<f64>,
     /// Omitted everywhere: no closing spring (stiffness, damping and force 0).
     pub closing: Option<ClosingSpec>,
+    /// Only for the branch's last main mass; omitted: no seat.
+    pub seat: Option<SeatSpec>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
