@@ -181,7 +181,7 @@ fn events_are_located_within_a_nanosecond_in_both_directions() {
             .filter(|(k, _)| match source {
                 EventSource::User { index: 0 } => k % 2 == 1,
                 EventSource::User { .. } => k % 2 == 0,
-                EventSource::Contact { .. } => true,
+                EventSource::Contact { .. } | EventSource::Unilateral { .. } => true,
             })
             .collect();
         assert_eq!(found.len(), wanted.len(), "{source:?}: {found:?}");

@@ -249,7 +249,7 @@ fn simulate<I: Integrator<Dyn>>(
         .filter(|c| c.is_contact_loss())
     {
         let branch = match crossing.source {
-            EventSource::Contact { branch } => branch,
+            EventSource::Contact { branch } | EventSource::Unilateral { branch, .. } => branch,
             EventSource::User { .. } => 0,
         };
         match losses.iter_mut().find(|(b, _, _)| *b == branch) {

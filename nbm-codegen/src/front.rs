@@ -3,8 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use nbm_core::ir::Ir;
-use nbm_core::values::ContactLaw;
+use nbm_core::ir::{ContactStructure, Ir};
 use nbm_core::yaml::{self, ParamsState, SourceError};
 use nbm_core::{DescriptorError, ResolvedParams, Site};
 use proc_macro2::Span;
@@ -45,10 +44,11 @@ fn lower_inline(input: &Input, inline: &Inline) -> Result<Lowered, Vec<Error>> {
     let mve_values = inline.mve.as_ref().map(SpannedMatrix::values);
     match nbm_core::validate::validate(&de.values(), mve_values.as_deref()) {
         Ok(layout) => {
-            // An inline descriptor has no `params`, so nothing chooses another contact law.
-            let laws = vec![ContactLaw::default(); layout.cams.len()];
+            // An inline descriptor has no `params`, so nothing chooses another contact law or
+            // a seat.
+            let contacts = ContactStructure::bilateral(layout.cams.len());
             Ok(Lowered {
-                ir: Ir::new(layout, &laws),
+                ir: Ir::new(layout, &contacts),
                 params: None,
                 file: None,
             })

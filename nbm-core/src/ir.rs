@@ -369,6 +369,27 @@ impl Ir {
         self.contacts.get(main.cam)
     }
 
+    /// The rate δ̇ of unilateral element `k`'s compression as terms (m/s): `ẇ − ẏ₁` for a
+    /// contact, `−P′ φ̇c − ẏ_R` for a seat.
+    pub fn compression_rate_terms(&self, k: usize) -> Vec<Term> {
+        let phi = self.cam_coord(self.switches[k].cam);
+        self.compression_terms(k)
+            .into_iter()
+            .filter_map(|t| match (t.factor, t.var) {
+                (Factor::One, Var::Pos(i)) => Some(Term {
+                    var: Var::Vel(i),
+                    ..t
+                }),
+                (Factor::Lift(c), Var::One) => Some(Term {
+                    factor: Factor::Slope(c),
+                    var: Var::Vel(phi),
+                    ..t
+                }),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// The index in `switches` of the unilateral element whose force `force` is, if it is one.
     pub fn switch_of(&self, force: Force) -> Option<usize> {
         self.switches.iter().position(|s| s.element == force)
@@ -389,7 +410,12 @@ impl Ir {
             Force::Seat(s) => {
                 let y = self.layout.mains[self.seats[s].main].coord;
                 vec![
-                    term(false, None, Factor::One, Var::Constant(Param::SeatPosition(s))),
+                    term(
+                        false,
+                        None,
+                        Factor::One,
+                        Var::Constant(Param::SeatPosition(s)),
+                    ),
                     term(true, None, Factor::Lift(switch.cam), Var::One),
                     term(true, None, Factor::One, Var::Pos(y)),
                 ]
@@ -402,7 +428,12 @@ impl Ir {
                     .into_iter()
                     .collect();
                 terms.push(term(true, None, Factor::One, Var::Pos(ends.to)));
-                terms.push(term(true, None, Factor::One, Var::Constant(Param::Lash(switch.cam))));
+                terms.push(term(
+                    true,
+                    None,
+                    Factor::One,
+                    Var::Constant(Param::Lash(switch.cam)),
+                ));
                 terms
             }
         }
@@ -600,7 +631,10 @@ mod tests {
             vec![0, 0, 0, 0],
             vec![0, 0, 0, 1],
         ];
-        let ir = Ir::new(validate(&de, None).unwrap(), &ContactStructure::bilateral(2));
+        let ir = Ir::new(
+            validate(&de, None).unwrap(),
+            &ContactStructure::bilateral(2),
+        );
         let contact = |cam, element| Contact {
             cam,
             element,

@@ -120,9 +120,9 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
         _ => ParamsState::Absent,
     };
     // A `contact` naming no law is among `resolve`'s errors.
-    let contacts = layout
-        .as_ref()
-        .and_then(|layout| contact_structure(params.as_ref().unwrap_or(&ParamsSpec::default()), layout));
+    let contacts = layout.as_ref().and_then(|layout| {
+        contact_structure(params.as_ref().unwrap_or(&ParamsSpec::default()), layout)
+    });
     match (de, layout, contacts) {
         (Some(_), Some(layout), Some(contacts)) if errors.is_empty() => Ok(Loaded {
             layout,
@@ -645,8 +645,8 @@ fn sorted(mut errors: Vec<SourceError>) -> Vec<SourceError> {
 
 #[cfg(test)]
 mod tests {
-    use crate::values::ContactLaw;
     use super::*;
+    use crate::values::ContactLaw;
     use crate::values::{Damping, PositionLaw};
 
     /// Every error of `load`, as `line:column: message`.
@@ -1004,7 +1004,9 @@ params:
     #[test]
     fn contact_laws_default_to_bilateral_and_follow_branch_and_branches() {
         assert_eq!(
-            loaded("de: [[1, 1, 1, 1], [0, 1, 0, 2], [0, 0, 0, 1]]").contacts.laws,
+            loaded("de: [[1, 1, 1, 1], [0, 1, 0, 2], [0, 0, 0, 1]]")
+                .contacts
+                .laws,
             [ContactLaw::Bilateral; 2]
         );
         assert_eq!(loaded(CHAIN).contacts.laws, [ContactLaw::Bilateral; 2]);
@@ -1032,7 +1034,10 @@ params:
             errors(&over),
             ["14:19: params.branches.2.contact: unknown field `sticky`, expected `unilateral`"]
         );
-        let over = CHAIN.replace("    2: {", "    2: { contact: { unilateral: { lash: -1e-4 } },");
+        let over = CHAIN.replace(
+            "    2: {",
+            "    2: { contact: { unilateral: { lash: -1e-4 } },",
+        );
         assert_eq!(
             errors(&over),
             ["14:35: the lash is -0.0001; it must be a finite length ≥ 0 (m)"]

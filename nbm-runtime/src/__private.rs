@@ -6,7 +6,8 @@ pub use nbm_core::values;
 pub use crate::contact;
 
 pub use crate::params::{
-    bending, cam, damping_coefficient, finite, non_negative, positive, validate_drive, Bending,
+    bending, cam, damping_coefficient, finite, lash, non_negative, positive, seat, validate_drive,
+    Bending,
 };
 
 #[cfg(feature = "std")]

@@ -11,12 +11,12 @@ use std::vec;
 use std::vec::Vec;
 
 use nalgebra::{DMatrix, DVector, Dyn};
-use nbm_core::ir::{Factor, Force, Inertial, Ir, Param, Term, Var};
+use nbm_core::ir::{ContactStructure, Factor, Force, Inertial, Ir, Param, SwitchKind, Term, Var};
 use nbm_core::values::ResolvedParams;
 use nbm_core::yaml::{self, ParamsState};
 use nbm_core::Layout;
 
-use crate::contact::{self, ContactLaw};
+use crate::contact::{self, ContactLaw, Engagement, Switch};
 use crate::coordinate::Coordinate;
 use crate::drive::{Drive, Torque};
 use crate::load::LoadError;
@@ -42,20 +42,18 @@ pub struct DynamicModel {
     chain: Vec<(f64, f64)>,
     closing: Vec<(f64, f64, f64)>,
     additional: Vec<(f64, f64)>,
+    /// Per cam, the lash of its contact.
+    lash: Vec<f64>,
+    /// Per seat: stiffness, damping coefficient, position.
+    seats: Vec<[f64; 3]>,
     bending_stiffness: DMatrix<f64>,
     bending_damping: DMatrix<f64>,
     cams: Vec<Cam>,
     cam_branches: Vec<usize>,
     contact_laws: Vec<ContactLaw>,
-    /// Per cam, the index in `forces` of its contact element.
-    contacts: Vec<usize>,
+    switches: Vec<Switch>,
     drive: Drive,
-    forces: Vec<Force>,
-    force_terms: Vec<Vec<Term>>,
-    /// Per force, the law of the contact it is the element of.
-    force_laws: Vec<Option<ContactLaw>>,
-    row_forces: Vec<Vec<RowForce>>,
-    row_terms: Vec<Vec<Term>>,
+    tables: ForceTables,
 }
 
 /// What every evaluation needs first: each cam's lift at its station, and the drive torque.
@@ -74,13 +72,27 @@ struct Springs {
 }
 
 /// The IR's forces and rows as the evaluation walks them.
+#[derive(Clone, Debug)]
 struct ForceTables {
     forces: Vec<Force>,
     force_terms: Vec<Vec<Term>>,
-    force_laws: Vec<Option<ContactLaw>>,
+    /// Per force, the unilateral element (index into `switches`) it is the force of.
+    force_switches: Vec<Option<usize>>,
     row_forces: Vec<Vec<RowForce>>,
     row_terms: Vec<Vec<Term>>,
+    /// Per cam, the index in `forces` of its contact element.
     contacts: Vec<usize>,
+    switches: Vec<SwitchTable>,
+}
+
+/// A unilateral element as the evaluation walks it.
+#[derive(Clone, Debug)]
+struct SwitchTable {
+    /// Index into `forces`.
+    force: usize,
+    stiffness: Param,
+    compression: Vec<Term>,
+    rate: Vec<Term>,
 }
 
 /// Every chain of parameters as long as the layout's (the bending stations: see [`inertias`]).
@@ -205,10 +217,7 @@ impl ForceTables {
         let index_of = |force: Force| forces.iter().position(|&f| f == force).unwrap_or(0);
         ForceTables {
             force_terms: forces.iter().map(|&f| ir.force_terms(f)).collect(),
-            force_laws: forces
-                .iter()
-                .map(|&f| ir.contact_of(f).map(|contact| contact.law))
-                .collect(),
+            force_switches: forces.iter().map(|&f| ir.switch_of(f)).collect(),
             row_forces: ir
                 .rows
                 .iter()
@@ -228,6 +237,17 @@ impl ForceTables {
                 .contacts
                 .iter()
                 .map(|contact| index_of(contact.element))
+                .collect(),
+            switches: ir
+                .switches
+                .iter()
+                .enumerate()
+                .map(|(k, switch)| SwitchTable {
+                    force: index_of(switch.element),
+                    stiffness: ir.spring(switch.element).expect("a switch is elastic").0,
+                    compression: ir.compression_terms(k),
+                    rate: ir.compression_rate_terms(k),
+                })
                 .collect(),
             forces,
         }
@@ -261,18 +281,24 @@ impl DynamicModel {
     }
 
     /// Validates the parameters (naming the element, as the generated `new` does) and prepares
-    /// the evaluation; `contacts` has the law of each cam's contact, in cam order.
+    /// the evaluation; `contacts` has the law of each cam's contact and whether its branch is
+    /// seated, in cam order.
     pub fn new(
         layout: Layout,
-        contacts: &[ContactLaw],
+        contacts: &ContactStructure,
         values: &ResolvedParams,
     ) -> Result<DynamicModel, LoadError> {
-        if contacts.len() != layout.cams.len() {
+        let cams = layout.cams.len();
+        if contacts.laws.len() != cams || contacts.seated.len() != cams {
             return Err(LoadError::Structure(format!(
-                "{} contact law(s) for a model with {} cam(s)",
-                contacts.len(),
-                layout.cams.len()
+                "{} contact law(s) and {} seat flag(s) for a model with {cams} cam(s)",
+                contacts.laws.len(),
+                contacts.seated.len(),
             )));
+        }
+        let seated = contacts.seated.iter().filter(|&&s| s).count();
+        if values.seats.len() != seated {
+            return Err(count_error("seats", seated, values.seats.len()));
         }
         let ir = Ir::new(layout, contacts);
         let l = &ir.layout;
@@ -290,17 +316,29 @@ impl DynamicModel {
             additional,
         } = springs(l, values, &inertia)?;
         let mut cams = Vec::new();
-        for (cam, p) in l.cams.iter().zip(&values.cams) {
-            cams.push(params::cam(p, &format!("cam{}", cam.branch))?);
+        let mut lash = Vec::new();
+        for ((cam, p), contact) in l.cams.iter().zip(&values.cams).zip(&ir.contacts) {
+            let element = format!("cam{}", cam.branch);
+            cams.push(params::cam(p, &element)?);
+            lash.push(params::lash(p, contact.law, &element)?);
         }
-        let ForceTables {
-            forces,
-            force_terms,
-            force_laws,
-            row_forces,
-            row_terms,
-            contacts,
-        } = ForceTables::of(&ir);
+        let seats = ir
+            .seats
+            .iter()
+            .zip(&values.seats)
+            .map(|(seat, p)| {
+                let coord = l.mains[seat.main].coord;
+                params::seat(p, inertia[coord], &l.coordinates[coord])
+            })
+            .collect::<Result<_, _>>()?;
+        let switches = ir
+            .switches
+            .iter()
+            .map(|switch| match switch.kind {
+                SwitchKind::Contact => Switch::Contact { cam: switch.cam },
+                SwitchKind::Seat => Switch::Seat { cam: switch.cam },
+            })
+            .collect();
         Ok(DynamicModel {
             inv_inertia: inertia.iter().map(|i| 1.0 / i).collect(),
             inertia,
@@ -308,18 +346,16 @@ impl DynamicModel {
             chain,
             closing,
             additional,
+            lash,
+            seats,
             bending_stiffness,
             bending_damping,
             cams,
             cam_branches: l.cams.iter().map(|cam| cam.branch).collect(),
             contact_laws: ir.contacts.iter().map(|contact| contact.law).collect(),
-            contacts,
+            switches,
             drive: values.motor.drive.clone(),
-            forces,
-            force_terms,
-            force_laws,
-            row_forces,
-            row_terms,
+            tables: ForceTables::of(&ir),
             ir,
         })
     }
@@ -371,34 +407,85 @@ impl DynamicModel {
     /// follower presses on the cam): what its law transmits of the element's force; NaN for an
     /// index out of range.
     pub fn contact_force(&self, cam: usize, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
-        let Some(&force) = self.contacts.get(cam) else {
+        let Some(&force) = self.tables.contacts.get(cam) else {
             return f64::NAN;
         };
-        // A chain element's terms carry no kinematic factor: stiffness or damping times a
-        // displacement or a rate.
+        let k = self.kinematics(0.0, q, qd);
+        let element = self.element_force(&k, q, qd, force);
+        self.transmitted(&k, q, force, element)
+    }
+
+    /// The unilateral elements: each unilateral contact, then its branch's seat, in cam order.
+    pub fn switches(&self) -> &[Switch] {
+        &self.switches
+    }
+
+    /// The state of unilateral element `switch` (an index into [`DynamicModel::switches`]);
+    /// [`Engagement::NAN`] out of range.
+    pub fn engagement(&self, switch: usize, q: &DVector<f64>, qd: &DVector<f64>) -> Engagement {
+        let Some(table) = self.tables.switches.get(switch) else {
+            return Engagement::NAN;
+        };
+        let k = self.kinematics(0.0, q, qd);
+        let (compression, spring) = self.compression(&k, q, switch);
         let none = DVector::zeros(0);
-        let element = self.force_terms[force]
+        Engagement {
+            compression,
+            rate: table
+                .rate
+                .iter()
+                .map(|t| self.coefficient(&k, qd, t) * self.variable(t.var, q, qd, &none))
+                .sum(),
+            spring,
+            force: self.element_force(&k, q, qd, table.force),
+        }
+    }
+
+    /// The compression δ of unilateral element `switch` and its spring's force `c δ`.
+    fn compression(&self, k: &Kinematics, q: &DVector<f64>, switch: usize) -> (f64, f64) {
+        let table = &self.tables.switches[switch];
+        let none = DVector::zeros(0);
+        let compression: f64 = table
+            .compression
             .iter()
-            .map(|t| {
-                let value =
-                    t.param.map_or(1.0, |p| self.param(p)) * Self::variable(t.var, q, qd, &none);
-                if t.negative {
-                    -value
-                } else {
-                    value
-                }
-            })
+            .map(|t| self.coefficient(k, &none, t) * self.variable(t.var, q, &none, &none))
             .sum();
-        self.transmitted(force, element)
+        (compression, self.param(table.stiffness) * compression)
+    }
+
+    /// The element force of `force` (an index into `forces`, not the drive) before any law.
+    fn element_force(
+        &self,
+        k: &Kinematics,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        force: usize,
+    ) -> f64 {
+        let none = DVector::zeros(0);
+        self.tables.force_terms[force]
+            .iter()
+            .map(|t| self.coefficient(k, qd, t) * self.variable(t.var, q, qd, &none))
+            .sum()
     }
 
     /// What force `force` (an index into `forces`) transmits of `element`, its element's own
-    /// force: a contact element's law decides, any other element transmits it all.
-    fn transmitted(&self, force: usize, element: f64) -> f64 {
-        match self.force_laws[force] {
-            Some(law) => contact::transmitted(law, element),
+    /// force: a unilateral element's law decides, any other element transmits it all.
+    fn transmitted(&self, k: &Kinematics, q: &DVector<f64>, force: usize, element: f64) -> f64 {
+        match self.tables.force_switches[force] {
+            Some(switch) => contact::transmitted(self.compression(k, q, switch).1, element),
             None => element,
         }
+    }
+
+    /// The engagement (1 or 0) of every unilateral element.
+    fn gates(&self, k: &Kinematics, q: &DVector<f64>, qd: &DVector<f64>) -> Vec<f64> {
+        (0..self.tables.switches.len())
+            .map(|switch| {
+                let (_, spring) = self.compression(k, q, switch);
+                let force = self.element_force(k, q, qd, self.tables.switches[switch].force);
+                contact::engagement(spring, force)
+            })
+            .collect()
     }
 
     fn param(&self, param: Param) -> f64 {
@@ -415,6 +502,10 @@ impl DynamicModel {
             Param::AdditionalDamping(a) => self.additional[a].1,
             Param::BendingStiffness(a, b) => self.bending_stiffness[(a, b)],
             Param::BendingDamping(a, b) => self.bending_damping[(a, b)],
+            Param::Lash(c) => self.lash[c],
+            Param::SeatStiffness(s) => self.seats[s][0],
+            Param::SeatDamping(s) => self.seats[s][1],
+            Param::SeatPosition(s) => self.seats[s][2],
         }
     }
 
@@ -442,7 +533,7 @@ impl DynamicModel {
         }
     }
 
-    /// A term's coefficient: everything but its variable, with its sign.
+    /// A term's coefficient: everything but its variable and its gate, with its sign.
     fn coefficient(&self, k: &Kinematics, qd: &DVector<f64>, term: &Term) -> f64 {
         let value = term.param.map_or(1.0, |p| self.param(p)) * self.factor(k, qd, term.factor);
         if term.negative {
@@ -452,38 +543,45 @@ impl DynamicModel {
         }
     }
 
-    fn variable(var: Var, q: &DVector<f64>, qd: &DVector<f64>, qdd: &DVector<f64>) -> f64 {
+    /// A term's coefficient in the matrices and the Jacobians: gated by its element's
+    /// engagement.
+    fn gated_coefficient(
+        &self,
+        k: &Kinematics,
+        qd: &DVector<f64>,
+        gates: &[f64],
+        term: &Term,
+    ) -> f64 {
+        let c = self.coefficient(k, qd, term);
+        term.gate.map_or(c, |g| gates[g] * c)
+    }
+
+    fn variable(&self, var: Var, q: &DVector<f64>, qd: &DVector<f64>, qdd: &DVector<f64>) -> f64 {
         match var {
             Var::Acc(i) => qdd[i],
             Var::Vel(i) => qd[i],
             Var::Pos(i) => q[i],
             Var::One => 1.0,
+            Var::Constant(param) => self.param(param),
         }
     }
 
     /// Every element force, in the order of `self.forces`.
     fn force_values(&self, k: &Kinematics, q: &DVector<f64>, qd: &DVector<f64>) -> Vec<f64> {
-        let none = DVector::zeros(0);
-        self.forces
+        self.tables
+            .forces
             .iter()
-            .zip(&self.force_terms)
             .enumerate()
-            .map(|(f, (force, terms))| match force {
+            .map(|(f, force)| match force {
                 Force::Drive => k.drive.value,
-                _ => {
-                    let element = terms
-                        .iter()
-                        .map(|t| self.coefficient(k, qd, t) * Self::variable(t.var, q, qd, &none))
-                        .sum();
-                    self.transmitted(f, element)
-                }
+                _ => self.transmitted(k, q, f, self.element_force(k, q, qd, f)),
             })
             .collect()
     }
 
     /// `Σ ± force` of a row: the residual without its inertial part.
     fn row_force_sum(&self, k: &Kinematics, forces: &[f64], row: usize) -> f64 {
-        self.row_forces[row]
+        self.tables.row_forces[row]
             .iter()
             .map(|u| {
                 let value = forces[u.force] * u.through_cam.map_or(1.0, |c| k.lifts[c].d1);
@@ -555,18 +653,20 @@ impl DynamicModel {
     /// `Mj`, `Mb`, `Mc` and `Feq` at a state; every entry of `out` is written.
     pub fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut MatricesOf<Dyn>) {
         let k = self.kinematics(t, q, qd);
+        let gates = self.gates(&k, q, qd);
         out.mj.fill(0.0);
         out.mb.fill(0.0);
         out.mc.fill(0.0);
         out.feq.fill(0.0);
-        for (i, terms) in self.row_terms.iter().enumerate() {
+        for (i, terms) in self.tables.row_terms.iter().enumerate() {
             for term in terms {
-                let c = self.coefficient(&k, qd, term);
+                let c = self.gated_coefficient(&k, qd, &gates, term);
                 match term.var {
                     Var::Acc(j) => out.mj[(i, j)] += c,
                     Var::Vel(j) => out.mb[(i, j)] += c,
                     Var::Pos(j) => out.mc[(i, j)] += c,
                     Var::One => out.feq[i] -= c,
+                    Var::Constant(param) => out.feq[i] -= c * self.param(param),
                 }
             }
         }
@@ -584,22 +684,25 @@ impl DynamicModel {
         out: &mut JacobiansOf<Dyn>,
     ) {
         let k = self.kinematics(t, q, qd);
+        let gates = self.gates(&k, q, qd);
         out.dr_dq.fill(0.0);
         out.dr_dqd.fill(0.0);
         out.dr_dqdd.fill(0.0);
-        for (i, terms) in self.row_terms.iter().enumerate() {
+        for (i, terms) in self.tables.row_terms.iter().enumerate() {
             for term in terms {
-                let c = self.coefficient(&k, qd, term);
+                let c = self.gated_coefficient(&k, qd, &gates, term);
                 match term.var {
                     Var::Acc(j) => out.dr_dqdd[(i, j)] += c,
                     Var::Vel(j) => out.dr_dqd[(i, j)] += c,
                     Var::Pos(j) => out.dr_dq[(i, j)] += c,
-                    Var::One => {}
+                    Var::One | Var::Constant(_) => {}
                 }
                 let sign = if term.negative { -1.0 } else { 1.0 };
+                let gate = term.gate.map_or(1.0, |g| gates[g]);
                 let scale = sign
+                    * gate
                     * term.param.map_or(1.0, |p| self.param(p))
-                    * Self::variable(term.var, q, qd, qdd);
+                    * self.variable(term.var, q, qd, qdd);
                 match term.factor {
                     Factor::One => {}
                     Factor::Lift(cam) => {
@@ -634,9 +737,15 @@ impl DynamicModel {
             };
             energy += 0.5 * self.inertia[i] * v * v;
         }
-        for &force in &self.forces {
+        for (f, &force) in self.tables.forces.iter().enumerate() {
+            if let Some(switch) = self.tables.force_switches[f] {
+                // A unilateral element stores energy only while compressed.
+                let (compression, spring) = self.compression(&k, q, switch);
+                energy += 0.5 * spring * compression.max(0.0);
+                continue;
+            }
             match force {
-                Force::Drive => {}
+                Force::Drive | Force::Seat(_) => {}
                 Force::Shaft(_) | Force::Chain(_) | Force::Additional(_) => {
                     let (Some((stiffness, _)), Some(ends)) =
                         (self.ir.spring(force), self.ir.ends(force))
@@ -720,6 +829,12 @@ impl System<Dyn> for DynamicModel {
     fn contact_force(&self, cam: usize, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         DynamicModel::contact_force(self, cam, q, qd)
     }
+    fn switches(&self) -> &[Switch] {
+        DynamicModel::switches(self)
+    }
+    fn engagement(&self, k: usize, q: &DVector<f64>, qd: &DVector<f64>) -> Engagement {
+        DynamicModel::engagement(self, k, q, qd)
+    }
 }
 
 #[cfg(test)]
@@ -750,10 +865,13 @@ params:
         let ParamsState::Complete(values) = loaded.params else {
             panic!("{:?}", loaded.params);
         };
-        let error = DynamicModel::new(loaded.layout, &[], &values).unwrap_err();
+        let error =
+            DynamicModel::new(loaded.layout, &ContactStructure::default(), &values).unwrap_err();
         assert_eq!(
             error,
-            LoadError::Structure("0 contact law(s) for a model with 1 cam(s)".to_string())
+            LoadError::Structure(
+                "0 contact law(s) and 0 seat flag(s) for a model with 1 cam(s)".to_string()
+            )
         );
     }
 }

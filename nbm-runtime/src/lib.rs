@@ -31,7 +31,7 @@ pub mod sweep;
 pub mod __private;
 
 pub use beam::{Beam, BeamError, Support, SupportKind};
-pub use contact::ContactLaw;
+pub use contact::{ContactLaw, Engagement, Switch};
 pub use coordinate::Coordinate;
 pub use drive::{Drive, DriveLaw, Torque};
 #[cfg(feature = "std")]

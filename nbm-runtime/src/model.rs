@@ -8,7 +8,7 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SVector, U1};
 
-use crate::contact::ContactLaw;
+use crate::contact::{ContactLaw, Engagement, Switch};
 use crate::coordinate::Coordinate;
 use crate::position::Cam;
 
@@ -172,6 +172,16 @@ pub trait Model<const N: usize> {
         let _ = (cam, q, qd);
         f64::NAN
     }
+    /// The unilateral elements: each unilateral contact, then its branch's seat, in cam order.
+    fn switches(&self) -> &[Switch] {
+        &[]
+    }
+    /// The state of unilateral element `k` (an index into [`Model::switches`]);
+    /// [`Engagement::NAN`] out of range.
+    fn engagement(&self, k: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Engagement {
+        let _ = (k, q, qd);
+        Engagement::NAN
+    }
 }
 
 /// A model in dimension `D`: what integrators, the simulation driver and the analyses use.
@@ -215,6 +225,8 @@ where
     fn cam_branches(&self) -> &[usize];
     fn contact_laws(&self) -> &[ContactLaw];
     fn contact_force(&self, cam: usize, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> f64;
+    fn switches(&self) -> &[Switch];
+    fn engagement(&self, k: usize, q: &OVector<f64, D>, qd: &OVector<f64, D>) -> Engagement;
 }
 
 impl<M: Model<N> + ?Sized, const N: usize> System<Const<N>> for M {
@@ -273,5 +285,11 @@ impl<M: Model<N> + ?Sized, const N: usize> System<Const<N>> for M {
     }
     fn contact_force(&self, cam: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
         Model::contact_force(self, cam, q, qd)
+    }
+    fn switches(&self) -> &[Switch] {
+        Model::switches(self)
+    }
+    fn engagement(&self, k: usize, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Engagement {
+        Model::engagement(self, k, q, qd)
     }
 }

@@ -14,8 +14,10 @@ use nalgebra::{DMatrix, SMatrix};
 
 pub use nbm_core::values::{
     AdditionalParams, BendingStation, CamParams, ClosingParams, Damping, MainParams, MotorParams,
-    Shaft, StationParams,
+    SeatParams, Shaft, StationParams,
 };
+
+use crate::contact::ContactLaw;
 
 /// The bending subsystem of a model with B bending stations.
 pub type BendingParams<const B: usize> = nbm_core::values::BendingParams<[BendingStation; B]>;
@@ -36,6 +38,11 @@ pub enum Problem {
     },
     Profile(ProfileError),
     Beam(BeamError),
+    /// A lash given to a contact whose law has none.
+    LashWithoutLaw {
+        law: ContactLaw,
+        lash: f64,
+    },
 }
 
 /// A parameter that cannot be used, named by the element's coordinate (e.g. "y3", "phi2.1",
@@ -82,6 +89,12 @@ impl fmt::Display for ParamError {
             ),
             Problem::Profile(error) => write!(f, "{element}: {parameter}: {error}"),
             Problem::Beam(error) => write!(f, "{element}: {parameter}: {error}"),
+            Problem::LashWithoutLaw { law, lash } => write!(
+                f,
+                "{element}: {parameter} is {lash}, but a {} contact has no lash (only a \
+                 unilateral one does)",
+                law.as_str()
+            ),
         }
     }
 }
@@ -344,4 +357,28 @@ fn first_bad_pivot(matrix: &DMatrix<f64>) -> Option<usize> {
         }
     }
     None
+}
+
+/// The lash of a cam's contact under `law` (m, "cam.lash"): finite and ≥ 0 for a unilateral
+/// contact, 0 for a bilateral one.
+pub fn lash(params: &CamParams, law: ContactLaw, element: &str) -> Result<f64, ParamError> {
+    let lash = non_negative(params.lash, element, "cam.lash")?;
+    match law {
+        ContactLaw::Unilateral => Ok(lash),
+        ContactLaw::Bilateral if lash == 0.0 => Ok(0.0),
+        ContactLaw::Bilateral => Err(ParamError::new(
+            element,
+            "cam.lash",
+            Problem::LashWithoutLaw { law, lash },
+        )),
+    }
+}
+
+/// A validated seat: stiffness (≥ 0), damping coefficient (ζ on `mass`, the main mass it
+/// stops) and position (finite), for the seat under the main mass `element`.
+pub fn seat(params: &SeatParams, mass: f64, element: &str) -> Result<[f64; 3], ParamError> {
+    let stiffness = non_negative(params.stiffness, element, "seat.stiffness")?;
+    let damping = damping_coefficient(params.damping, stiffness, mass, element, "seat.damping")?;
+    let position = finite(params.position, element, "seat.position")?;
+    Ok([stiffness, damping, position])
 }

@@ -151,6 +151,7 @@ fn cam_validation() {
     let good = CamParams {
         position: degrees(&[('r', 90.0), ('d', 90.0), ('b', 90.0), ('d', 90.0)]),
         phase: 1.0,
+        lash: 0.0,
     };
     let built = cam(&good, "y1").unwrap();
     assert!((built.eval(1.0 + 90f64.to_radians()).value - 0.01).abs() < 1e-17);
@@ -158,6 +159,7 @@ fn cam_validation() {
     let short = CamParams {
         position: degrees(&[('r', 90.0), ('d', 80.0), ('b', 90.0), ('d', 90.0)]),
         phase: 0.0,
+        lash: 0.0,
     };
     let error = cam(&short, "y1").unwrap_err();
     assert_eq!(
@@ -184,6 +186,7 @@ fn cam_validation() {
     let table = CamParams {
         position: PositionLaw::Table(vec![0.0, 1.0]),
         phase: 0.0,
+        lash: 0.0,
     };
     assert_eq!(
         cam(&table, "y4").unwrap_err().problem,

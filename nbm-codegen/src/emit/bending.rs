@@ -57,6 +57,7 @@ impl BendingLoop {
                         ]
                     })
                     .map(|(param, var)| Term {
+                        gate: None,
                         negative: false,
                         param: Some(param),
                         factor: Factor::One,

@@ -6,6 +6,7 @@
 
 use nbm_core::ir::{Ir, Param};
 use nbm_core::layout::Layout;
+use nbm_core::literal::Literal as _;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
@@ -27,6 +28,7 @@ pub fn constructor(ir: &Ir, params_name: &Ident) -> TokenStream {
     let springs = springs(l, &blocks);
     let closing_forces = closing_forces(l, &blocks);
     let cams = cams(l);
+    let contacts = contacts(ir);
 
     quote! {
         /// Validates `params` and builds the model. The error names the element (by its
@@ -41,6 +43,7 @@ pub fn constructor(ir: &Ir, params_name: &Ident) -> TokenStream {
             #springs
             #closing_forces
             #cams
+            #contacts
             ::core::result::Result::Ok(Self {
                 inv_inertia: inertia.map(|i| 1.0 / i),
                 inertia,
@@ -55,6 +58,10 @@ pub fn constructor(ir: &Ir, params_name: &Ident) -> TokenStream {
                 additional_damping,
                 bending_stiffness,
                 bending_damping,
+                lash,
+                seat_stiffness,
+                seat_damping,
+                seat_position,
                 cams,
                 drive: params.motor.drive,
             })
@@ -304,5 +311,37 @@ fn cams(l: &Layout) -> TokenStream {
     quote! {
         #(#cams)*
         let cams = [#(#cam_idents),*];
+    }
+}
+
+/// The lash of every cam's contact, which its law must allow, and every seat's stiffness,
+/// damping (ζ on the mass it stops) and position.
+fn contacts(ir: &Ir) -> TokenStream {
+    let nbm = private();
+    let l = &ir.layout;
+    let lash = ir.contacts.iter().map(|contact| {
+        let (i, name) = (
+            index(contact.cam),
+            format!("cam{}", l.cams[contact.cam].branch),
+        );
+        let law = contact.law.literal();
+        quote! { #nbm::lash(&params.cams[#i], #law, #name)? }
+    });
+    let seat_idents: Vec<_> = (0..ir.seats.len())
+        .map(|s| format_ident!("seat{s}"))
+        .collect();
+    let seats = ir.seats.iter().enumerate().map(|(s, seat)| {
+        let (ident, si, coord) = (&seat_idents[s], index(s), index(l.mains[seat.main].coord));
+        quote! { let #ident = #nbm::seat(&params.seats[#si], inertia[#coord], names[#coord])?; }
+    });
+    let z = index(ir.seats.len());
+    let columns = (0..3).map(|k| {
+        let k = index(k);
+        quote! { [#(#seat_idents[#k]),*] }
+    });
+    quote! {
+        let lash = [#(#lash),*];
+        #(#seats)*
+        let [seat_stiffness, seat_damping, seat_position]: [[f64; #z]; 3] = [#(#columns),*];
     }
 }

@@ -68,6 +68,9 @@ impl Emitter<'_> {
             Force::Closing(i) => Some(l.mains[i].cam),
             _ => None,
         }));
+        for k in 0..self.ir.switches.len() {
+            cams.extend(self.switch_cams(k));
+        }
         let cams = self.cam_bindings(&cams);
         quote! {
             #cams
@@ -94,8 +97,15 @@ impl Emitter<'_> {
     /// nor the bending shaft's when the loop adds it.
     fn potential(&self, force: Force) -> Option<TokenStream> {
         let l = &self.ir.layout;
+        if let Some(k) = self.ir.switch_of(force) {
+            // A unilateral element stores energy only while compressed.
+            let compression = self.terms_value(&self.ir.compression_terms(k));
+            let (stiffness, _) = self.ir.spring(force)?;
+            let stiffness = self.param(stiffness);
+            return Some(quote! {{ let d = #compression; 0.5 * (#stiffness * d) * d.max(0.0) }});
+        }
         match force {
-            Force::Drive => None,
+            Force::Drive | Force::Seat(_) => None,
             Force::Shaft(_) | Force::Chain(_) | Force::Additional(_) => {
                 let (stiffness, _) = self.ir.spring(force)?;
                 let ends = self.ir.ends(force)?;

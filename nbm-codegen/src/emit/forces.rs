@@ -3,8 +3,7 @@
 
 use std::collections::BTreeSet;
 
-use nbm_core::ir::{Force, Row};
-use nbm_core::literal::Literal;
+use nbm_core::ir::{Force, Row, Term};
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
@@ -22,6 +21,7 @@ fn force_ident(force: Force) -> Ident {
         Force::Closing(i) => format_ident!("closing{i}"),
         Force::Additional(a) => format_ident!("additional{a}"),
         Force::Bending(b) => format_ident!("bending{b}"),
+        Force::Seat(s) => format_ident!("seat{s}"),
     }
 }
 
@@ -56,13 +56,23 @@ impl Emitter<'_> {
         cams
     }
 
-    /// The value of an element force other than the drive: the signed sum of its terms, each
-    /// `param * factor * var`, in the IR's order; for a contact element, what its law transmits
-    /// of that.
+    /// The value of an element force other than the drive: the signed sum of its terms (see
+    /// [`Self::terms_value`]); for a unilateral element, what its law transmits of that.
     pub(super) fn force_value(&self, force: Force) -> TokenStream {
-        let terms: Vec<(bool, TokenStream)> = self
-            .ir
-            .force_terms(force)
+        let value = self.terms_value(&self.ir.force_terms(force));
+        match self.ir.switch_of(force) {
+            Some(k) => {
+                let spring = self.switch_spring(k);
+                quote! { ::nbm_runtime::__private::contact::transmitted(#spring, #value) }
+            }
+            None => value,
+        }
+    }
+
+    /// The signed sum of terms, each `param * factor * var`, in the IR's order (the engagement
+    /// that gates a term in the matrices has no part in it).
+    pub(super) fn terms_value(&self, terms: &[Term]) -> TokenStream {
+        let items: Vec<(bool, TokenStream)> = terms
             .iter()
             .map(|t| {
                 (
@@ -75,14 +85,7 @@ impl Emitter<'_> {
                 )
             })
             .collect();
-        let value = signed_sum(&terms);
-        match self.ir.contact_of(force) {
-            Some(contact) => {
-                let law = contact.law.literal();
-                quote! { ::nbm_runtime::__private::contact::transmitted(#law, #value) }
-            }
-            None => value,
-        }
+        signed_sum(&items)
     }
 
     /// One binding per element force the rows use; the drive as `drive`.

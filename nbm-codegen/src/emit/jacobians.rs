@@ -7,7 +7,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::split::{Helpers, Plan};
-use super::terms::{cam, index, product, signed_sum, var};
+use super::terms::{cam, engaged, index, product, signed_sum, var};
 use super::Emitter;
 
 /// Which matrix of `Jacobians` an entry belongs to.
@@ -116,13 +116,18 @@ impl Emitter<'_> {
             Var::Acc(k) => partials.push((Partial::Qdd, k, coefficient)),
             Var::Vel(k) => partials.push((Partial::Qd, k, coefficient)),
             Var::Pos(k) => partials.push((Partial::Q, k, coefficient)),
-            Var::One => {}
+            Var::One | Var::Constant(_) => {}
         }
+        let gate = t.gate.map(|k| {
+            let engaged = engaged(k);
+            quote! { #engaged }
+        });
         let param = t.param.map(|p| self.param(p));
         let var = var(t.var);
         // The term with its kinematic factor replaced by `derivative`.
-        let with =
-            |derivative: TokenStream| product([param.clone(), Some(derivative), var.clone()]);
+        let with = |derivative: TokenStream| {
+            product([gate.clone(), param.clone(), Some(derivative), var.clone()])
+        };
         match t.factor {
             Factor::One => {}
             Factor::Lift(c) => {

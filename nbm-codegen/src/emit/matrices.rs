@@ -7,7 +7,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::split::{Helpers, Plan};
-use super::terms::{index, signed_sum};
+use super::terms::{index, product, signed_sum, var};
 use super::Emitter;
 
 /// The output an entry belongs to, in the order the writes are emitted.
@@ -76,12 +76,17 @@ impl Emitter<'_> {
                 Var::Acc(k) => (Output::Mj, k, t.negative),
                 Var::Vel(k) => (Output::Mb, k, t.negative),
                 Var::Pos(k) => (Output::Mc, k, t.negative),
-                Var::One => (Output::Feq, 0, !t.negative),
+                Var::One | Var::Constant(_) => (Output::Feq, 0, !t.negative),
             };
-            entries
-                .entry((output, col, *row))
-                .or_default()
-                .push((negative, self.coefficient(t)));
+            let value = product([Some(self.coefficient(t)), var(t.var)]);
+            entries.entry((output, col, *row)).or_default().push((
+                negative,
+                if output == Output::Feq {
+                    value
+                } else {
+                    self.coefficient(t)
+                },
+            ));
         }
         let writes = entries.iter().map(|(&(output, col, row), items)| {
             let value = signed_sum(items);

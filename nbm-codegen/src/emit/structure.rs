@@ -11,7 +11,7 @@ use syn::Visibility;
 use super::terms::index;
 
 /// The sizes of the arrays in the structs: N coordinates, S stations, C cams, R main masses,
-/// A additional masses and B bending stations.
+/// A additional masses, B bending stations and Z seats.
 struct Sizes {
     n: Literal,
     s: Literal,
@@ -19,6 +19,7 @@ struct Sizes {
     r: Literal,
     a: Literal,
     b: Literal,
+    z: Literal,
 }
 
 impl Sizes {
@@ -31,13 +32,16 @@ impl Sizes {
             r: index(l.mains.len()),
             a: index(l.additionals.len()),
             b: index(l.bendings.len()),
+            z: index(ir.seats.len()),
         }
     }
 }
 
 /// `<Name>Params`: one record per element, as the user gives them.
 pub fn params_struct(ir: &Ir, vis: &Visibility, name: &Ident, params_name: &Ident) -> TokenStream {
-    let Sizes { s, c, r, a, b, .. } = Sizes::of(ir);
+    let Sizes {
+        s, c, r, a, b, z, ..
+    } = Sizes::of(ir);
     let bending_field = (!ir.layout.bendings.is_empty()).then(|| {
         quote! { pub bending: ::nbm_runtime::params::BendingParams<#b>, }
     });
@@ -54,6 +58,7 @@ pub fn params_struct(ir: &Ir, vis: &Visibility, name: &Ident, params_name: &Iden
             pub cams: [::nbm_runtime::params::CamParams; #c],
             pub mains: [::nbm_runtime::params::MainParams; #r],
             pub additionals: [::nbm_runtime::params::AdditionalParams; #a],
+            pub seats: [::nbm_runtime::params::SeatParams; #z],
             #bending_field
         }
     }
@@ -62,7 +67,15 @@ pub fn params_struct(ir: &Ir, vis: &Visibility, name: &Ident, params_name: &Iden
 /// `<Name>`: the validated parameters and the coefficients `new` precomputes from them.
 pub fn model_struct(ir: &Ir, vis: &Visibility, name: &Ident) -> TokenStream {
     let l = &ir.layout;
-    let Sizes { n, s, c, r, a, b } = Sizes::of(ir);
+    let Sizes {
+        n,
+        s,
+        c,
+        r,
+        a,
+        b,
+        z,
+    } = Sizes::of(ir);
     let model_doc = format!(
         "An n-BM with {} branches and {} degrees of freedom, compiled by `nbm_model!`.\n\n\
          Coordinates: `{}`.",
@@ -87,6 +100,10 @@ pub fn model_struct(ir: &Ir, vis: &Visibility, name: &Ident) -> TokenStream {
             additional_damping: [f64; #a],
             bending_stiffness: [[f64; #b]; #b],
             bending_damping: [[f64; #b]; #b],
+            lash: [f64; #c],
+            seat_stiffness: [f64; #z],
+            seat_damping: [f64; #z],
+            seat_position: [f64; #z],
             cams: [::nbm_runtime::position::Cam; #c],
             drive: ::nbm_runtime::drive::Drive,
         }

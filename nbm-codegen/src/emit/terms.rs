@@ -74,7 +74,7 @@ pub fn drive_binding() -> TokenStream {
     quote! { let drive = self.drive.torque(t, q[0], qd[0]); }
 }
 
-/// `q[k]`, `qd[k]` or `qdd[k]` (nothing for a constant term).
+/// `q[k]`, `qd[k]` or `qdd[k]`, or the parameter of a constant term (nothing for a unit one).
 pub fn var(var: Var) -> Option<TokenStream> {
     match var {
         Var::Acc(k) => {
@@ -90,7 +90,17 @@ pub fn var(var: Var) -> Option<TokenStream> {
             Some(quote! { q[#k] })
         }
         Var::One => None,
+        Var::Constant(param) => {
+            let (field, i) = field(param);
+            let i = index(i);
+            Some(quote! { self.#field[#i] })
+        }
     }
+}
+
+/// `engagedK`: the engagement (1 or 0) of unilateral element K.
+pub fn engaged(switch: usize) -> Ident {
+    format_ident!("engaged{switch}")
 }
 
 /// The model's field holding the parameters of `param`'s kind, one per element, and `param`'s
@@ -110,6 +120,10 @@ pub(super) fn field(param: Param) -> (Ident, usize) {
         Param::AdditionalDamping(a) => ("additional_damping", a),
         Param::BendingStiffness(a, _) => ("bending_stiffness", a),
         Param::BendingDamping(a, _) => ("bending_damping", a),
+        Param::Lash(c) => ("lash", c),
+        Param::SeatStiffness(s) => ("seat_stiffness", s),
+        Param::SeatDamping(s) => ("seat_damping", s),
+        Param::SeatPosition(s) => ("seat_position", s),
     };
     (format_ident!("{name}"), i)
 }
@@ -185,9 +199,14 @@ impl Emitter<'_> {
         }
     }
 
-    /// The coefficient of a term's variable: its parameter times its kinematic factor.
+    /// The coefficient of a term's variable in the matrices and the Jacobians: its element's
+    /// engagement, its parameter and its kinematic factor.
     pub(super) fn coefficient(&self, t: &Term) -> TokenStream {
-        product([t.param.map(|p| self.param(p)), self.factor(t.factor)])
+        let gate = t.gate.map(|k| {
+            let engaged = engaged(k);
+            quote! { #engaged }
+        });
+        product([gate, t.param.map(|p| self.param(p)), self.factor(t.factor)])
     }
 
     /// Bindings `camK` for the cams in `cams`: each position function evaluated once per call.
@@ -199,22 +218,36 @@ impl Emitter<'_> {
         quote! { #(#bindings)* }
     }
 
-    /// The bindings the kinematic factors of `terms` need: their cams, then the drive.
+    /// The bindings the coefficients of `terms` need: their cams, the drive, then the
+    /// engagement of the unilateral elements that gate them.
     pub(super) fn factor_bindings<'t>(
         &self,
         terms: impl IntoIterator<Item = &'t Term>,
     ) -> TokenStream {
         let mut cams = BTreeSet::new();
         let mut drive = false;
+        let mut gates = BTreeSet::new();
         for t in terms {
             cams.extend(factor_cam(t.factor));
             drive |= t.factor == Factor::Drive;
+            gates.extend(t.gate);
+        }
+        for &k in &gates {
+            cams.extend(self.switch_cams(k));
         }
         let cams = self.cam_bindings(&cams);
         let drive = drive.then(drive_binding);
+        let gates = gates.iter().map(|&k| {
+            let (spring, force) = self.switch_forces(k);
+            let engaged = engaged(k);
+            quote! {
+                let #engaged = ::nbm_runtime::__private::contact::engagement(#spring, #force);
+            }
+        });
         quote! {
             #cams
             #drive
+            #(#gates)*
         }
     }
 

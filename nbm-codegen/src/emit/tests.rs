@@ -1,7 +1,6 @@
 //! The shapes the emitter relies on for compile time: the bending loop and the split.
 
-use nbm_core::ir::{Ir, Param};
-use nbm_core::values::ContactLaw;
+use nbm_core::ir::{ContactStructure, Ir, Param};
 
 use super::bending::{BendingLoop, BENDING_LOOP_MIN};
 use super::Emitter;
@@ -18,8 +17,8 @@ fn typical(n: usize, bending: bool) -> Ir {
         de.push(row(0));
     }
     let layout = nbm_core::validate::validate(&de, None).expect("valid descriptor");
-    let laws = vec![ContactLaw::Bilateral; layout.cams.len()];
-    Ir::new(layout, &laws)
+    let contacts = ContactStructure::bilateral(layout.cams.len());
+    Ir::new(layout, &contacts)
 }
 
 #[test]

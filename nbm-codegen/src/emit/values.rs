@@ -33,6 +33,7 @@ pub fn from_values(ir: &Ir, name: &Ident, params_name: &Ident) -> TokenStream {
                         cams: nbm::array(&values.cams)?,
                         mains: nbm::array(&values.mains)?,
                         additionals: nbm::array(&values.additionals)?,
+                        seats: nbm::array(&values.seats)?,
                         #bending
                     })
                 }
@@ -72,6 +73,7 @@ pub fn default_impl(ir: &Ir, params_name: &Ident, values: &ResolvedParams) -> To
     let cams = values.cams.iter().map(Literal::literal);
     let mains = values.mains.iter().map(Literal::literal);
     let additionals = values.additionals.iter().map(Literal::literal);
+    let seats = values.seats.iter().map(Literal::literal);
     let bending = values
         .bending
         .as_ref()
@@ -94,6 +96,7 @@ pub fn default_impl(ir: &Ir, params_name: &Ident, values: &ResolvedParams) -> To
                     cams: [#(#cams),*],
                     mains: [#(#mains),*],
                     additionals: [#(#additionals),*],
+                    seats: [#(#seats),*],
                     #bending
                 }
             }

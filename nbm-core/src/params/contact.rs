@@ -115,7 +115,11 @@ impl<'a> Resolver<'a> {
     /// A seat given in an entry of a `main` list other than the last: it would apply to a main
     /// mass that is no branch's last.
     pub(super) fn check_seats(&mut self) {
-        let default = self.spec.branch.as_ref().map(|b| (b, join(&[], &["branch"])));
+        let default = self
+            .spec
+            .branch
+            .as_ref()
+            .map(|b| (b, join(&[], &["branch"])));
         let overrides = self
             .spec
             .branches

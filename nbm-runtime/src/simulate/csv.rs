@@ -6,6 +6,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
 use super::{normalized_perturbation, perturbation, Simulation};
+use crate::contact::Switch;
 use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
@@ -14,20 +15,30 @@ impl<D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'_, D, M, I>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    /// One row per sample: `angle_deg,t`, every coordinate, every rate (`<name>_dot`), and
-    /// `F<j>`, the contact force of each branch with a cam (N). Values in full precision.
+    /// One row per sample: `angle_deg,t`, every coordinate, every rate (`<name>_dot`), `F<j>`,
+    /// the force each branch's cam transmits (N), then `gap<j>` for each unilateral contact and
+    /// `seat_gap<j>` for each seat, the separation (m, 0 in contact). Values in full precision.
     pub fn write_states_csv(&self, mut out: impl Write) -> io::Result<()> {
         let names: Vec<&str> = self.coordinates().iter().map(|c| c.name.as_str()).collect();
         let mut header = vec!["angle_deg".to_string(), "t".to_string()];
         header.extend(names.iter().map(|n| n.to_string()));
         header.extend(names.iter().map(|n| format!("{n}_dot")));
-        header.extend(self.model().cam_branches().iter().map(|j| format!("F{j}")));
+        let branches = self.model().cam_branches();
+        header.extend(branches.iter().map(|j| format!("F{j}")));
+        header.extend(self.model().switches().iter().map(|switch| {
+            let j = branches.get(switch.cam()).copied().unwrap_or(0);
+            match switch {
+                Switch::Contact { .. } => format!("gap{j}"),
+                Switch::Seat { .. } => format!("seat_gap{j}"),
+            }
+        }));
         writeln!(out, "{}", header.join(","))?;
         for sample in self.samples() {
             let mut row = vec![sample.angle.to_degrees(), sample.t];
             row.extend(sample.q.iter());
             row.extend(sample.qd.iter());
             row.extend(&sample.contact_forces);
+            row.extend(&sample.gaps);
             write_row(&mut out, &row)?;
         }
         out.flush()

@@ -44,7 +44,7 @@ use core::fmt;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector};
 
-use crate::contact::{self, Surface};
+use crate::contact::{ContactLaw, Switch};
 use crate::coordinate::Kind;
 use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
@@ -207,31 +207,33 @@ where
 /// A function of the state whose sign changes the driver locates.
 #[derive(Clone, Copy, Debug)]
 enum Watched {
-    /// The contact force of a cam, reported both ways (see [`EventSource::Contact`]).
+    /// The contact force of a bilateral cam, reported both ways (see [`EventSource::Contact`]).
     ContactForce { cam: usize },
-    /// A switching surface of the contact law of a cam.
-    LawSurface(Surface),
+    /// The engagement margin of unilateral element `k` (see [`EventSource::Unilateral`]).
+    Switch { k: usize },
     /// The user event at this index.
     User { index: usize },
 }
 
-/// The functions every run of `model` watches: each cam's contact force, then the switching
-/// surfaces of each cam's contact law. This is where a contact law's switches become events.
+/// The functions every run of `model` watches: the contact force of each bilateral cam, then
+/// the engagement of each unilateral element. This is where the unilateral elements' switches
+/// become events.
 fn built_in_watches<D: Dim, M: System<D> + ?Sized>(model: &M) -> Vec<Watched>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let cams = 0..model.cams().len();
     let law = |cam| model.contact_laws().get(cam).copied().unwrap_or_default();
-    cams.clone()
+    (0..model.cams().len())
+        .filter(|&cam| law(cam) == ContactLaw::Bilateral)
         .map(|cam| Watched::ContactForce { cam })
-        .chain(cams.flat_map(|cam| {
-            contact::surfaces(law(cam))
-                .iter()
-                .map(|&surface| Watched::LawSurface(surface))
-        }))
+        .chain((0..model.switches().len()).map(|k| Watched::Switch { k }))
         .collect()
 }
+
+/// The shortest interval between two restarts at switches of one unilateral element, as a
+/// fraction of a revolution at the motor's speed then. Switches closer than this (a follower
+/// chattering on its cam) are recorded but stepped over, so that a run cannot stall on them.
+const CHATTER_FLOOR: f64 = 1e-6;
 
 /// A sign change located in a step, with what the driver does there.
 #[derive(Clone, Copy, Debug)]
@@ -245,9 +247,13 @@ struct Located {
 /// What crossed zero.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EventSource {
-    /// The contact force of the cam of `branch` (built in, both directions): falling, the
-    /// follower leaves the cam; rising, it comes back.
+    /// The contact force of the bilateral cam of `branch` (built in, both directions): falling,
+    /// the follower would leave the cam; rising, it would come back.
     Contact { branch: usize },
+    /// A unilateral element of `branch` engaging (rising: the follower lands on its cam, the
+    /// valve on its seat) or releasing (falling: it lifts off). The driver restarts the
+    /// integrator there.
+    Unilateral { branch: usize, element: Switch },
     /// The user event at this index, in the order they were added.
     User { index: usize },
 }
@@ -261,12 +267,23 @@ pub struct Crossing {
     pub t: f64,
     /// The motor angle φ0 at `t` (rad).
     pub angle: f64,
+    /// For a unilateral element, the rate δ̇ of its compression then (m/s, positive closing in:
+    /// the landing velocity); NaN for other sources.
+    pub rate: f64,
+    /// For a unilateral element, whether the driver stepped over the switch instead of
+    /// restarting at it, because it came too soon after the last one (chattering).
+    pub chatter: bool,
 }
 
 impl Crossing {
     /// Whether this is a follower leaving its cam.
     pub fn is_contact_loss(&self) -> bool {
-        matches!(self.source, EventSource::Contact { .. }) && self.direction == Direction::Falling
+        let from_cam = match self.source {
+            EventSource::Contact { .. } => true,
+            EventSource::Unilateral { element, .. } => matches!(element, Switch::Contact { .. }),
+            EventSource::User { .. } => false,
+        };
+        from_cam && self.direction == Direction::Falling
     }
 }
 
@@ -284,6 +301,9 @@ where
     pub qd: OVector<f64, D>,
     /// The contact force of each cam (N), in the order of `System::cams`.
     pub contact_forces: Vec<f64>,
+    /// The gap of each unilateral element (m, 0 while compressed), in the order of
+    /// `System::switches`.
+    pub gaps: Vec<f64>,
 }
 
 /// How a run ended.
@@ -384,8 +404,8 @@ where
     options: SimulationOptions,
     coordinates: Vec<NamedCoordinate>,
     events: Vec<Event<'a, D>>,
-    /// The functions whose sign changes are located: each cam's contact force, each cam's
-    /// contact law's switching surfaces, then the user events.
+    /// The functions whose sign changes are located: the bilateral cams' contact forces, the
+    /// unilateral elements' engagement, then the user events.
     watched: Vec<Watched>,
     /// The watched functions at `state`.
     values: Vec<f64>,
@@ -393,6 +413,8 @@ where
     next_values: Vec<f64>,
     samples: Vec<Sample<D>>,
     crossings: Vec<Crossing>,
+    /// Per unilateral element, the time of the last restart at one of its switches.
+    last_restart: Vec<f64>,
     /// φ0 at the start: sample k is taken at `angle0 + 2π k / S`.
     angle0: f64,
     /// Revolution boundaries passed so far.
@@ -461,6 +483,7 @@ where
             next_values: Vec::new(),
             samples: Vec::new(),
             crossings: Vec::new(),
+            last_restart: alloc::vec![f64::NEG_INFINITY; model.switches().len()],
             revolutions: 0,
             last_repetition: None,
             finish: None,
@@ -656,7 +679,7 @@ where
     ) -> f64 {
         match watched {
             Watched::ContactForce { cam } => self.model.contact_force(cam, q, qd),
-            Watched::LawSurface(surface) => match surface {},
+            Watched::Switch { k } => self.model.engagement(k, q, qd).margin(),
             Watched::User { index } => (self.events[index].function)(t, q, qd),
         }
     }
@@ -672,7 +695,22 @@ where
                 Direction::Either,
                 EventAction::Record,
             ),
-            Watched::LawSurface(surface) => match surface {},
+            Watched::Switch { k } => {
+                let element = self.model.switches()[k];
+                (
+                    EventSource::Unilateral {
+                        branch: self
+                            .model
+                            .cam_branches()
+                            .get(element.cam())
+                            .copied()
+                            .unwrap_or(0),
+                        element,
+                    },
+                    Direction::Either,
+                    EventAction::Switch,
+                )
+            }
             Watched::User { index } => (
                 EventSource::User { index },
                 self.events[index].direction,
@@ -690,6 +728,9 @@ where
             qd: state.qd.clone(),
             contact_forces: (0..cams)
                 .map(|cam| self.model.contact_force(cam, &state.q, &state.qd))
+                .collect(),
+            gaps: (0..self.model.switches().len())
+                .map(|k| self.model.engagement(k, &state.q, &state.qd).gap())
                 .collect(),
         }
     }
@@ -716,6 +757,7 @@ where
     fn after_step(&mut self, t0: f64, phi0_start: f64, values: Vec<f64>) -> Option<Finish> {
         let t1 = self.state.t;
         let mut located = self.step_crossings(t0, &values);
+        self.floor_chatter(&mut located);
         // The step's dense output holds up to the first stop or switch, no further.
         let cut = located
             .iter()
@@ -777,7 +819,7 @@ where
                     let t = l.crossing.t;
                     Some((t, Finish::Stopped { event: index, t }))
                 }
-                Watched::ContactForce { .. } | Watched::LawSurface(_) => None,
+                Watched::ContactForce { .. } | Watched::Switch { .. } => None,
             }
         });
         let finish = finish.or(stop);
@@ -828,10 +870,12 @@ where
             let Some(t) = roots::sign_change(value_at, (t0, before), (self.state.t, after)) else {
                 continue;
             };
-            let angle = self
-                .integrator
-                .dense(t)
-                .map_or(self.state.q[0], |(q, _)| q[0]);
+            let at = self.integrator.dense(t);
+            let angle = at.as_ref().map_or(self.state.q[0], |(q, _)| q[0]);
+            let rate = match (watched, &at) {
+                (Watched::Switch { k }, Some((q, qd))) => self.model.engagement(k, q, qd).rate,
+                _ => f64::NAN,
+            };
             found.push(Located {
                 watch,
                 action,
@@ -840,11 +884,30 @@ where
                     direction,
                     t,
                     angle,
+                    rate,
+                    chatter: false,
                 },
             });
         }
         found.sort_by(|a, b| a.crossing.t.total_cmp(&b.crossing.t));
         found
+    }
+
+    /// Switches of a unilateral element that come within [`CHATTER_FLOOR`] of its last restart
+    /// are recorded but not restarted at.
+    fn floor_chatter(&mut self, located: &mut [Located]) {
+        let floor = CHATTER_FLOOR * TAU / self.state.qd[0].abs();
+        for l in located.iter_mut() {
+            let Watched::Switch { k } = self.watched[l.watch] else {
+                continue;
+            };
+            if l.crossing.t - self.last_restart[k] < floor {
+                l.action = EventAction::Record;
+                l.crossing.chatter = true;
+            } else {
+                self.last_restart[k] = l.crossing.t;
+            }
+        }
     }
 
     /// After a revolution boundary of a steady-state run: whether the run ends here.
