@@ -57,3 +57,28 @@ fn table1_d() {
 fn table1_e() {
     check("table1_e", "TableE", "[[1, 1, 1], [0, 2, 1], [0, 0, 1]]");
 }
+
+/// Table 1 (e)'s branches with unilateral contacts, a lash on branch 2 and a seat under branch
+/// 1's valve: the laws and their engagement in every method.
+#[test]
+fn unilateral_with_lash_and_seat() {
+    let yaml = "\
+de: [[1, 1, 1], [0, 2, 1], [0, 0, 1]]
+params:
+  motor: { inertia: 1.0, drive: { constant: 0.0 } }
+  branch:
+    shaft: { inertia: 1.0e-3, stiffness: 1.0e5 }
+    cam: { linear: { ratio: 0.01 } }
+    main: { mass: 0.1, stiffness: 1.0e7, b: 10.0, closing: { stiffness: 1.0e4, force: 100.0 } }
+    additional: { mass: 0.05, stiffness: 1.0e6 }
+    contact: unilateral
+  branches:
+    1:
+      main:
+        - { mass: 0.1 }
+        - { mass: 0.2, seat: { stiffness: 1.0e8, zeta: 0.2, position: 0.0 } }
+    2: { contact: { unilateral: { lash: 2.0e-4 } } }
+";
+    let code = nbm_codegen::generated_code("Unilateral", yaml).expect("the descriptor is valid");
+    insta::assert_snapshot!("unilateral_with_lash_and_seat", code);
+}

@@ -268,8 +268,8 @@ pub struct Crossing {
     /// The motor angle φ0 at `t` (rad).
     pub angle: f64,
     /// For a unilateral element, the rate δ̇ of its compression then (m/s, positive closing in:
-    /// the landing velocity); NaN for other sources.
-    pub rate: f64,
+    /// the landing velocity).
+    pub rate: Option<f64>,
     /// For a unilateral element, whether the driver stepped over the switch instead of
     /// restarting at it, because it came too soon after the last one (chattering).
     pub chatter: bool,
@@ -873,8 +873,10 @@ where
             let at = self.integrator.dense(t);
             let angle = at.as_ref().map_or(self.state.q[0], |(q, _)| q[0]);
             let rate = match (watched, &at) {
-                (Watched::Switch { k }, Some((q, qd))) => self.model.engagement(k, q, qd).rate,
-                _ => f64::NAN,
+                (Watched::Switch { k }, Some((q, qd))) => {
+                    Some(self.model.engagement(k, q, qd).rate)
+                }
+                _ => None,
             };
             found.push(Located {
                 watch,
