@@ -124,7 +124,7 @@ pub fn lower_yaml(source: &str) -> Result<Lowered, Vec<SourceError>> {
     Ok(Lowered {
         ir: Ir::new(loaded.layout, &loaded.contacts),
         params: match loaded.params {
-            ParamsState::Complete(params) => Some(params),
+            ParamsState::Complete(params) => Some(*params),
             ParamsState::Absent | ParamsState::Incomplete(_) => None,
         },
         file: None,

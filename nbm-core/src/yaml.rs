@@ -41,7 +41,8 @@ pub enum ParamsState {
     Absent,
     /// Some values are not given (each error names one); they may be supplied at run time.
     Incomplete(Vec<SourceError>),
-    Complete(ResolvedParams),
+    /// Boxed: every record of the model, next to variants of a few words.
+    Complete(Box<ResolvedParams>),
 }
 
 /// A loaded, valid descriptor.
@@ -110,7 +111,7 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
     });
     let state = match (&params, &layout) {
         (Some(spec), Some(layout)) => match resolve(spec, layout) {
-            Ok(resolved) => ParamsState::Complete(resolved),
+            Ok(resolved) => ParamsState::Complete(Box::new(resolved)),
             Err(ResolveError { missing, invalid }) => {
                 errors.extend(invalid.iter().map(|e| at_site(src, e, PARAMS_KEY)));
                 let missing = missing.iter().map(|e| at_site(src, e, PARAMS_KEY));
@@ -151,7 +152,7 @@ pub fn load_params(src: &str, layout: &Layout) -> Result<ResolvedParams, Vec<Sou
         return Err(vec![at_site(src, &error, PARAMS_KEY)]);
     }
     match loaded.params {
-        ParamsState::Complete(params) => Ok(params),
+        ParamsState::Complete(params) => Ok(*params),
         ParamsState::Incomplete(missing) => Err(missing),
         ParamsState::Absent => Err(vec![SourceError {
             line: 1,
@@ -673,7 +674,7 @@ mod tests {
 
     fn complete(src: &str) -> ResolvedParams {
         match loaded(src).params {
-            ParamsState::Complete(params) => params,
+            ParamsState::Complete(params) => *params,
             other => panic!("{other:?}"),
         }
     }

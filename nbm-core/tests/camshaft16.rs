@@ -115,7 +115,7 @@ fn camshaft16_has_65_dof_and_complete_params() {
     assert_eq!((*length, *ei, supports.len()), (1.8, 8350.0, 2));
 
     // The same file gives the same values when read for a known layout.
-    assert_eq!(load_params(CAMSHAFT16, &loaded.layout), Ok(params));
+    assert_eq!(load_params(CAMSHAFT16, &loaded.layout), Ok(*params));
 }
 
 #[test]
