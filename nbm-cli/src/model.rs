@@ -5,7 +5,7 @@ use std::fs;
 
 use nbm_core::yaml::SourceError;
 use nbm_runtime::simulate::Duration;
-use nbm_runtime::{DynamicModel, LoadError};
+use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
 
 use crate::Failure;
 
@@ -14,10 +14,17 @@ pub fn read(path: &str) -> Result<String, Failure> {
     fs::read_to_string(path).map_err(|e| Failure::Usage(format!("cannot read {path}: {e}")))
 }
 
-/// The whole model (every parameter given) of the descriptor at `path`.
-pub fn load(path: &str) -> Result<DynamicModel, Failure> {
-    DynamicModel::from_yaml(&read(path)?).map_err(|e| load_error(path, e))
+/// The whole model (every parameter given) of the descriptor at `path`, every contact under
+/// `contact` when given (`--contact`).
+pub fn load(path: &str, contact: Option<ContactLaw>) -> Result<DynamicModel, Failure> {
+    DynamicModel::from_yaml_with_law(&read(path)?, contact).map_err(|e| load_error(path, e))
 }
+
+/// The help of `--contact`, the same for every command that runs a model.
+pub const CONTACT_DOC: &str =
+    "Overrides the contact law of every branch with a cam: bilateral (the \
+                           follower is held on its cam) or unilateral (it lifts off, flies and \
+                           lands; docs/model.md, \"Contact\")";
 
 /// A descriptor's errors with the file in front of each position.
 pub fn load_error(path: &str, error: LoadError) -> Failure {

@@ -13,14 +13,14 @@ use nbm_runtime::simulate::{
     degrees_in_revolution, rigid_rotation, Crossing, Duration, EventSource, Finish, Simulation,
     SimulationOptions,
 };
-use nbm_runtime::{DynamicModel, System};
+use nbm_runtime::{ContactLaw, DynamicModel, System};
 
 use crate::{figures, model, values, Failure};
 
 pub const USAGE: &str = "\
 nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha|rk4]
                     [--rtol X] [--atol X] [--step H] [--rho-inf P] [--samples-per-rev S] [--plot]
-                    --out DIR";
+                    [--contact bilateral|unilateral] --out DIR";
 
 /// Runs the model from the rigid rotation at R rpm and writes the states and perturbations.
 ///
@@ -70,6 +70,8 @@ pub struct Args {
     /// angle)
     #[arg(long)]
     plot: bool,
+    #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]
+    contact: Option<ContactLaw>,
     /// The folder for states.csv, perturbations.csv and the figures, made if missing
     #[arg(long, value_name = "DIR")]
     out: String,
@@ -88,6 +90,7 @@ enum MethodName {
 /// What the user asked for, checked.
 struct Request {
     model_path: String,
+    contact: Option<ContactLaw>,
     rpm: f64,
     duration: Duration,
     method: Method,
@@ -123,7 +126,10 @@ impl Method {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let request = request(args)?;
-    let model = model::at_rpm(&model::load(&request.model_path)?, request.rpm);
+    let model = model::at_rpm(
+        &model::load(&request.model_path, request.contact)?,
+        request.rpm,
+    );
     fs::create_dir_all(&request.out)
         .map_err(|e| format!("cannot create the output folder {}: {e}", request.out))?;
     let dim = model.dim();
@@ -179,6 +185,7 @@ fn request(args: Args) -> Result<Request, Failure> {
     };
     Ok(Request {
         model_path: args.model,
+        contact: args.contact,
         rpm: args.rpm,
         duration: model::duration(args.revs, args.steady),
         method,

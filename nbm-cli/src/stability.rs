@@ -4,13 +4,15 @@ use nbm_runtime::analysis::{floquet, modulus, AnalysisError, FloquetOptions, Sta
 use nbm_runtime::nalgebra::Complex;
 use nbm_runtime::simulate::degrees_in_revolution;
 
+use nbm_runtime::ContactLaw;
+
 use crate::{model, values, Failure};
 
 /// How many multipliers are listed.
 const LISTED: usize = 6;
 
 pub const USAGE: &str =
-    "nbm stability MODEL.yaml --rpm R [--rtol X] [--steady-tol X] [--max-revs K]";
+    "nbm stability MODEL.yaml --rpm R [--rtol X] [--steady-tol X] [--max-revs K] [--contact LAW]";
 
 /// Prints the Floquet multipliers of the steady motion at a speed.
 ///
@@ -42,6 +44,8 @@ pub struct Args {
           allow_negative_numbers = true,
           default_value_t = FloquetOptions::default().max_revolutions)]
     max_revolutions: usize,
+    #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]
+    contact: Option<ContactLaw>,
 }
 
 /// A tolerance as the help shows its default: `1e-8`, not `0.00000001`.
@@ -56,6 +60,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         rtol,
         steady_tolerance,
         max_revolutions,
+        contact,
     } = args;
     let options = FloquetOptions {
         rtol,
@@ -63,7 +68,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         max_revolutions,
         ..Default::default()
     };
-    let model = model::at_rpm(&model::load(&path)?, rpm);
+    let model = model::at_rpm(&model::load(&path, contact)?, rpm);
     let result = floquet(&model, model::rad_per_s(rpm), options).map_err(|e| {
         let hint = match &e {
             AnalysisError::NotSteady { .. } => {

@@ -8,7 +8,7 @@ use std::path::Path;
 use nbm_core::yaml::{with_param, OverrideError};
 use nbm_runtime::simulate::{Duration, Finish};
 use nbm_runtime::sweep::{parameter_sweep, speed_sweep, Sweep, SweepOptions, SweepRow};
-use nbm_runtime::{DynamicModel, LoadError};
+use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
 
 use crate::{figures, model, values, Failure};
 
@@ -17,7 +17,8 @@ const MAX_VARIANTS: usize = 100_000;
 
 pub const USAGE: &str = "\
 nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
-                 [--revs K | --steady] [--threads T] --out DIR";
+                 [--revs K | --steady] [--threads T] [--contact bilateral|unilateral]
+                 --out DIR";
 
 /// Runs the model at every speed of a range, or at one speed for every value of a parameter, in
 /// parallel.
@@ -53,6 +54,8 @@ pub struct Args {
     #[arg(long, value_name = "T", value_parser = values::at_least(1),
           allow_negative_numbers = true)]
     threads: Option<usize>,
+    #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]
+    contact: Option<ContactLaw>,
     /// The folder for sweep.csv and resonance.svg, made if missing
     #[arg(long, value_name = "DIR")]
     out: String,
@@ -86,11 +89,13 @@ pub fn run(args: Args) -> Result<(), Failure> {
         revs,
         steady,
         threads,
+        contact,
         out,
     } = args;
     let duration = model::duration(revs, steady);
     let text = model::read(&path)?;
-    let model = DynamicModel::from_yaml(&text).map_err(|e| model::load_error(&path, e))?;
+    let model = DynamicModel::from_yaml_with_law(&text, contact)
+        .map_err(|e| model::load_error(&path, e))?;
     let rpm = match (&param, &rpms[..]) {
         (Some(_), &[rpm]) => Some(rpm),
         (Some(_), _) => {
@@ -152,7 +157,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     );
     // A value the override or the descriptor's rules refuse is a failed row, not a failed sweep.
     let variant = |value: f64| -> Result<DynamicModel, VariantModelError> {
-        let variant = DynamicModel::from_yaml(&with_param(&text, &key, value)?)?;
+        let variant = DynamicModel::from_yaml_with_law(&with_param(&text, &key, value)?, contact)?;
         Ok(model::at_rpm(&variant, rpm))
     };
     let sweep = parameter_sweep(&key, &values, variant, rpm, &options)

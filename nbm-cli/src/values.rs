@@ -1,6 +1,8 @@
 //! The checks of option values, run by clap as it parses: each message says what the value
 //! must be, and clap puts the option and the value in front of it.
 
+use nbm_runtime::ContactLaw;
+
 fn number(text: &str) -> Result<f64, String> {
     text.parse().map_err(|_| "not a number".to_string())
 }
@@ -38,4 +40,15 @@ pub fn at_least(min: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + 
             .filter(|&count| count >= min)
             .ok_or_else(|| format!("must be at least {min}"))
     }
+}
+
+/// A contact law by its name.
+pub fn contact_law(text: &str) -> Result<ContactLaw, String> {
+    ContactLaw::ALL
+        .into_iter()
+        .find(|law| law.as_str() == text)
+        .ok_or_else(|| {
+            let names: Vec<&str> = ContactLaw::ALL.iter().map(|law| law.as_str()).collect();
+            format!("not a contact law (the laws are: {})", names.join(", "))
+        })
 }

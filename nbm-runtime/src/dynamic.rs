@@ -259,9 +259,24 @@ impl DynamicModel {
     /// macro, as values: line and column in the YAML and the rule broken, or the element whose
     /// parameter cannot be used.
     pub fn from_yaml(source: &str) -> Result<DynamicModel, LoadError> {
+        Self::from_yaml_with_law(source, None)
+    }
+
+    /// [`DynamicModel::from_yaml`] with every cam's contact under `law` instead of the
+    /// descriptor's, when given (a bilateral contact then has no lash).
+    pub fn from_yaml_with_law(
+        source: &str,
+        law: Option<ContactLaw>,
+    ) -> Result<DynamicModel, LoadError> {
         let loaded = yaml::load(source).map_err(LoadError::Source)?;
+        let contacts = law.map_or(loaded.contacts.clone(), |law| loaded.contacts.with_law(law));
         match loaded.params {
-            ParamsState::Complete(values) => Self::new(loaded.layout, &loaded.contacts, &values),
+            ParamsState::Complete(mut values) => {
+                if law == Some(ContactLaw::Bilateral) {
+                    values.cams.iter_mut().for_each(|cam| cam.lash = 0.0);
+                }
+                Self::new(loaded.layout, &contacts, &values)
+            }
             ParamsState::Incomplete(missing) => Err(LoadError::Source(missing)),
             ParamsState::Absent => Err(LoadError::Structure(
                 "the descriptor has no `params`: a DynamicModel needs every parameter (or use \

@@ -32,6 +32,7 @@
 mod coordinates;
 #[cfg(feature = "std")]
 mod csv;
+mod impacts;
 mod roots;
 mod summary;
 
@@ -50,6 +51,7 @@ use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
 pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, NamedCoordinate};
+pub use impacts::{ContactSummary, Impact, SeatSummary, Separation};
 pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation};
 
 /// How long to run.
@@ -275,6 +277,18 @@ pub struct Crossing {
     pub chatter: bool,
 }
 
+impl EventSource {
+    /// The branch of a built-in event.
+    pub fn branch(&self) -> Option<usize> {
+        match *self {
+            EventSource::Contact { branch } | EventSource::Unilateral { branch, .. } => {
+                Some(branch)
+            }
+            EventSource::User { .. } => None,
+        }
+    }
+}
+
 impl Crossing {
     /// Whether this is a follower leaving its cam.
     pub fn is_contact_loss(&self) -> bool {
@@ -415,6 +429,9 @@ where
     crossings: Vec<Crossing>,
     /// Per unilateral element, the time of the last restart at one of its switches.
     last_restart: Vec<f64>,
+    impacts: Vec<Impact>,
+    /// Per unilateral element, its impact still in progress (index into `impacts`).
+    open_impacts: Vec<Option<usize>>,
     /// φ0 at the start: sample k is taken at `angle0 + 2π k / S`.
     angle0: f64,
     /// Revolution boundaries passed so far.
@@ -484,6 +501,8 @@ where
             samples: Vec::new(),
             crossings: Vec::new(),
             last_restart: alloc::vec![f64::NEG_INFINITY; model.switches().len()],
+            impacts: Vec::new(),
+            open_impacts: alloc::vec![None; model.switches().len()],
             revolutions: 0,
             last_repetition: None,
             finish: None,
@@ -842,8 +861,9 @@ where
                 self.values[l.watch] = 0.0;
             }
         }
-        self.crossings
-            .extend(located.into_iter().map(|l| l.crossing));
+        let crossings: Vec<Crossing> = located.into_iter().map(|l| l.crossing).collect();
+        self.track_impacts(&crossings);
+        self.crossings.extend(crossings);
         finish.map(|(_, finish)| finish)
     }
 

@@ -9,8 +9,8 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
 use super::{
-    degrees_in_revolution, normalized_perturbation, perturbation, Crossing, EventSource,
-    NamedCoordinate, Sample, Simulation,
+    degrees_in_revolution, normalized_perturbation, perturbation, ContactSummary, Crossing,
+    NamedCoordinate, Sample, SeatSummary, Simulation,
 };
 use crate::coordinate::Kind;
 use crate::integrate::Integrator;
@@ -46,6 +46,10 @@ pub struct BranchSummary {
     /// Where the follower first leaves the cam within the window (every loss of the run is in
     /// `Simulation::crossings`).
     pub contact_loss: Option<Crossing>,
+    /// The flights and impacts of a unilateral contact.
+    pub contact: Option<ContactSummary>,
+    /// The landings of the branch's seat.
+    pub seat: Option<SeatSummary>,
 }
 
 /// The motor speed φ̇0 over the window, rad/s.
@@ -113,9 +117,11 @@ where
                         .and_then(|(cam, coordinate)| min_contact(window, cam, coordinate)),
                     contact_loss: self.crossings().iter().copied().find(|c| {
                         c.is_contact_loss()
-                            && c.source == EventSource::Contact { branch }
+                            && c.source.branch() == Some(branch)
                             && (from..=to).contains(&c.t)
                     }),
+                    contact: cam.and_then(|cam| self.contact_summary(cam, window, (from, to))),
+                    seat: cam.and_then(|cam| self.seat_summary(cam, window, (from, to))),
                 }
             })
             .collect();
@@ -202,6 +208,51 @@ where
     }
 }
 
+/// A unilateral contact's flights and impacts, on one indented line.
+fn write_contact(f: &mut fmt::Formatter<'_>, c: &ContactSummary) -> fmt::Result {
+    let deg = degrees_in_revolution;
+    write!(f, "    contact: {} separation(s)", c.separations.len())?;
+    if let Some(first) = c.separations.first() {
+        write!(
+            f,
+            ", the first lifts off at {:.2}°",
+            deg(first.lift_off.angle)
+        )?;
+        match first.landing {
+            Some(landing) => write!(f, ", lands at {:.2}°", deg(landing.angle))?,
+            None => write!(f, ", still in flight at the end")?,
+        }
+        write!(f, ", largest gap {:.3e} m", first.largest_gap)?;
+    }
+    write!(f, "; {:.2} impacts/rev", c.impacts_per_revolution)?;
+    if let Some(force) = c.peak_impact_force {
+        write!(f, ", peak impact force {force:.1} N")?;
+    }
+    if let Some(v) = c.landing_velocity {
+        write!(f, ", landing velocity {v:.4} m/s")?;
+    }
+    if c.chattering > 0 {
+        write!(f, ", {} switches stepped over (chattering)", c.chattering)?;
+    }
+    writeln!(f)
+}
+
+/// A seat's landings, on one indented line.
+fn write_seat(f: &mut fmt::Formatter<'_>, s: &SeatSummary) -> fmt::Result {
+    write!(
+        f,
+        "    seat: {:.2} landings/rev ({:.2} bounces/rev)",
+        s.landings_per_revolution, s.bounces_per_revolution
+    )?;
+    if let Some(v) = s.seating_velocity {
+        write!(f, ", seating velocity {v:.4} m/s")?;
+    }
+    if s.chattering > 0 {
+        write!(f, ", {} switches stepped over (chattering)", s.chattering)?;
+    }
+    writeln!(f)
+}
+
 impl fmt::Display for Summary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let name = |i: usize| self.coordinates.get(i).map_or("?", String::as_str);
@@ -251,6 +302,12 @@ impl fmt::Display for Summary {
                 )?,
                 None if b.min_contact_force.is_some() => writeln!(f, "; contact kept")?,
                 None => writeln!(f)?,
+            }
+            if let Some(c) = &b.contact {
+                write_contact(f, c)?;
+            }
+            if let Some(s) = &b.seat {
+                write_seat(f, s)?;
             }
         }
         let s = &self.speed;
