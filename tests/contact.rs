@@ -1,0 +1,385 @@
+//! Unilateral contact and seats (docs/model.md, "Contact") against independent truth: free flight
+//! and landing of a follower against closed forms, the restitution of a drop on the contact's
+//! spring-damper, energy through impacts, the generated model against `DynamicModel` and finite
+//! differences, random unilateral models, and the bilateral law left as it was.
+
+use std::f64::consts::{PI, TAU};
+
+use nbm_runtime::contact::Switch;
+use nbm_runtime::integrate::{default_atol, Dopri5, Dopri5Options, Rk4, State};
+use nbm_runtime::nalgebra::{DVector, Dyn};
+use nbm_runtime::simulate::{
+    Crossing, Direction, Duration, EventSource, Finish, Simulation, SimulationOptions,
+};
+use nbm_runtime::{DynamicModel, System};
+
+fn dopri(rtol: f64) -> Dopri5Options {
+    Dopri5Options {
+        rtol,
+        atol: default_atol(rtol),
+        max_steps: usize::MAX,
+        ..Default::default()
+    }
+}
+
+fn revolutions(k: f64, samples: usize) -> SimulationOptions {
+    SimulationOptions {
+        duration: Duration::Revolutions(k),
+        samples_per_revolution: samples,
+        ..Default::default()
+    }
+}
+
+/// 1000 rpm (rad/s).
+const SPEED: f64 = 1000.0 * TAU / 60.0;
+/// The cam of the flight tests: a cycloidal rise of `LIFT` over 90°, a 90° dwell, the cycloidal
+/// return over 90° and a 90° dwell.
+const LIFT: f64 = 0.01;
+const FOLLOWER_MASS: f64 = 0.3;
+const CLOSING_STIFFNESS: f64 = 1.0e3;
+const PRELOAD: f64 = 60.0;
+
+/// One follower on a cam on the motor itself (no shaft station), on a very stiff, lightly damped
+/// unilateral contact, held by a weak closing spring: at 1000 rpm it leaves the cam in the
+/// rise's second half and flies. The motor's inertia is so large that its speed does not
+/// change measurably (the cam's reaction torque is below 1 N m).
+fn flying_follower() -> String {
+    format!(
+        "de:
+  - [1, 0]
+  - [0, 1]
+  - [0, 0]
+params:
+  motor: {{ inertia: 1.0e6, drive: {{ constant: 0.0 }} }}
+  branch:
+    cam:
+      profile:
+        - {{ rise: {{ law: cycloidal, angle_deg: 90, lift: {LIFT} }} }}
+        - {{ dwell: {{ angle_deg: 90 }} }}
+        - {{ return: {{ law: cycloidal, angle_deg: 90 }} }}
+        - {{ dwell: {{ angle_deg: 90 }} }}
+    main: {{ mass: {FOLLOWER_MASS}, stiffness: 1.0e9, zeta: 0.05,
+            closing: {{ stiffness: {CLOSING_STIFFNESS}, force: {PRELOAD} }} }}
+    contact: unilateral
+"
+    )
+}
+
+/// The cycloidal law over `beta`: fraction of the lift and its first two derivatives with
+/// respect to the angle.
+fn cycloidal(x: f64, beta: f64) -> (f64, f64, f64) {
+    let u = TAU * x / beta;
+    (
+        x / beta - u.sin() / TAU,
+        (1.0 - u.cos()) / beta,
+        TAU * u.sin() / (beta * beta),
+    )
+}
+
+/// The flight tests' cam lift and its first two derivatives at cam angle `angle`.
+fn lift(angle: f64) -> (f64, f64, f64) {
+    let quarter = PI / 2.0;
+    let x = angle.rem_euclid(TAU);
+    let (p, d1, d2) = match (x / quarter) as usize {
+        0 => cycloidal(x, quarter),
+        1 => (1.0, 0.0, 0.0),
+        2 => {
+            let (p, d1, d2) = cycloidal(x - PI, quarter);
+            (1.0 - p, -d1, -d2)
+        }
+        _ => (0.0, 0.0, 0.0),
+    };
+    (LIFT * p, LIFT * d1, LIFT * d2)
+}
+
+/// A root of `f` in `[lo, hi]`, where it changes sign, by bisection to the last bit.
+fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let below = f(lo) < 0.0;
+    assert_ne!(below, f(hi) < 0.0, "no sign change in [{lo}, {hi}]");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if (f(mid) < 0.0) == below {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The follower at rest on the cam's base circle, its contact compressed by the preload.
+fn resting_follower(model: &DynamicModel, speed: f64, force: f64, stiffness: f64) -> State<Dyn> {
+    let mut start = nbm_runtime::simulate::rigid_rotation(model, speed);
+    start.q[1] = -force / stiffness;
+    start
+}
+
+fn unilateral_crossings(crossings: &[Crossing], element: Switch) -> Vec<Crossing> {
+    crossings
+        .iter()
+        .filter(|c| matches!(c.source, EventSource::Unilateral { element: e, .. } if e == element))
+        .copied()
+        .collect()
+}
+
+#[test]
+fn a_flying_follower_leaves_flies_and_lands_as_the_closed_forms_say() {
+    let model = DynamicModel::from_yaml(&flying_follower()).unwrap();
+    assert_eq!(model.switches(), [Switch::Contact { cam: 0 }]);
+    let start = resting_follower(&model, SPEED, PRELOAD, 1.0e9);
+    let run = |options: SimulationOptions| {
+        let integrator = Dopri5::new(model.dim(), dopri(1e-10)).unwrap();
+        let mut simulation = Simulation::new(&model, integrator, start.clone(), options).unwrap();
+        let finish = simulation.run().unwrap();
+        (simulation, finish)
+    };
+    let (simulation, _) = run(revolutions(1.0, 3600));
+    let crossings = unilateral_crossings(simulation.crossings(), Switch::Contact { cam: 0 });
+    // Quasi-statically the rigid follower presses with m P̈ + c′ P + g, zero in the rise's
+    // second half.
+    let rigid_force = |angle: f64| {
+        let (p, _, d2) = lift(angle);
+        FOLLOWER_MASS * d2 * SPEED * SPEED + CLOSING_STIFFNESS * p + PRELOAD
+    };
+    // P̈ is most negative at 3/4 of the rise.
+    let quasi_static = bisect(rigid_force, PI / 4.0, 3.0 * PI / 8.0);
+    let lift_off = crossings
+        .iter()
+        .find(|c| c.is_contact_loss() && !c.chatter)
+        .expect("the follower leaves its cam");
+    let lift_off_error = (lift_off.angle - quasi_static).to_degrees();
+    println!(
+        "lift-off at {:.4}°, quasi-statically {:.4}° (error {lift_off_error:.2e}°)",
+        lift_off.angle.to_degrees(),
+        quasi_static.to_degrees()
+    );
+    assert!(
+        lift_off_error.abs() < 0.5,
+        "lifts off at {:.4}°, quasi-statically at {:.4}°",
+        lift_off.angle.to_degrees(),
+        quasi_static.to_degrees()
+    );
+
+    // The state at lift-off: a run that ends there.
+    let (at_lift_off, _) = run(revolutions(lift_off.angle / TAU, 36));
+    let state = at_lift_off.state().clone();
+    let (p, d1, _) = lift(state.q[0]);
+    let (x0, v0) = (p + state.q[1], d1 * state.qd[0] + state.qd[1]);
+    let speed = state.qd[0];
+    // In flight only the closing spring and its preload act: m ẍ = −c′ x − g.
+    let omega = (CLOSING_STIFFNESS / FOLLOWER_MASS).sqrt();
+    let rest = -PRELOAD / CLOSING_STIFFNESS;
+    let flight = |t: f64| {
+        let tau = t - state.t;
+        rest + (x0 - rest) * (omega * tau).cos() + v0 / omega * (omega * tau).sin()
+    };
+    let cam = |t: f64| lift(state.q[0] + speed * (t - state.t)).0;
+    // The first time the flight meets the cam again, after the follower has risen clear of it.
+    let dt = 1e-6;
+    let mut t = state.t + dt;
+    while flight(t + dt) - cam(t + dt) > 0.0 {
+        t += dt;
+    }
+    let landing_time = bisect(|t| flight(t) - cam(t), t, t + dt);
+    let landing_angle = state.q[0] + speed * (landing_time - state.t);
+    let landing = crossings
+        .iter()
+        .find(|c| c.direction == Direction::Rising && c.t > lift_off.t)
+        .expect("the follower lands");
+    let landing_error = (landing.angle - landing_angle).to_degrees();
+
+    let in_flight: Vec<_> = simulation
+        .samples()
+        .iter()
+        .filter(|s| s.t > lift_off.t && s.t < landing.t)
+        .collect();
+    assert!(
+        in_flight.len() > 100,
+        "{} samples in flight",
+        in_flight.len()
+    );
+    let flight_error = in_flight
+        .iter()
+        .map(|s| (lift(s.q[0]).0 + s.q[1] - flight(s.t)).abs() / LIFT)
+        .fold(0.0, f64::max);
+    let highest_gap = in_flight.iter().map(|s| s.gaps[0]).fold(0.0, f64::max);
+    println!(
+        "lift-off error {lift_off_error:.2e}°; flight error {flight_error:.2e} of the lift over \
+         {} samples (gap up to {highest_gap:.2e} m); lands at {:.4}°, closed form {:.4}° \
+         (error {landing_error:.2e}°); speed {:.9} to {:.9} rad/s",
+        in_flight.len(),
+        landing.angle.to_degrees(),
+        landing_angle.to_degrees(),
+        start.qd[0],
+        simulation.state().qd[0],
+    );
+    assert!(flight_error < 1e-6, "{flight_error}");
+    assert!(in_flight
+        .iter()
+        .all(|s| s.contact_forces[0] == 0.0 && s.gaps[0] > 0.0));
+    // A flight, not a rattle: a thousand times the contact's deflection under the preload.
+    assert!(highest_gap > 1e3 * PRELOAD / 1.0e9, "{highest_gap}");
+    assert!(landing_error.abs() < 0.05, "{landing_error}°");
+}
+
+const DROP_MASS: f64 = 0.3;
+const DROP_STIFFNESS: f64 = 1.0e6;
+const DROP_ZETA: f64 = 0.2;
+const DROP_SPEED: f64 = 0.5;
+
+/// A follower with no closing spring over a cam that does not lift (so that nothing but the
+/// contact acts on it), on a contact of law `law` with ζ = `DROP_ZETA`.
+fn drop_model(law: &str) -> DynamicModel {
+    DynamicModel::from_yaml(&format!(
+        "de:
+  - [1, 0]
+  - [0, 1]
+  - [0, 0]
+params:
+  motor: {{ inertia: 1.0, drive: {{ constant: 0.0 }} }}
+  branch:
+    cam: {{ linear: {{ ratio: 0.0 }} }}
+    main: {{ mass: {DROP_MASS}, stiffness: {DROP_STIFFNESS}, zeta: {DROP_ZETA} }}
+    contact: {law}
+"
+    ))
+    .unwrap()
+}
+
+/// The follower `height` (m) above the cam, falling onto it at `DROP_SPEED`; the motor at a
+/// revolution a second.
+fn falling_follower(model: &DynamicModel, height: f64) -> State<Dyn> {
+    let mut start = nbm_runtime::simulate::rigid_rotation(model, TAU);
+    start.q[1] = height;
+    start.qd[1] = -DROP_SPEED;
+    start
+}
+
+/// The state of `model` from `start` where the motor reaches `angle` (a revolution a second:
+/// at the time `angle / 2π`).
+fn state_at(model: &DynamicModel, start: &State<Dyn>, angle: f64) -> State<Dyn> {
+    let integrator = Dopri5::new(model.dim(), dopri(1e-12)).unwrap();
+    let options = revolutions((angle - start.q[0]) / TAU, 36);
+    let mut simulation = Simulation::new(model, integrator, start.clone(), options).unwrap();
+    simulation.run().unwrap();
+    simulation.state().clone()
+}
+
+#[test]
+fn a_drop_rebounds_with_the_restitution_of_its_contact() {
+    // Linear spring-damper, unclamped (the bilateral law): from touching at v, the compression
+    // is δ(τ) = v/ω_d e^(−ζωτ) sin(ω_d τ), back to 0 after π/ω_d at e v.
+    let omega = (DROP_STIFFNESS / DROP_MASS).sqrt();
+    let omega_d = omega * (1.0 - DROP_ZETA * DROP_ZETA).sqrt();
+    let restitution = (-DROP_ZETA * PI / (1.0 - DROP_ZETA * DROP_ZETA).sqrt()).exp();
+    let bilateral = drop_model("bilateral");
+    let touching = falling_follower(&bilateral, 0.0);
+    let contact_time = PI / omega_d;
+    let apart = state_at(&bilateral, &touching, TAU * contact_time);
+    let compression = bilateral.engagement(0, &apart.q, &apart.qd);
+    assert!(
+        compression.compression.is_nan(),
+        "a bilateral contact is no switch"
+    );
+    let measured = apart.qd[1] / DROP_SPEED;
+    let relative = (measured - restitution).abs() / restitution;
+    println!(
+        "unclamped: e = {measured:.10} after π/ω_d, formula {restitution:.10} \
+         (relative {relative:.1e}); y1 then {:.1e} m",
+        apart.q[1]
+    );
+    assert!(relative < 1e-6, "{measured} vs {restitution}");
+    assert!(apart.q[1].abs() < 1e-10, "{}", apart.q[1]);
+
+    // Clamped (the unilateral law): the contact lets go where c δ + b δ̇ = ω² δ + 2ζω δ̇ would
+    // turn negative, still compressed, and the follower flies off at the rate it had then.
+    let delta =
+        |tau: f64| DROP_SPEED / omega_d * (-DROP_ZETA * omega * tau).exp() * (omega_d * tau).sin();
+    let delta_rate = |tau: f64| {
+        DROP_SPEED
+            * (-DROP_ZETA * omega * tau).exp()
+            * ((omega_d * tau).cos() - DROP_ZETA * omega / omega_d * (omega_d * tau).sin())
+    };
+    let release = bisect(
+        |tau| omega * omega * delta(tau) + 2.0 * DROP_ZETA * omega * delta_rate(tau),
+        0.5 * PI / omega_d,
+        PI / omega_d,
+    );
+    let clamped_restitution = -delta_rate(release) / DROP_SPEED;
+    let unilateral = drop_model("unilateral");
+    let height = 1e-4;
+    let start = falling_follower(&unilateral, height);
+    let integrator = Dopri5::new(unilateral.dim(), dopri(1e-12)).unwrap();
+    let mut simulation = Simulation::new(
+        &unilateral,
+        integrator,
+        start.clone(),
+        revolutions(0.01, 3600),
+    )
+    .unwrap();
+    simulation.run().unwrap();
+    let crossings = unilateral_crossings(simulation.crossings(), Switch::Contact { cam: 0 });
+    let [landing, lift_off] = crossings[..] else {
+        panic!("one landing and one lift-off expected: {crossings:?}");
+    };
+    assert_eq!(
+        (landing.direction, lift_off.direction),
+        (Direction::Rising, Direction::Falling)
+    );
+    assert!(lift_off.is_contact_loss() && !landing.is_contact_loss());
+    assert!(
+        (landing.t - height / DROP_SPEED).abs() < 1e-10,
+        "{}",
+        landing.t
+    );
+    assert!(
+        (landing.rate - DROP_SPEED).abs() < 1e-9 * DROP_SPEED,
+        "{}",
+        landing.rate
+    );
+    let measured = -lift_off.rate / landing.rate;
+    let relative = (measured - clamped_restitution).abs() / clamped_restitution;
+    let duration_error = lift_off.t - landing.t - release;
+    let released = state_at(&unilateral, &start, lift_off.angle);
+    let engagement = unilateral.engagement(0, &released.q, &released.qd);
+    println!(
+        "clamped: e = {measured:.10}, closed form {clamped_restitution:.10} (relative \
+         {relative:.1e}); contact {:.6e} s, closed form {release:.6e} s; released at δ = \
+         {:.6e} m (closed form {:.6e}), c δ + b δ̇ = {:.1e} N of c δ = {:.3e} N",
+        lift_off.t - landing.t,
+        engagement.compression,
+        delta(release),
+        engagement.force,
+        engagement.spring,
+    );
+    assert!(
+        clamped_restitution > restitution,
+        "the clamp spares the pull"
+    );
+    assert!(relative < 1e-6, "{measured} vs {clamped_restitution}");
+    assert!(duration_error.abs() < 1e-9 * release, "{duration_error}");
+    assert!(engagement.compression > 0.0 && engagement.spring > 0.0);
+    assert!((engagement.compression - delta(release)).abs() < 1e-6 * delta(release));
+    assert!(
+        engagement.force.abs() < 1e-6 * engagement.spring,
+        "{engagement:?}"
+    );
+    // Free again, the follower rises at e v: nothing pulls it back.
+    let after: Vec<_> = simulation
+        .samples()
+        .iter()
+        .filter(|s| s.t > lift_off.t)
+        .collect();
+    assert!(after.len() > 10);
+    for s in after {
+        assert!(
+            (s.qd[1] - measured * DROP_SPEED).abs() < 1e-9,
+            "{}",
+            s.qd[1]
+        );
+        assert_eq!(s.contact_forces[0], 0.0);
+    }
+}
