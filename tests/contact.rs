@@ -383,3 +383,61 @@ fn a_drop_rebounds_with_the_restitution_of_its_contact() {
         assert_eq!(s.contact_forces[0], 0.0);
     }
 }
+
+/// A light motor, free (no drive torque), turning a cam through an undamped shaft segment; the
+/// follower on an undamped unilateral contact under a weak undamped closing spring. Nothing
+/// dissipates: the follower bounces on its cam without end.
+const BOUNCING: &str = "de:
+  - [1, 1]
+  - [0, 1]
+  - [0, 0]
+params:
+  motor: { inertia: 2.0e-3, drive: { constant: 0.0 } }
+  branch:
+    shaft: { inertia: 1.0e-3, stiffness: 1.0e4 }
+    cam:
+      profile:
+        - { rise: { law: cycloidal, angle_deg: 90, lift: 0.01 } }
+        - { dwell: { angle_deg: 90 } }
+        - { return: { law: cycloidal, angle_deg: 90 } }
+        - { dwell: { angle_deg: 90 } }
+    main: { mass: 0.3, stiffness: 1.0e8, closing: { stiffness: 1.0e3, force: 60.0 } }
+    contact: unilateral
+";
+
+#[test]
+fn energy_is_conserved_through_many_impacts() {
+    let model = DynamicModel::from_yaml(BOUNCING).unwrap();
+    let start = resting_follower(&model, SPEED, PRELOAD, 1.0e8);
+    let e0 = System::energy(&model, &start.q, &start.qd);
+    let integrator = Dopri5::new(model.dim(), dopri(1e-10)).unwrap();
+    let mut simulation = Simulation::new(&model, integrator, start, revolutions(3.0, 720)).unwrap();
+    assert_eq!(
+        simulation.run().unwrap(),
+        Finish::Completed { revolutions: 3.0 }
+    );
+    let drift = simulation
+        .samples()
+        .iter()
+        .map(|s| (System::energy(&model, &s.q, &s.qd) - e0).abs() / e0)
+        .fold(0.0, f64::max);
+    let crossings = unilateral_crossings(simulation.crossings(), Switch::Contact { cam: 0 });
+    let impacts = crossings
+        .iter()
+        .filter(|c| c.direction == Direction::Rising)
+        .count();
+    let chattering = crossings.iter().filter(|c| c.chatter).count();
+    let speeds = simulation.samples().iter().map(|s| s.qd[0]);
+    let (slowest, fastest) = speeds.fold((f64::INFINITY, 0.0_f64), |(lo, hi), w| {
+        (lo.min(w), hi.max(w))
+    });
+    println!(
+        "largest relative energy drift {drift:.2e} over 3 revolutions, {impacts} impacts \
+         ({chattering} switches stepped over); E0 = {e0:.4} J, motor speed {slowest:.2} to \
+         {fastest:.2} rad/s"
+    );
+    assert!(impacts >= 20, "{impacts} impacts");
+    // The motor did trade energy with the follower.
+    assert!(fastest - slowest > 1.0, "{slowest}..{fastest}");
+    assert!(drift < 1e-8, "{drift}");
+}
