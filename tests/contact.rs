@@ -7,11 +7,15 @@ use std::f64::consts::{PI, TAU};
 
 use nbm_runtime::contact::Switch;
 use nbm_runtime::integrate::{default_atol, Dopri5, Dopri5Options, Rk4, State};
-use nbm_runtime::nalgebra::{DVector, Dyn};
+use nbm_runtime::nalgebra::{Const, DVector, Dyn};
 use nbm_runtime::simulate::{
-    Crossing, Direction, Duration, EventSource, Finish, Simulation, SimulationOptions,
+    rigid_rotation, Crossing, Direction, Duration, EventSource, Finish, Sample, Simulation,
+    SimulationOptions,
 };
-use nbm_runtime::{DynamicModel, System};
+use nbm_runtime::{DynamicModel, Model, System};
+use nbm_testkit::oracle::{self, Generated, State as OracleState};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
 
 fn dopri(rtol: f64) -> Dopri5Options {
     Dopri5Options {
@@ -112,7 +116,7 @@ fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
 
 /// The follower at rest on the cam's base circle, its contact compressed by the preload.
 fn resting_follower(model: &DynamicModel, speed: f64, force: f64, stiffness: f64) -> State<Dyn> {
-    let mut start = nbm_runtime::simulate::rigid_rotation(model, speed);
+    let mut start = rigid_rotation(model, speed);
     start.q[1] = -force / stiffness;
     start
 }
@@ -252,7 +256,7 @@ params:
 /// The follower `height` (m) above the cam, falling onto it at `DROP_SPEED`; the motor at a
 /// revolution a second.
 fn falling_follower(model: &DynamicModel, height: f64) -> State<Dyn> {
-    let mut start = nbm_runtime::simulate::rigid_rotation(model, TAU);
+    let mut start = rigid_rotation(model, TAU);
     start.q[1] = height;
     start.qd[1] = -DROP_SPEED;
     start
@@ -440,4 +444,189 @@ fn energy_is_conserved_through_many_impacts() {
     // The motor did trade energy with the follower.
     assert!(fastest - slowest > 1.0, "{slowest}..{fastest}");
     assert!(drift < 1e-8, "{drift}");
+}
+
+const VALVE_TRAIN: &str = include_str!("../examples/models/valve_train.yaml");
+
+nbm_runtime::nbm_model! { struct ValveTrain = "examples/models/valve_train.yaml"; }
+
+/// Whether every unilateral element of `model` is engaged at `(q, q̇)`.
+fn gates(model: &DynamicModel, q: &DVector<f64>, qd: &DVector<f64>) -> Vec<bool> {
+    (0..model.switches().len())
+        .map(|k| model.engagement(k, q, qd).engaged())
+        .collect()
+}
+
+/// Whether no central difference of `oracle::jacobians_match_finite_differences` at `s` (its
+/// steps: 1e-5 in q, 1e-2 in q̇, scaled by the coordinate where it exceeds 1; q̈ does not
+/// enter the engagement) crosses a switching surface, with a margin of two steps.
+fn away_from_switches(model: &DynamicModel, s: &OracleState) -> bool {
+    let here = gates(model, &s.q, &s.qd);
+    (0..s.q.len()).all(|k| {
+        [-2.0, 2.0].iter().all(|&side| {
+            let mut q = s.q.clone();
+            q[k] += side * 1e-5 * q[k].abs().max(1.0);
+            let mut qd = s.qd.clone();
+            qd[k] += side * 1e-2 * qd[k].abs().max(1.0);
+            gates(model, &q, &s.qd) == here && gates(model, &s.q, &qd) == here
+        })
+    })
+}
+
+#[test]
+fn generated_and_dynamic_models_agree_engaged_and_released() {
+    let generated = ValveTrain::from_yaml(VALVE_TRAIN).unwrap();
+    let dynamic = DynamicModel::from_yaml(VALVE_TRAIN).unwrap();
+    let switches = [
+        Switch::Contact { cam: 0 },
+        Switch::Seat { cam: 0 },
+        Switch::Seat { cam: 1 },
+    ];
+    assert_eq!(dynamic.switches(), switches);
+    assert_eq!(Model::switches(&generated), switches);
+    let mut rng = StdRng::seed_from_u64(41);
+    let layout = Model::layout(&generated);
+    // Per switch: states seen (engaged, released), and of those checked against finite
+    // differences.
+    let mut seen = [[0; 2]; 3];
+    let mut differenced = [[0; 2]; 3];
+    for _ in 0..400 {
+        let s = nbm_testkit::random::state(&mut rng, &layout);
+        let (q, qd, _) = s.fixed::<9>();
+        for (k, counts) in seen.iter_mut().enumerate() {
+            let a = Model::engagement(&generated, k, &q, &qd);
+            let b = dynamic.engagement(k, &s.q, &s.qd);
+            assert_eq!(a.engaged(), b.engaged(), "switch {k}: {a:?} vs {b:?}");
+            for (x, y) in [
+                (a.compression, b.compression),
+                (a.rate, b.rate),
+                (a.spring, b.spring),
+                (a.force, b.force),
+            ] {
+                let scale = x.abs().max(y.abs()).max(f64::MIN_POSITIVE);
+                assert!((x - y).abs() <= 1e-12 * scale, "switch {k}: {a:?} vs {b:?}");
+            }
+            counts[usize::from(!a.engaged())] += 1;
+        }
+        if let Err(e) = oracle::agree(&Generated(&generated), &dynamic, &s, 1e-12) {
+            panic!("{e}\nat {s:?}");
+        }
+        let checks = [
+            oracle::matrix_form(&Generated(&generated), &s, 1e-12),
+            oracle::matrix_form(&dynamic, &s, 1e-12),
+            oracle::acceleration_solves(&Generated(&generated), &s, 1e-10),
+            oracle::acceleration_solves(&dynamic, &s, 1e-10),
+        ];
+        for check in checks {
+            if let Err(e) = check {
+                panic!("{e}\nat {s:?}");
+            }
+        }
+        if away_from_switches(&dynamic, &s) {
+            if let Err(e) = oracle::jacobians_match_finite_differences(&dynamic, &s, 1e-6) {
+                panic!("{e}\nat {s:?}");
+            }
+            for (k, counts) in differenced.iter_mut().enumerate() {
+                counts[usize::from(!dynamic.engagement(k, &s.q, &s.qd).engaged())] += 1;
+            }
+        }
+    }
+    println!("states per switch (engaged, released): {seen:?}; of them checked against finite differences: {differenced:?}");
+    assert!(
+        differenced.iter().flatten().all(|&n| n >= 5),
+        "{differenced:?}"
+    );
+}
+
+/// The largest difference between two runs' samples, per coordinate relative to the range the
+/// first run sweeps, over positions and rates.
+fn largest_difference<D1, D2>(a: &[Sample<D1>], b: &[Sample<D2>]) -> f64
+where
+    D1: nbm_runtime::nalgebra::Dim,
+    D2: nbm_runtime::nalgebra::Dim,
+    nbm_runtime::nalgebra::DefaultAllocator: nbm_runtime::nalgebra::allocator::Allocator<D1>
+        + nbm_runtime::nalgebra::allocator::Allocator<D2>,
+{
+    assert_eq!(a.len(), b.len());
+    let mut worst = 0.0_f64;
+    for i in 0..a[0].q.len() {
+        for rate in [false, true] {
+            let pick = |s: &Sample<D1>| if rate { s.qd[i] } else { s.q[i] };
+            let pick_b = |s: &Sample<D2>| if rate { s.qd[i] } else { s.q[i] };
+            let xs: Vec<f64> = a.iter().map(pick).collect();
+            let range = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+            let difference = xs
+                .iter()
+                .zip(b.iter().map(pick_b))
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            worst = worst.max(difference / range.max(1e-300));
+        }
+    }
+    worst
+}
+
+#[test]
+fn generated_and_dynamic_models_run_alike_through_separations() {
+    let generated = ValveTrain::from_yaml(VALVE_TRAIN).unwrap();
+    let dynamic = DynamicModel::from_yaml(VALVE_TRAIN).unwrap();
+    let step = 5e-6;
+    let options = revolutions(1.0, 360);
+    let mut a = Simulation::new(
+        &generated,
+        Rk4::new(Const, step).unwrap(),
+        rigid_rotation(&generated, SPEED),
+        options,
+    )
+    .unwrap();
+    let mut b = Simulation::new(
+        &dynamic,
+        Rk4::new(dynamic.dim(), step).unwrap(),
+        rigid_rotation(&dynamic, SPEED),
+        options,
+    )
+    .unwrap();
+    assert_eq!(a.run().unwrap(), b.run().unwrap());
+    let difference = largest_difference(a.samples(), b.samples());
+    let (ca, cb) = (a.crossings(), b.crossings());
+    let switched = |element: Switch, direction: Direction| {
+        unilateral_crossings(ca, element)
+            .iter()
+            .filter(|c| c.direction == direction)
+            .count()
+    };
+    let counts: Vec<_> = [
+        Switch::Contact { cam: 0 },
+        Switch::Seat { cam: 0 },
+        Switch::Seat { cam: 1 },
+    ]
+    .into_iter()
+    .map(|e| {
+        (
+            switched(e, Direction::Rising),
+            switched(e, Direction::Falling),
+        )
+    })
+    .collect();
+    let time_difference = ca
+        .iter()
+        .zip(cb)
+        .map(|(x, y)| (x.t - y.t).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "RK4 at {step:e} s: largest difference {difference:.2e} of the range; crossings \
+         (rising, falling) per switch {counts:?}, {} in all, times within {time_difference:.1e} s",
+        ca.len()
+    );
+    assert_eq!(ca.len(), cb.len());
+    assert!(ca.iter().zip(cb).all(|(x, y)| x.source == y.source
+        && x.direction == y.direction
+        && x.chatter == y.chatter));
+    assert!(time_difference < 1e-12, "{time_difference}");
+    // The valve leaves its seat and the follower its cam, and both come back.
+    assert!(counts[..2]
+        .iter()
+        .all(|&(rising, falling)| rising >= 1 && falling >= 1));
+    assert!(difference < 1e-11, "{difference}");
 }
