@@ -5,7 +5,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use nbm_runtime::contact::Switch;
+use nbm_runtime::contact::{ContactLaw, Switch};
 use nbm_runtime::integrate::{default_atol, Dopri5, Dopri5Options, Rk4, State};
 use nbm_runtime::nalgebra::{Const, DVector, Dyn};
 use nbm_runtime::simulate::{
@@ -13,9 +13,10 @@ use nbm_runtime::simulate::{
     SimulationOptions,
 };
 use nbm_runtime::{DynamicModel, Model, System};
+use nbm_testkit::descriptors::{random_descriptor, Regime};
 use nbm_testkit::oracle::{self, Generated, State as OracleState};
 use rand::rngs::StdRng;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 
 fn dopri(rtol: f64) -> Dopri5Options {
     Dopri5Options {
@@ -629,4 +630,121 @@ fn generated_and_dynamic_models_run_alike_through_separations() {
         .iter()
         .all(|&(rising, falling)| rising >= 1 && falling >= 1));
     assert!(difference < 1e-11, "{difference}");
+}
+
+/// `text` (a random descriptor of `nbm_testkit::descriptors`) with every contact unilateral,
+/// most with a lash, and most branches' last main mass on a seat near the base circle.
+fn with_unilateral_elements(rng: &mut StdRng, text: &str) -> String {
+    let mut out = String::new();
+    for line in text.lines() {
+        match line.strip_prefix("      main: [") {
+            Some(entries) => {
+                let entries = entries.strip_suffix("}]").expect("a flow list of mappings");
+                let seat = if rng.gen_bool(0.7) {
+                    format!(
+                        ", seat: {{ stiffness: {}, zeta: {}, position: {} }} ",
+                        rng.gen_range(1e6..1e8),
+                        rng.gen_range(0.0..0.3),
+                        rng.gen_range(-1e-4..1e-4)
+                    )
+                } else {
+                    String::new()
+                };
+                out.push_str(&format!("      main: [{entries}{seat}}}]\n"));
+                let contact = if rng.gen_bool(0.8) {
+                    format!("{{ unilateral: {{ lash: {} }} }}", rng.gen_range(0.0..3e-4))
+                } else {
+                    "unilateral".to_string()
+                };
+                out.push_str(&format!("      contact: {contact}\n"));
+            }
+            None => {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn random_unilateral_models_run_to_the_end_and_only_push() {
+    const MODELS: u64 = 64;
+    let mut switches = 0;
+    let mut crossings = 0;
+    for seed in 0..MODELS {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let bilateral = random_descriptor(&mut rng, 1..=3, Regime::Forced);
+        let text = with_unilateral_elements(&mut rng, &bilateral);
+        let model = DynamicModel::from_yaml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert!(model
+            .contact_laws()
+            .iter()
+            .all(|&law| law == ContactLaw::Unilateral));
+        switches += model.switches().len();
+        let integrator = Dopri5::new(model.dim(), Dopri5Options::default()).unwrap();
+        let start = rigid_rotation(&model, rng.gen_range(30.0..120.0));
+        let mut simulation = Simulation::new(&model, integrator, start, revolutions(0.25, 360))
+            .unwrap_or_else(|e| panic!("{e}\n{text}"));
+        let finish = simulation
+            .run()
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}\n{text}"));
+        assert_eq!(finish, Finish::Completed { revolutions: 0.25 }, "{text}");
+        assert_eq!(simulation.samples().len(), 90);
+        crossings += simulation.crossings().len();
+        for s in simulation.samples() {
+            for (k, element) in model.switches().iter().enumerate() {
+                let gap = s.gaps[k];
+                assert!(gap.is_finite() && gap >= 0.0, "seed {seed}: {gap}\n{text}");
+                if let Switch::Contact { cam } = *element {
+                    let force = s.contact_forces[cam];
+                    assert!(force >= 0.0, "seed {seed}: contact force {force}\n{text}");
+                    // Apart, a follower feels nothing from its cam.
+                    assert!(
+                        gap == 0.0 || force == 0.0,
+                        "seed {seed}: {gap} {force}\n{text}"
+                    );
+                }
+            }
+        }
+    }
+    println!("{MODELS} random models, {switches} unilateral elements, {crossings} crossings");
+    assert!(crossings > MODELS as usize, "the elements did switch");
+}
+
+const WEAK_SPRING: &str = include_str!("../examples/models/weak_spring.yaml");
+
+#[test]
+fn an_explicit_bilateral_contact_changes_nothing() {
+    let explicit = WEAK_SPRING.replace("  branch:\n", "  branch:\n    contact: bilateral\n");
+    assert_ne!(explicit, WEAK_SPRING);
+    let run = |text: &str| {
+        let model = DynamicModel::from_yaml(text).unwrap();
+        assert_eq!(model.contact_laws(), [ContactLaw::Bilateral]);
+        assert!(model.switches().is_empty());
+        let integrator = Dopri5::new(model.dim(), dopri(1e-9)).unwrap();
+        let start = rigid_rotation(&model, SPEED);
+        let mut simulation =
+            Simulation::new(&model, integrator, start, revolutions(1.0, 360)).unwrap();
+        let finish = simulation.run().unwrap();
+        (
+            finish,
+            simulation.samples().to_vec(),
+            simulation.crossings().to_vec(),
+        )
+    };
+    let (default, given) = (run(WEAK_SPRING), run(&explicit));
+    // The weak spring's follower would leave its cam: the bilateral law reports it and holds on.
+    assert!(default.2.iter().any(|c| c.is_contact_loss()));
+    assert!(default.1.iter().any(|s| s.contact_forces[0] < 0.0));
+    assert!(default.1.iter().all(|s| s.gaps.is_empty()));
+    assert_eq!(default.0, given.0);
+    assert!(default.1 == given.1, "the explicit law changed the samples");
+    // Bit for bit: a bilateral crossing's rate is NaN, which `==` would not equal to itself.
+    let bits = |c: &Crossing| {
+        let numbers = [c.t, c.angle, c.rate].map(f64::to_bits);
+        (c.source, c.direction, numbers, c.chatter)
+    };
+    let crossings = |run: &[Crossing]| run.iter().map(bits).collect::<Vec<_>>();
+    assert_eq!(crossings(&default.2), crossings(&given.2));
 }
