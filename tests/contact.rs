@@ -9,7 +9,7 @@ use nbm_runtime::contact::{ContactLaw, Switch};
 use nbm_runtime::integrate::{default_atol, Dopri5, Dopri5Options, Rk4, State};
 use nbm_runtime::nalgebra::{Const, DVector, Dyn};
 use nbm_runtime::simulate::{
-    rigid_rotation, Crossing, Direction, Duration, EventSource, Finish, Sample, Simulation,
+    rigid_rotation, Crossing, Direction, Duration, Event, EventSource, Finish, Sample, Simulation,
     SimulationOptions,
 };
 use nbm_runtime::{DynamicModel, Model, System};
@@ -714,37 +714,93 @@ fn random_unilateral_models_run_to_the_end_and_only_push() {
 
 const WEAK_SPRING: &str = include_str!("../examples/models/weak_spring.yaml");
 
+nbm_runtime::nbm_model! { struct WeakSpring = "examples/models/weak_spring.yaml"; }
+
+/// A run's end, samples and crossings, bit for bit: a bilateral crossing's rate is NaN, which
+/// `==` would not equal to itself.
+type Bits = (
+    Finish,
+    Vec<Vec<u64>>,
+    Vec<(EventSource, Direction, [u64; 3], bool)>,
+);
+
+/// One revolution of the weak spring's model at 1000 rpm, as bits.
+fn weak_spring_run<D, M>(model: &M) -> Bits
+where
+    D: nbm_runtime::nalgebra::Dim,
+    M: System<D>,
+    nbm_runtime::nalgebra::DefaultAllocator: nbm_runtime::nalgebra::allocator::Allocator<D>
+        + nbm_runtime::nalgebra::allocator::Allocator<D, D>,
+{
+    assert_eq!(model.contact_laws(), [ContactLaw::Bilateral]);
+    assert!(model.switches().is_empty());
+    let integrator = Dopri5::new(model.dim(), dopri(1e-9)).unwrap();
+    let start = rigid_rotation(model, SPEED);
+    let mut simulation = Simulation::new(model, integrator, start, revolutions(1.0, 360)).unwrap();
+    let finish = simulation.run().unwrap();
+    // The follower would leave its cam: the bilateral law reports it and holds on.
+    assert!(simulation.crossings().iter().any(|c| c.is_contact_loss()));
+    assert!(simulation
+        .samples()
+        .iter()
+        .any(|s| s.contact_forces[0] < 0.0));
+    let samples = simulation
+        .samples()
+        .iter()
+        .map(|s| {
+            assert!(s.gaps.is_empty());
+            [s.angle, s.t]
+                .into_iter()
+                .chain(s.q.iter().copied())
+                .chain(s.qd.iter().copied())
+                .chain(s.contact_forces.iter().copied())
+                .map(f64::to_bits)
+                .collect()
+        })
+        .collect();
+    let crossings = simulation
+        .crossings()
+        .iter()
+        .map(|c| {
+            let numbers = [c.t, c.angle, c.rate].map(f64::to_bits);
+            (c.source, c.direction, numbers, c.chatter)
+        })
+        .collect();
+    (finish, samples, crossings)
+}
+
 #[test]
 fn an_explicit_bilateral_contact_changes_nothing() {
     let explicit = WEAK_SPRING.replace("  branch:\n", "  branch:\n    contact: bilateral\n");
-    assert_ne!(explicit, WEAK_SPRING);
-    let run = |text: &str| {
-        let model = DynamicModel::from_yaml(text).unwrap();
-        assert_eq!(model.contact_laws(), [ContactLaw::Bilateral]);
-        assert!(model.switches().is_empty());
-        let integrator = Dopri5::new(model.dim(), dopri(1e-9)).unwrap();
-        let start = rigid_rotation(&model, SPEED);
-        let mut simulation =
-            Simulation::new(&model, integrator, start, revolutions(1.0, 360)).unwrap();
-        let finish = simulation.run().unwrap();
-        (
-            finish,
-            simulation.samples().to_vec(),
-            simulation.crossings().to_vec(),
-        )
-    };
-    let (default, given) = (run(WEAK_SPRING), run(&explicit));
-    // The weak spring's follower would leave its cam: the bilateral law reports it and holds on.
-    assert!(default.2.iter().any(|c| c.is_contact_loss()));
-    assert!(default.1.iter().any(|s| s.contact_forces[0] < 0.0));
-    assert!(default.1.iter().all(|s| s.gaps.is_empty()));
-    assert_eq!(default.0, given.0);
-    assert!(default.1 == given.1, "the explicit law changed the samples");
-    // Bit for bit: a bilateral crossing's rate is NaN, which `==` would not equal to itself.
-    let bits = |c: &Crossing| {
-        let numbers = [c.t, c.angle, c.rate].map(f64::to_bits);
-        (c.source, c.direction, numbers, c.chatter)
-    };
-    let crossings = |run: &[Crossing]| run.iter().map(bits).collect::<Vec<_>>();
-    assert_eq!(crossings(&default.2), crossings(&given.2));
+    assert!(explicit.contains("contact: bilateral"));
+    let dynamic = weak_spring_run(&DynamicModel::from_yaml(WEAK_SPRING).unwrap());
+    let dynamic_explicit = weak_spring_run(&DynamicModel::from_yaml(&explicit).unwrap());
+    assert!(
+        dynamic == dynamic_explicit,
+        "DynamicModel: the explicit law changed the run"
+    );
+    let generated = weak_spring_run(&WeakSpring::from_yaml(WEAK_SPRING).unwrap());
+    let generated_explicit = weak_spring_run(&WeakSpring::from_yaml(&explicit).unwrap());
+    assert!(
+        generated == generated_explicit,
+        "generated: the explicit law changed the run"
+    );
+}
+
+#[test]
+#[ignore = "a stopping user event at the time of a unilateral switch is dropped: the run goes on past it"]
+fn a_stopping_event_at_a_switch_ends_the_run_there() {
+    let model = drop_model("unilateral");
+    let start = falling_follower(&model, 1e-4);
+    let integrator = Dopri5::new(model.dim(), dopri(1e-12)).unwrap();
+    let landed = |_: f64, q: &DVector<f64>, qd: &DVector<f64>| model.engagement(0, q, qd).margin();
+    let mut simulation = Simulation::new(&model, integrator, start, revolutions(0.01, 3600))
+        .unwrap()
+        .with_event(Event::new("landed", Direction::Rising, landed).stopping());
+    let finish = simulation.run().unwrap();
+    let landing = 1e-4 / DROP_SPEED;
+    match finish {
+        Finish::Stopped { event: 0, t } => assert!((t - landing).abs() < 1e-10, "{t}"),
+        other => panic!("the run should stop on landing at {landing} s: {other:?}"),
+    }
 }
