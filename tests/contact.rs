@@ -346,12 +346,12 @@ fn a_drop_rebounds_with_the_restitution_of_its_contact() {
         "{}",
         landing.t
     );
+    let (landing_rate, lift_off_rate) = (landing.rate.unwrap(), lift_off.rate.unwrap());
     assert!(
-        (landing.rate - DROP_SPEED).abs() < 1e-9 * DROP_SPEED,
-        "{}",
-        landing.rate
+        (landing_rate - DROP_SPEED).abs() < 1e-9 * DROP_SPEED,
+        "{landing_rate}"
     );
-    let measured = -lift_off.rate / landing.rate;
+    let measured = -lift_off_rate / landing_rate;
     let relative = (measured - clamped_restitution).abs() / clamped_restitution;
     let duration_error = lift_off.t - landing.t - release;
     let released = state_at(&unilateral, &start, lift_off.angle);
@@ -770,7 +770,7 @@ where
         .crossings()
         .iter()
         .map(|c| {
-            let numbers = [c.t, c.angle, c.rate].map(f64::to_bits);
+            let numbers = [c.t, c.angle, c.rate.unwrap_or(f64::NAN)].map(f64::to_bits);
             (c.source, c.direction, numbers, c.chatter)
         })
         .collect();
@@ -796,7 +796,6 @@ fn an_explicit_bilateral_contact_changes_nothing() {
 }
 
 #[test]
-#[ignore = "a stopping user event at the time of a unilateral switch is dropped: the run goes on past it"]
 fn a_stopping_event_at_a_switch_ends_the_run_there() {
     let model = drop_model("unilateral");
     let start = falling_follower(&model, 1e-4);

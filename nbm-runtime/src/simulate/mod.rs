@@ -832,15 +832,17 @@ where
             }
         }
 
-        let stop = cut.filter(|l| l.action == EventAction::Stop).and_then(|l| {
-            match self.watched[l.watch] {
+        // A stop at the time of the cut ends the run, whichever watch sorted first.
+        let stop = located
+            .iter()
+            .find(|l| l.action == EventAction::Stop && l.crossing.t <= t_cut)
+            .and_then(|l| match self.watched[l.watch] {
                 Watched::User { index } => {
                     let t = l.crossing.t;
                     Some((t, Finish::Stopped { event: index, t }))
                 }
                 Watched::ContactForce { .. } | Watched::Switch { .. } => None,
-            }
-        });
+            });
         let finish = finish.or(stop);
         let t_end = finish.map_or(t_cut, |(t, _)| t);
         located.retain(|l| l.crossing.t <= t_end);
