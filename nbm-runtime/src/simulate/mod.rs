@@ -429,6 +429,9 @@ where
     crossings: Vec<Crossing>,
     /// Per unilateral element, the time of the last restart at one of its switches.
     last_restart: Vec<f64>,
+    /// A switch located inside the last step, where the step is to be taken again to, and the
+    /// watches crossed there.
+    restart: Option<(f64, Vec<usize>)>,
     impacts: Vec<Impact>,
     /// Per unilateral element, its impact still in progress (index into `impacts`).
     open_impacts: Vec<Option<usize>>,
@@ -501,6 +504,7 @@ where
             samples: Vec::new(),
             crossings: Vec::new(),
             last_restart: alloc::vec![f64::NEG_INFINITY; model.switches().len()],
+            restart: None,
             impacts: Vec::new(),
             open_impacts: alloc::vec![None; model.switches().len()],
             revolutions: 0,
@@ -596,8 +600,14 @@ where
             return Ok(finish);
         }
         let time_limit = self.time_limit();
+        let can_switch = self
+            .watched
+            .iter()
+            .any(|&watched| self.meaning(watched).2 == EventAction::Switch);
         loop {
             let (t0, phi0_start) = (self.state.t, self.state.q[0]);
+            // Kept to take the step again if it runs across a switch.
+            let start = can_switch.then(|| self.state.clone());
             let outcome = self
                 .integrator
                 .step(self.model, &mut self.state, time_limit)
@@ -608,6 +618,9 @@ where
             if let Some(finish) = self.after_step(t0, phi0_start, values) {
                 self.finish = Some(finish);
                 return Ok(finish);
+            }
+            if let (Some(start), Some(restart)) = (start, self.restart.take()) {
+                self.step_to_switch(start, restart)?;
             }
             if outcome == StepOutcome::ReachedEnd {
                 return Err(SimulationError::Stalled {
@@ -857,10 +870,14 @@ where
         // switch on the step's end it is where the step ended, and the next step starts from an
         // acceleration evaluated there all the same.
         if finish.is_none() && cut.is_some_and(|l| l.action == EventAction::Switch) {
-            // The restart is on every surface crossed at the switch: rounding must not make
-            // the next step find them crossed again (and restart there forever).
-            for l in located.iter().filter(|l| l.crossing.t == t_end) {
-                self.values[l.watch] = 0.0;
+            let crossed: Vec<usize> = located
+                .iter()
+                .filter(|l| l.crossing.t == t_end)
+                .map(|l| l.watch)
+                .collect();
+            self.restart_on(&crossed);
+            if t_end < t1 {
+                self.restart = Some((t_end, crossed));
             }
         }
         let crossings: Vec<Crossing> = located.into_iter().map(|l| l.crossing).collect();
@@ -915,6 +932,33 @@ where
         }
         found.sort_by(|a, b| a.crossing.t.total_cmp(&b.crossing.t));
         found
+    }
+
+    /// The restart is on every surface crossed at the switch: rounding must not make the next
+    /// step find them crossed again (and restart there forever).
+    fn restart_on(&mut self, crossed: &[usize]) {
+        for &watch in crossed {
+            self.values[watch] = 0.0;
+        }
+    }
+
+    /// Takes the step from `start` again, now to the switch at `t` located inside it: the step
+    /// that found the switch ran across the kink in the forces, this one stops at it.
+    fn step_to_switch(
+        &mut self,
+        start: State<D>,
+        (t, crossed): (f64, Vec<usize>),
+    ) -> Result<(), SimulationError> {
+        let mut state = start;
+        while state.t < t {
+            self.integrator
+                .step(self.model, &mut state, t)
+                .map_err(|error| self.integration_error(error))?;
+        }
+        self.state = state;
+        self.values = self.event_values(&self.state);
+        self.restart_on(&crossed);
+        Ok(())
     }
 
     /// Switches of a unilateral element that come within [`CHATTER_FLOOR`] of its last restart
