@@ -343,7 +343,7 @@ fn help_lists_every_command() {
         "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]",
         "stability MODEL.yaml --rpm R",
         "sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP",
-        "[--revs K | --steady] [--threads T] --out DIR",
+        "[--revs K | --steady] [--threads T] [--contact bilateral|unilateral]",
         "codegen MODEL.yaml [--name NAME]",
         "simulate MODEL.yaml --rpm R",
         "[--plot]",

@@ -5,6 +5,7 @@
 use std::cell::RefCell;
 use std::f64::consts::{PI, TAU};
 
+use nbm_runtime::contact::{Engagement, Switch};
 use nbm_runtime::integrate::{Dopri5, Dopri5Options, Integrator, State, Stats};
 use nbm_runtime::nalgebra::{Const, SVector};
 use nbm_runtime::simulate::{
@@ -155,7 +156,8 @@ fn a_switch_restarts_the_integrator_from_the_state_at_the_located_switch() {
     }
 
     // The integrator restarted at each switch, and only there: a restart costs one evaluation,
-    // at the switch's own time.
+    // at the switch's own time. (The step taken again up to the switch begins where the step
+    // across it did, at a state already evaluated.)
     assert_eq!(restarts(recording.integrator().stats()), 0);
     assert_eq!(restarts(switching.integrator().stats()), expected.len());
     let evaluations = switching_model.evaluations.borrow();
@@ -167,8 +169,9 @@ fn a_switch_restarts_the_integrator_from_the_state_at_the_located_switch() {
         );
     }
 
-    // The run goes on from exactly the state located at the switch: the one a run stopping
-    // there ends in (the two runs are the same up to it).
+    // The run goes on from the state at the switch: the one a run stopping there ends in (the
+    // two runs are the same up to it), here from the step taken again up to it, there on the
+    // dense output; the two agree to the integrator's accuracy.
     let stopping_model = Oscillator::new(OMEGA);
     let stopping = run(&stopping_model, x_falls().stopping());
     let first = switches[0].t;
@@ -178,9 +181,17 @@ fn a_switch_restarts_the_integrator_from_the_state_at_the_located_switch() {
     );
     let restart = evaluations
         .iter()
-        .find(|state| state.t == first)
+        .rfind(|state| state.t == first)
         .expect("an evaluation at the first switch");
-    assert_eq!(restart, stopping.state());
+    let exact = State {
+        t: first,
+        q: SVector::from([TAU * first, (OMEGA * first).cos()]),
+        qd: SVector::from([TAU, -OMEGA * (OMEGA * first).sin()]),
+    };
+    for state in [restart, stopping.state()] {
+        assert!((state.q - exact.q).norm() < 1e-8, "{state:?} vs {exact:?}");
+        assert!((state.qd - exact.qd).norm() < 1e-8, "{state:?} vs {exact:?}");
+    }
 
     // The samples are those of the smooth motion, continuous across the switches, and up to the
     // first switch those of the run that does not restart.
@@ -225,4 +236,130 @@ fn bilateral_contacts_report_the_follower_leaving_its_cam_and_never_switch() {
     assert!(simulation.crossings().iter().any(|c| c.is_contact_loss()));
     let stats = simulation.integrator().stats();
     assert_eq!(stats.evaluations, 2 + 6 * stats.steps);
+}
+
+/// A motor turning freely at 2π rad/s whose one unilateral element switches every 5e-8
+/// revolution (its margin is `sin(K φ0)`): a follower chattering far faster than the driver's
+/// floor on restarts.
+struct Chattering;
+
+const CHATTER_WAVENUMBER: f64 = 1e7;
+
+impl Model<1> for Chattering {
+    fn coordinates(&self) -> [&'static str; 1] {
+        ["phi0"]
+    }
+    fn layout(&self) -> [Coordinate; 1] {
+        [Coordinate::MOTOR]
+    }
+    fn residual(
+        &self,
+        _t: f64,
+        _q: &SVector<f64, 1>,
+        _qd: &SVector<f64, 1>,
+        qdd: &SVector<f64, 1>,
+        r: &mut SVector<f64, 1>,
+    ) {
+        r[0] = qdd[0];
+    }
+    fn acceleration(
+        &self,
+        _t: f64,
+        _q: &SVector<f64, 1>,
+        _qd: &SVector<f64, 1>,
+        qdd: &mut SVector<f64, 1>,
+    ) {
+        qdd[0] = 0.0;
+    }
+    fn matrices(
+        &self,
+        _t: f64,
+        _q: &SVector<f64, 1>,
+        _qd: &SVector<f64, 1>,
+        out: &mut Matrices<1>,
+    ) {
+        *out = Matrices::zeros();
+        out.mj[(0, 0)] = 1.0;
+    }
+    fn jacobians(
+        &self,
+        _t: f64,
+        _q: &SVector<f64, 1>,
+        _qd: &SVector<f64, 1>,
+        _qdd: &SVector<f64, 1>,
+        out: &mut Jacobians<1>,
+    ) {
+        *out = Jacobians::zeros();
+        out.dr_dqdd[(0, 0)] = 1.0;
+    }
+    fn energy(&self, _q: &SVector<f64, 1>, qd: &SVector<f64, 1>) -> f64 {
+        0.5 * qd[0] * qd[0]
+    }
+    fn switches(&self) -> &[Switch] {
+        &[Switch::Contact { cam: 0 }]
+    }
+    fn engagement(&self, k: usize, q: &SVector<f64, 1>, _qd: &SVector<f64, 1>) -> Engagement {
+        if k != 0 {
+            return Engagement::NAN;
+        }
+        let margin = (CHATTER_WAVENUMBER * q[0]).sin();
+        Engagement {
+            compression: margin,
+            rate: 0.0,
+            spring: margin,
+            force: margin,
+        }
+    }
+}
+
+#[test]
+fn a_chattering_element_is_stepped_over_past_the_floor_and_the_run_ends() {
+    let revolutions = 1e-3;
+    let start = State {
+        t: 0.0,
+        q: SVector::from([0.0]),
+        qd: SVector::from([TAU]),
+    };
+    let options = SimulationOptions {
+        duration: Duration::Revolutions(revolutions),
+        samples_per_revolution: 36_000,
+        ..Default::default()
+    };
+    let mut simulation = Simulation::new(&Chattering, dopri1(), start, options).unwrap();
+    assert_eq!(simulation.run().unwrap(), Finish::Completed { revolutions });
+    let crossings = simulation.crossings();
+    let restarts: Vec<_> = crossings.iter().filter(|c| !c.chatter).collect();
+    let stepped_over = crossings.len() - restarts.len();
+    println!(
+        "{} switches located, {} restarted at, {stepped_over} stepped over, {} steps",
+        crossings.len(),
+        restarts.len(),
+        simulation.integrator().stats().steps
+    );
+    assert!(stepped_over > 0, "{crossings:?}");
+    // Restarts come no closer than the floor of 1e-6 revolution: at most one per 1e-6 of the
+    // run (its 1e-3 revolution at 1 revolution per second).
+    for pair in restarts.windows(2) {
+        assert!(pair[1].t - pair[0].t >= 1e-6 * (1.0 - 1e-9), "{pair:?}");
+    }
+    assert!(restarts.len() <= 1001, "{}", restarts.len());
+    assert!(crossings.iter().all(|c| matches!(
+        c.source,
+        EventSource::Unilateral {
+            element: Switch::Contact { cam: 0 },
+            ..
+        }
+    )));
+}
+
+/// DOPRI5 whose steps are short enough to see every other switch of [`Chattering`].
+fn dopri1() -> Dopri5<Const<1>> {
+    let options = Dopri5Options {
+        rtol: 1e-10,
+        atol: 1e-13,
+        hmax: 2e-8,
+        max_steps: usize::MAX,
+        ..Default::default()
+    };
+    Dopri5::new(Const, options).unwrap()
 }
