@@ -190,7 +190,10 @@ fn a_switch_restarts_the_integrator_from_the_state_at_the_located_switch() {
     };
     for state in [restart, stopping.state()] {
         assert!((state.q - exact.q).norm() < 1e-8, "{state:?} vs {exact:?}");
-        assert!((state.qd - exact.qd).norm() < 1e-8, "{state:?} vs {exact:?}");
+        assert!(
+            (state.qd - exact.qd).norm() < 1e-8,
+            "{state:?} vs {exact:?}"
+        );
     }
 
     // The samples are those of the smooth motion, continuous across the switches, and up to the

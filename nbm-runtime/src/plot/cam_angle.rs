@@ -9,6 +9,7 @@ use nalgebra::{DefaultAllocator, Dim};
 use super::axis::{Axis, Zero};
 use super::panel::{angle_segments, number, Curve, Panel, REFERENCE};
 use super::PlotError;
+use crate::contact::Switch;
 use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
@@ -150,10 +151,15 @@ where
         self.crossings
             .iter()
             .filter(|c| {
-                c.source == EventSource::Contact { branch }
-                    && c.direction == direction
-                    && c.t >= first.t
-                    && c.t <= last.t
+                let from_cam = match c.source {
+                    EventSource::Contact { branch: b } => b == branch,
+                    EventSource::Unilateral {
+                        branch: b,
+                        element: Switch::Contact { .. },
+                    } => b == branch,
+                    _ => false,
+                };
+                from_cam && c.direction == direction && c.t >= first.t && c.t <= last.t
             })
             .map(|c| (degrees_in_revolution(c.angle), 0.0))
             .collect()
