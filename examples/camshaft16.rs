@@ -142,6 +142,10 @@ fn main() -> Result<(), Box<dyn Error>> {
             "not applicable: the follower of branch {branch} leaves its cam at {:.1}°",
             degrees_in_revolution(angle)
         ),
+        Stability::Grazing { branch, angle } => format!(
+            "not applicable: a unilateral element of branch {branch} grazes at {:.1}°",
+            degrees_in_revolution(angle)
+        ),
     };
     println!(
         "steady motion: Floquet spectral radius {:.4} (trivial multiplier {:.6}): {verdict} ({:.2} s)",

@@ -194,7 +194,7 @@ fn mathieu_unstable(delta: f64, epsilon: f64) -> bool {
         q: SVector::from([0.0, 0.0]),
         qd: SVector::from([1.0, 0.0]),
     };
-    let (m, _) = monodromy(&model, &start, TAU, 400).unwrap();
+    let m = monodromy(&model, &start, TAU, 400, &[]).unwrap().matrix;
     // The oscillator's own block (the motor's block is the identity with a shear).
     let block = m.select_rows(&[1, 3]).select_columns(&[1, 3]);
     eigenvalues(&block)

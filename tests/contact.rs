@@ -5,9 +5,10 @@
 
 use std::f64::consts::{PI, TAU};
 
+use nbm_runtime::analysis::{floquet_of_steady, steady_run, FloquetOptions, Stability};
 use nbm_runtime::contact::{ContactLaw, Switch};
 use nbm_runtime::integrate::{default_atol, Dopri5, Dopri5Options, Rk4, State};
-use nbm_runtime::nalgebra::{Const, DVector, Dyn};
+use nbm_runtime::nalgebra::{Complex, Const, DMatrix, DVector, Dyn};
 use nbm_runtime::simulate::{
     rigid_rotation, Crossing, Direction, Duration, Event, EventSource, Finish, Sample, Simulation,
     SimulationOptions,
@@ -809,5 +810,127 @@ fn a_stopping_event_at_a_switch_ends_the_run_there() {
     match finish {
         Finish::Stopped { event: 0, t } => assert!((t - landing).abs() < 1e-10, "{t}"),
         other => panic!("the run should stop on landing at {landing} s: {other:?}"),
+    }
+}
+
+/// The Jacobian of the revolution map `x ↦ x(φ0 + 2π)` on the section of the start's motor angle
+/// (over every coordinate and rate but φ0), by central differences of runs at rtol 1e-13 that
+/// locate every switch on their way. Its eigenvalues are the motion's nontrivial Floquet
+/// multipliers.
+fn section_map(model: &DynamicModel, start: &State<Dyn>) -> DMatrix<f64> {
+    let n = model.dof();
+    let one_revolution = |from: State<Dyn>| {
+        let integrator = Dopri5::new(model.dim(), dopri(1e-13)).unwrap();
+        let mut simulation = Simulation::new(model, integrator, from, revolutions(1.0, 4)).unwrap();
+        simulation.run().unwrap();
+        let end = simulation.state();
+        DVector::from_iterator(2 * n, end.q.iter().chain(end.qd.iter()).copied())
+    };
+    let x0 = DVector::from_iterator(2 * n, start.q.iter().chain(start.qd.iter()).copied());
+    let at = |x: &DVector<f64>| State {
+        t: start.t,
+        q: x.rows(0, n).into_owned(),
+        qd: x.rows(n, n).into_owned(),
+    };
+    let mut map = DMatrix::zeros(2 * n - 1, 2 * n - 1);
+    for i in 1..2 * n {
+        let step = 1e-5 * x0[i].abs().max(if i < n { 1e-4 } else { 1e-2 });
+        let (mut plus, mut minus) = (x0.clone(), x0.clone());
+        plus[i] += step;
+        minus[i] -= step;
+        let change = (one_revolution(at(&plus)) - one_revolution(at(&minus))) / (2.0 * step);
+        for k in 1..2 * n {
+            map[(k - 1, i - 1)] = change[k];
+        }
+    }
+    map
+}
+
+/// A follower on a cam on a heavy motor with a linear drive, on a soft, lightly damped
+/// unilateral contact: its own motion lasts over a revolution (the contact mode keeps about a
+/// third of its amplitude), so the multipliers carry what happens at each switch. At 850 rpm it
+/// leaves its cam once a revolution; at 900 rpm it lands, bounces twice and lands again.
+const LIVELY_FOLLOWER: &str = "de:
+  - [1, 0]
+  - [0, 1]
+  - [0, 0]
+params:
+  motor: { inertia: 50.0, drive: { linear: { torque: 0.0, speed: 104.72, slope: 1000.0 } } }
+  branch:
+    cam:
+      profile:
+        - { rise: { law: cycloidal, angle_deg: 90, lift: 0.01 } }
+        - { dwell: { angle_deg: 90 } }
+        - { return: { law: cycloidal, angle_deg: 90 } }
+        - { dwell: { angle_deg: 90 } }
+    main: { mass: 0.3, stiffness: 1.0e6, zeta: 0.01, closing: { stiffness: 1.0e3, force: 60.0 } }
+    contact: unilateral
+";
+
+/// The moduli above 1e-6 of `multipliers`, by descending size.
+fn moduli(multipliers: impl IntoIterator<Item = Complex<f64>>) -> Vec<f64> {
+    let mut moduli: Vec<f64> = multipliers
+        .into_iter()
+        .map(|mu| mu.norm())
+        .filter(|&r| r > 1e-6)
+        .collect();
+    moduli.sort_by(|a, b| b.total_cmp(a));
+    moduli
+}
+
+#[test]
+fn floquet_multipliers_through_separations_and_bounces_equal_finite_differences() {
+    let model = DynamicModel::from_yaml(LIVELY_FOLLOWER).unwrap();
+    for (rpm, landings) in [(850.0, 1), (900.0, 3)] {
+        let speed = rpm * TAU / 60.0;
+        let model = model.with_drive(model.drive().at_speed(speed));
+        let options = FloquetOptions {
+            rtol: 1e-10,
+            steady_tolerance: 1e-6,
+            min_steps: 80_000,
+            ..Default::default()
+        };
+        let simulation = steady_run(&model, speed, &options).unwrap();
+        let floquet = floquet_of_steady(&simulation, options).unwrap();
+        let first = &simulation.window()[0];
+        let start = State {
+            t: first.t,
+            q: first.q.clone(),
+            qd: first.qd.clone(),
+        };
+        let revolution = first.t..=first.t + floquet.period;
+        let landed = simulation
+            .crossings()
+            .iter()
+            .filter(|c| c.direction == Direction::Rising && revolution.contains(&c.t))
+            .count();
+        assert_eq!(landed, landings, "{rpm} rpm");
+        assert_eq!(floquet.switches, 2 * landings, "{rpm} rpm");
+        assert_eq!(floquet.stability, Stability::Stable, "{rpm} rpm");
+
+        let trivial = floquet.trivial;
+        let saltation = moduli(
+            floquet
+                .multipliers
+                .iter()
+                .copied()
+                .filter(|&mu| mu != trivial),
+        );
+        let differences = moduli(
+            section_map(&model, &start)
+                .complex_eigenvalues()
+                .iter()
+                .copied(),
+        );
+        println!(
+            "{rpm} rpm: {} switches, trivial multiplier {trivial:.8}; |μ| from saltation \
+             matrices {saltation:.8?}, from finite differences {differences:.8?}",
+            floquet.switches
+        );
+        assert_eq!(saltation.len(), differences.len(), "{rpm} rpm");
+        for (a, b) in saltation.iter().zip(&differences) {
+            assert!((a - b).abs() < 1e-5, "{rpm} rpm: {a} vs {b}");
+        }
+        assert!((trivial - 1.0).norm() < 1e-5, "{rpm} rpm: {trivial}");
     }
 }

@@ -107,11 +107,25 @@ pub fn run(args: Args) -> Result<(), Failure> {
             force_angle,
         } => format!(
             "does not apply: the follower of branch {branch} leaves its cam at {:.2}° (its \
-             contact force falls to {force:.1} N at {:.2}°)",
+             contact force falls to {force:.1} N at {:.2}°); with --contact unilateral it \
+             lifts off and lands, and the analysis applies",
             degrees_in_revolution(angle),
             degrees_in_revolution(force_angle)
         ),
+        Stability::Grazing { branch, angle } => format!(
+            "does not apply: a unilateral element of branch {branch} grazes its switching surface \
+             at {:.2}° (it switches with no rate across it), where the motion has no \
+             linearization",
+            degrees_in_revolution(angle)
+        ),
     };
+    if result.switches > 0 {
+        println!(
+            "{} switches of unilateral elements in the revolution, each crossed with its \
+             saltation matrix",
+            result.switches
+        );
+    }
     println!("verdict: {verdict}");
     println!(
         "largest multipliers ({} of {}):",

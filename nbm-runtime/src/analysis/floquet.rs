@@ -1,5 +1,7 @@
 //! Floquet analysis of the steady periodic motion: the monodromy matrix from the variational
-//! equations over one revolution, with the analytic Jacobians, and its multipliers.
+//! equations over one revolution, with the analytic Jacobians, and its multipliers. A motion
+//! whose unilateral elements switch (a follower that lifts off and lands, a valve on its seat)
+//! is linearized between the switches and across each by its saltation matrix.
 
 use alloc::vec::Vec;
 
@@ -57,6 +59,12 @@ pub enum Stability {
         force: f64,
         force_angle: f64,
     },
+    /// A unilateral element of `branch` switches at motor angle `angle` with no rate across its
+    /// switching surface (grazing): the motion cannot be linearized there.
+    Grazing {
+        branch: usize,
+        angle: f64,
+    },
 }
 
 /// The Floquet multipliers of one revolution of the steady motion.
@@ -74,6 +82,9 @@ pub struct Floquet {
     pub start: f64,
     /// RK4 steps taken over the revolution.
     pub steps: usize,
+    /// Switches of unilateral elements in the revolution, each crossed with its saltation
+    /// matrix.
+    pub switches: usize,
     pub stability: Stability,
 }
 
@@ -168,8 +179,28 @@ where
         q: first.q.clone(),
         qd: first.qd.clone(),
     };
-    let (monodromy, steps) = monodromy(model, &x0, period, options.min_steps)?;
-    let mut multipliers = eigenvalues(&monodromy)?;
+    // Where a unilateral element engages, the motion is stiffer than at the start: every
+    // sample bounds the step.
+    let along: Vec<State<D>> = if model.switches().is_empty() {
+        Vec::new()
+    } else {
+        simulation
+            .window()
+            .iter()
+            .map(|s| State {
+                t: s.t,
+                q: s.q.clone(),
+                qd: s.qd.clone(),
+            })
+            .collect()
+    };
+    let Monodromy {
+        matrix,
+        steps,
+        switches,
+        grazing,
+    } = monodromy(model, &x0, period, options.min_steps, &along)?;
+    let mut multipliers = eigenvalues(&matrix)?;
     multipliers.sort_by(|a, b| modulus(b).total_cmp(&modulus(a)));
     let trivial_index = multipliers
         .iter()
@@ -184,15 +215,27 @@ where
         .filter(|&(i, _)| i != trivial_index)
         .map(|(_, m)| modulus(m))
         .fold(0.0, f64::max);
-    let stability = match open_contact {
-        Some((branch, angle, force, force_angle)) => Stability::NotApplicable {
+    let stability = match (open_contact, grazing) {
+        (Some((branch, angle, force, force_angle)), _) => Stability::NotApplicable {
             branch,
             angle,
             force,
             force_angle,
         },
-        None if spectral_radius <= 1.0 + options.margin => Stability::Stable,
-        None => Stability::Unstable,
+        (None, Some((switch, t))) => Stability::Grazing {
+            branch: model
+                .cam_branches()
+                .get(model.switches()[switch].cam())
+                .copied()
+                .unwrap_or(0),
+            angle: simulation
+                .window()
+                .iter()
+                .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+                .map_or(0.0, |s| s.angle),
+        },
+        (None, None) if spectral_radius <= 1.0 + options.margin => Stability::Stable,
+        (None, None) => Stability::Unstable,
     };
     Ok(Floquet {
         multipliers,
@@ -201,19 +244,46 @@ where
         period,
         start: t0,
         steps,
+        switches,
         stability,
     })
 }
 
+/// The monodromy matrix of a revolution and how it was found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Monodromy {
+    /// `Φ(T)`, 2N × 2N.
+    pub matrix: DMatrix<f64>,
+    /// RK4 steps of the regular grid.
+    pub steps: usize,
+    /// Switches of unilateral elements crossed, each with its saltation matrix.
+    pub switches: usize,
+    /// The first switch crossed with no rate across its surface (its index in
+    /// `System::switches` and its time): there the motion has no linearization, and no
+    /// saltation was applied.
+    pub grazing: Option<(usize, f64)>,
+}
+
+/// Below this, relative to `|∇h| |f|`, the rate `∇h · f` across a switching surface counts as
+/// zero: the switch grazes its surface.
+const GRAZING: f64 = 1e-9;
+
 /// The monodromy matrix `Φ(T)` of `δx′ = A(t) δx` along the motion from `start` over `period`,
-/// `Φ(0) = I`, by classic RK4 on the motion and its variations together. Returns it with the
-/// number of steps.
+/// `Φ(0) = I`, by classic RK4 on the motion and its variations together; the step keeps
+/// `h |λ|max ≤ 2` for the stiffest mode at the start and at the states `along` (and takes at
+/// least `min_steps`).
+///
+/// Where a unilateral element switches (docs/model.md, "Contact"), the march stops at the switch,
+/// located on the motion's own RK4 step, and maps the variations across it with the saltation
+/// matrix `S = I + (f⁺ − f⁻) ∇hᵀ / (∇hᵀ f⁻)`: f⁻ and f⁺ the state's rates just before and just
+/// after, h the element's margin.
 pub fn monodromy<D: Dim, M: System<D> + ?Sized>(
     model: &M,
     start: &State<D>,
     period: f64,
     min_steps: usize,
-) -> Result<(DMatrix<f64>, usize), AnalysisError>
+    along: &[State<D>],
+) -> Result<Monodromy, AnalysisError>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -223,13 +293,22 @@ where
         ));
     }
     let n = model.dim().value();
-    let stiffest = eigenvalues(&state_matrix(model, start.t, &start.q, &start.qd)?)?
-        .iter()
-        .map(modulus)
-        .fold(0.0, f64::max);
+    let mut stiffest = 0.0_f64;
+    for state in core::iter::once(start).chain(along) {
+        let matrix = state_matrix(model, state.t, &state.q, &state.qd)?;
+        stiffest = eigenvalues(&matrix)?
+            .iter()
+            .map(modulus)
+            .fold(stiffest, f64::max);
+    }
     let steps = min_steps.max(libm::ceil(0.5 * period * stiffest) as usize);
     let h = period / steps as f64;
-    let variations = Variations { model, n };
+    let mut variations = Variations {
+        model,
+        n,
+        switches: 0,
+        grazing: None,
+    };
     // Φ(0) = I: the first n variations perturb q, the last n perturb q̇.
     let mut x = Point {
         q: start.q.clone(),
@@ -242,17 +321,22 @@ where
     }
     let mut t = start.t;
     for _ in 0..steps {
-        x = variations.rk4(t, &x, h)?;
+        x = variations.advance(t, x, t + h)?;
         t += h;
     }
-    let mut result = DMatrix::zeros(2 * n, 2 * n);
-    result
+    let mut matrix = DMatrix::zeros(2 * n, 2 * n);
+    matrix
         .view_mut((0, 0), (n, 2 * n))
         .copy_from(&x.phi_q.transpose());
-    result
+    matrix
         .view_mut((n, 0), (n, 2 * n))
         .copy_from(&x.phi_v.transpose());
-    Ok((result, steps))
+    Ok(Monodromy {
+        matrix,
+        steps,
+        switches: variations.switches,
+        grazing: variations.grazing,
+    })
 }
 
 /// A point of the motion with its variations, stored transposed: column `k` of `phi_q` holds
@@ -269,9 +353,16 @@ where
     phi_v: DMatrix<f64>,
 }
 
+/// A point of the motion alone: `(q, q̇)`.
+type Motion<D> = (OVector<f64, D>, OVector<f64, D>);
+
 struct Variations<'a, M: ?Sized> {
     model: &'a M,
     n: usize,
+    /// Switches crossed so far.
+    switches: usize,
+    /// The first switch that grazed its surface: its index and time.
+    grazing: Option<(usize, f64)>,
 }
 
 impl<M: ?Sized> Variations<'_, M> {
@@ -342,6 +433,170 @@ impl<M: ?Sized> Variations<'_, M> {
         Ok((a, -solved))
     }
 
+    /// The point at `target` from `x` at `t`: one RK4 step, or, where a unilateral element
+    /// switches inside it, a step up to the switch, the saltation there, and on to `target`.
+    fn advance<D: Dim>(
+        &mut self,
+        mut t: f64,
+        mut x: Point<D>,
+        target: f64,
+    ) -> Result<Point<D>, AnalysisError>
+    where
+        M: System<D>,
+        DefaultAllocator: Allocator<D> + Allocator<D, D>,
+    {
+        let switches = self.model.switches().len();
+        if switches == 0 {
+            return self.rk4(t, &x, target - t);
+        }
+        loop {
+            let h = target - t;
+            if h <= 0.0 {
+                return Ok(x);
+            }
+            let before = margins(self.model, &x.q, &x.qd);
+            let (q, qd) = self.rk4_motion(t, &x.q, &x.qd, h)?;
+            let after = margins(self.model, &q, &qd);
+            let first = (0..switches)
+                .filter(|&k| (before[k] > 0.0) != (after[k] > 0.0))
+                .map(|k| Ok((k, self.bracket(t, &x, h, k, before[k] > 0.0)?)))
+                .collect::<Result<Vec<_>, AnalysisError>>()?
+                .into_iter()
+                .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0));
+            let Some((k, (lo, hi))) = first else {
+                return self.rk4(t, &x, h);
+            };
+            let pre = self.rk4(t, &x, lo)?;
+            let (q_post, qd_post) = self.rk4_motion(t, &x.q, &x.qd, hi)?;
+            x = self.saltation(t + lo, pre, q_post, qd_post, k)?;
+            t += hi;
+        }
+    }
+
+    /// Where the margin of switch `k` changes sign along the motion's RK4 step from `x` at `t`:
+    /// step lengths `(lo, hi)` a few ulps apart, `lo` still on the side `engaged`.
+    fn bracket<D: Dim>(
+        &self,
+        t: f64,
+        x: &Point<D>,
+        h: f64,
+        k: usize,
+        engaged: bool,
+    ) -> Result<(f64, f64), AnalysisError>
+    where
+        M: System<D>,
+        DefaultAllocator: Allocator<D> + Allocator<D, D>,
+    {
+        let (mut lo, mut hi) = (0.0, h);
+        while hi - lo > 4.0 * f64::EPSILON * (t.abs() + h) {
+            let mid = 0.5 * (lo + hi);
+            let (q, qd) = self.rk4_motion(t, &x.q, &x.qd, mid)?;
+            if (self.model.engagement(k, &q, &qd).margin() > 0.0) == engaged {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok((lo, hi))
+    }
+
+    /// The point just after switch `k` at time `t`: the motion from `(q_post, q̇_post)`, a few
+    /// ulps past the switch, and the variations of `pre`, just before it, mapped by the
+    /// saltation matrix. A grazing switch is recorded and crossed without one.
+    fn saltation<D: Dim>(
+        &mut self,
+        t: f64,
+        pre: Point<D>,
+        q_post: OVector<f64, D>,
+        qd_post: OVector<f64, D>,
+        k: usize,
+    ) -> Result<Point<D>, AnalysisError>
+    where
+        M: System<D>,
+        DefaultAllocator: Allocator<D> + Allocator<D, D>,
+    {
+        let n = self.n;
+        self.switches += 1;
+        let acceleration = |q: &OVector<f64, D>, qd: &OVector<f64, D>| {
+            let mut a = OVector::zeros_generic(self.model.dim(), U1);
+            self.model.acceleration(t, q, qd, &mut a);
+            match a.iter().position(|v| !v.is_finite()) {
+                Some(coordinate) => Err(AnalysisError::NonFinite { coordinate }),
+                None => Ok(a),
+            }
+        };
+        let (a_pre, a_post) = (
+            acceleration(&pre.q, &pre.qd)?,
+            acceleration(&q_post, &qd_post)?,
+        );
+        let gradient = margin_gradient(self.model, k, &pre.q, &pre.qd);
+        // ∇h · f⁻, with f = (q̇, q̈).
+        let rate: f64 = (0..n)
+            .map(|i| gradient[i] * pre.qd[i] + gradient[n + i] * a_pre[i])
+            .sum();
+        let size = gradient.norm() * (pre.qd.norm_squared() + a_pre.norm_squared()).sqrt();
+        let mut post = Point {
+            q: q_post,
+            qd: qd_post,
+            phi_q: pre.phi_q,
+            phi_v: pre.phi_v,
+        };
+        // NaN counts as grazing: there is no saltation to apply.
+        if rate.is_nan() || rate.abs() <= GRAZING * size {
+            self.grazing.get_or_insert((k, t));
+            return Ok(post);
+        }
+        // Φ⁺ = Φ⁻ + (f⁺ − f⁻) (∇hᵀ Φ⁻) / (∇h · f⁻), in the transposed storage: column i of
+        // φq and φv gains (Φ⁻ᵀ ∇h) times the jump in the rate of q_i and of q̇_i.
+        let mut projected = nalgebra::DVector::zeros(2 * n);
+        for i in 0..n {
+            projected.axpy(gradient[i], &post.phi_q.column(i), 1.0);
+            projected.axpy(gradient[n + i], &post.phi_v.column(i), 1.0);
+        }
+        for i in 0..n {
+            let jump_q = (post.qd[i] - pre.qd[i]) / rate;
+            let jump_v = (a_post[i] - a_pre[i]) / rate;
+            post.phi_q.column_mut(i).axpy(jump_q, &projected, 1.0);
+            post.phi_v.column_mut(i).axpy(jump_v, &projected, 1.0);
+        }
+        Ok(post)
+    }
+
+    /// One RK4 step of the motion alone, by the same stages as [`Self::rk4`].
+    fn rk4_motion<D: Dim>(
+        &self,
+        t: f64,
+        q: &OVector<f64, D>,
+        qd: &OVector<f64, D>,
+        h: f64,
+    ) -> Result<Motion<D>, AnalysisError>
+    where
+        M: System<D>,
+        DefaultAllocator: Allocator<D> + Allocator<D, D>,
+    {
+        let acceleration = |q: &OVector<f64, D>, qd: &OVector<f64, D>, ts: f64| {
+            let mut a = OVector::zeros_generic(self.model.dim(), U1);
+            self.model.acceleration(ts, q, qd, &mut a);
+            match a.iter().position(|v| !v.is_finite()) {
+                Some(coordinate) => Err(AnalysisError::NonFinite { coordinate }),
+                None => Ok(a),
+            }
+        };
+        let k1 = (qd.clone(), acceleration(q, qd, t)?);
+        let (q2, qd2) = (q + &k1.0 * (0.5 * h), qd + &k1.1 * (0.5 * h));
+        let k2 = (qd2.clone(), acceleration(&q2, &qd2, t + 0.5 * h)?);
+        let (q3, qd3) = (q + &k2.0 * (0.5 * h), qd + &k2.1 * (0.5 * h));
+        let k3 = (qd3.clone(), acceleration(&q3, &qd3, t + 0.5 * h)?);
+        let (q4, qd4) = (q + &k3.0 * h, qd + &k3.1 * h);
+        let k4 = (qd4.clone(), acceleration(&q4, &qd4, t + h)?);
+        let sixth = h / 6.0;
+        let mut next = (q + &k1.0 * sixth, qd + &k1.1 * sixth);
+        for (k, c) in [(&k2, 2.0 * sixth), (&k3, 2.0 * sixth), (&k4, sixth)] {
+            next = (&next.0 + &k.0 * c, &next.1 + &k.1 * c);
+        }
+        Ok(next)
+    }
+
     fn rk4<D: Dim>(&self, t: f64, x: &Point<D>, h: f64) -> Result<Point<D>, AnalysisError>
     where
         M: System<D>,
@@ -374,4 +629,56 @@ impl<M: ?Sized> Variations<'_, M> {
         }
         Ok(next)
     }
+}
+
+/// The margin of every unilateral element at `(q, q̇)`.
+fn margins<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+) -> Vec<f64>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    (0..model.switches().len())
+        .map(|k| model.engagement(k, q, qd).margin())
+        .collect()
+}
+
+/// `∇h` of switch `k`'s margin at `(q, q̇)`, over `(q, q̇)`, by central differences of the branch
+/// of the margin that is switching (the spring force where it is the smaller, else the
+/// spring-damper force): each is smooth, the margin is their minimum.
+fn margin_gradient<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    k: usize,
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+) -> nalgebra::DVector<f64>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let at = model.engagement(k, q, qd);
+    let spring_switches = at.spring.abs() <= at.force.abs();
+    let branch = |q: &OVector<f64, D>, qd: &OVector<f64, D>| {
+        let e = model.engagement(k, q, qd);
+        if spring_switches {
+            e.spring
+        } else {
+            e.force
+        }
+    };
+    let n = q.len();
+    nalgebra::DVector::from_fn(2 * n, |i, _| {
+        let (mut qp, mut qdp) = (q.clone(), qd.clone());
+        let (mut qm, mut qdm) = (q.clone(), qd.clone());
+        let (value, plus, minus) = if i < n {
+            (q[i], &mut qp[i], &mut qm[i])
+        } else {
+            (qd[i - n], &mut qdp[i - n], &mut qdm[i - n])
+        };
+        let step = 1e-7 * value.abs().max(1e-6);
+        *plus = value + step;
+        *minus = value - step;
+        (branch(&qp, &qdp) - branch(&qm, &qdm)) / (2.0 * step)
+    })
 }
