@@ -970,3 +970,73 @@ fn codegen_prints_the_code_the_macro_generates() {
     assert_eq!(keyword.status.code(), Some(2));
     assert!(stderr(&keyword).contains("`fn` cannot name the model"));
 }
+
+#[test]
+fn unilateral_contact_flies_reports_its_separations_and_gets_a_verdict() {
+    let out = scratch("unilateral");
+    let output = nbm(&[
+        "simulate",
+        WEAK_SPRING,
+        "--rpm",
+        "1000",
+        "--revs",
+        "2",
+        "--contact",
+        "unilateral",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("    contact: "), "{text}");
+    assert!(
+        text.contains("separation(s), the first lifts off at"),
+        "{text}"
+    );
+    assert!(text.contains("impacts/rev, peak impact force"), "{text}");
+    assert!(
+        text.contains("followers leave their cams: branch 1 at"),
+        "{text}"
+    );
+    let (header, rows) = read_csv(&out.join("states.csv"));
+    let column = |name: &str| header.iter().position(|h| h == name).expect(name);
+    let (force, gap) = (column("F1"), column("gap1"));
+    assert!(rows.iter().all(|row| row[force] >= 0.0 && row[gap] >= 0.0));
+    assert!(
+        rows.iter().any(|row| row[gap] > 0.0),
+        "the follower never flies"
+    );
+    assert!(rows
+        .iter()
+        .filter(|row| row[gap] > 0.0)
+        .all(|row| row[force] == 0.0));
+
+    let output = nbm(&[
+        "stability",
+        WEAK_SPRING,
+        "--rpm",
+        "1000",
+        "--contact",
+        "unilateral",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("verdict: stable"), "{text}");
+    assert!(
+        text.contains("switches of unilateral elements in the revolution"),
+        "{text}"
+    );
+
+    let output = nbm(&[
+        "simulate",
+        WEAK_SPRING,
+        "--rpm",
+        "1000",
+        "--contact",
+        "glued",
+    ]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(message.contains("not a contact law (the laws are: bilateral, unilateral)"));
+}
