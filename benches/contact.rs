@@ -6,9 +6,10 @@
 //! its copy `benches/models/camshaft16_unilateral.yaml` with `contact: unilateral` on every
 //! branch, each compiled by `nbm_model!` and loaded as a `DynamicModel`; the drive's nominal
 //! speed is moved to 1600 rpm, as `nbm simulate --rpm 1600` does. Every run starts from the
-//! same state, the steady bilateral revolution at that speed (every follower on its cam there,
-//! at φ0 = 0 of a revolution), and runs one revolution through the `Simulation` driver (360
-//! samples, contact forces and events) with Dormand–Prince at rtol 1e-6, atol 1e-9.
+//! same state, the steady bilateral revolution at that speed at its sample where the smallest
+//! contact force is largest (every follower pressing on its cam), and runs one revolution
+//! through the `Simulation` driver (360 samples, contact forces and events) with Dormand–Prince
+//! at rtol 1e-6, atol 1e-9.
 //!
 //! `cargo bench --bench contact`:
 //!
@@ -269,7 +270,11 @@ struct Logged1 {
     crossings: Vec<nbm_runtime::simulate::Crossing>,
 }
 
-fn logged<D: Dim, M: System<D> + ?Sized>(model: &M, integrator: Dopri5<D>, start: State<D>) -> Logged1
+fn logged<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    integrator: Dopri5<D>,
+    start: State<D>,
+) -> Logged1
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -347,7 +352,10 @@ fn print_stats(models: &Models, start: State<Const<65>>) {
     let unilateral = logged(&models.unilateral, dopri5(Const), start);
     row("bilateral/generated", &bilateral);
     row("unilateral/generated", &unilateral);
-    row("bilateral/dynamic", &logged(b, dopri5(b.dim()), dynamic.clone()));
+    row(
+        "bilateral/dynamic",
+        &logged(b, dopri5(b.dim()), dynamic.clone()),
+    );
     row("unilateral/dynamic", &logged(u, dopri5(u.dim()), dynamic));
 
     // Where the unilateral run's extra forward steps are, on the common time axis: in the
@@ -356,7 +364,7 @@ fn print_stats(models: &Models, start: State<Const<65>>) {
     let period = contact_period();
     let mut landings = Vec::new();
     let mut flights = Vec::new();
-    let mut lifted: Vec<Option<f64>> = vec![None; 32];
+    let mut lifted: Vec<Option<f64>> = vec![None; 17]; // by branch, 1 to 16
     for crossing in &unilateral.crossings {
         let EventSource::Unilateral { branch, .. } = crossing.source else {
             continue;
@@ -381,7 +389,10 @@ fn print_stats(models: &Models, start: State<Const<65>>) {
     println!("| where | share of the revolution | bilateral steps | unilateral steps | extra |");
     println!("|---|---:|---:|---:|---:|");
     for (name, windows) in [
-        ("a quarter contact period after each landing (the impact)", &landings),
+        (
+            "a quarter contact period after each landing (the impact)",
+            &landings,
+        ),
         ("in a flight (lift-off to landing, any follower)", &flights),
     ] {
         let (b_in, b_out) = steps_in(&bilateral.calls, windows);
