@@ -534,7 +534,7 @@ impl<M: ?Sized> Variations<'_, M> {
         let rate: f64 = (0..n)
             .map(|i| gradient[i] * pre.qd[i] + gradient[n + i] * a_pre[i])
             .sum();
-        let size = gradient.norm() * (pre.qd.norm_squared() + a_pre.norm_squared()).sqrt();
+        let size = gradient.norm() * libm::sqrt(pre.qd.norm_squared() + a_pre.norm_squared());
         let mut post = Point {
             q: q_post,
             qd: qd_post,
