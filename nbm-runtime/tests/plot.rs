@@ -15,7 +15,7 @@ use nbm_runtime::simulate::{
     rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
 };
 use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow, VariantError};
-use nbm_runtime::{DynamicModel, System};
+use nbm_runtime::{ContactLaw, DynamicModel, System};
 
 /// Three typical branches on a shaft on three bearings, firing 120° apart.
 const THREE_BRANCHES: &str = "
@@ -182,6 +182,64 @@ fn the_branch_figure_shows_every_inertial_point_and_the_contact_force() {
     // in grey.
     assert_eq!(lines_in(&svg, BLUE), 2 * 9, "{}", svg.len());
     assert_eq!(lines_in(&svg, "#3C3C3C"), 2);
+}
+
+/// The valve train of examples/models/valve_bounce.yaml: at 2700 rpm its follower jumps off the
+/// cam and its valve bounces on the seat.
+const VALVE_BOUNCE: &str = include_str!("../../examples/models/valve_bounce.yaml");
+
+fn valve_bounce_figure(law: Option<ContactLaw>, name: &str) -> String {
+    let model = DynamicModel::from_yaml_with_law(VALVE_BOUNCE, law).unwrap();
+    let start = rigid_rotation(&model, 2700.0 * TAU / 60.0);
+    let mut simulation = Simulation::new(&model, dopri(&model), start, options(2.0, 360)).unwrap();
+    simulation.run().unwrap();
+    let path = out(name);
+    branch_figure(&simulation, 1, &path).unwrap();
+    svg(&path)
+}
+
+#[test]
+fn the_branch_figure_of_a_unilateral_contact_shows_its_gaps() {
+    let svg = valve_bounce_figure(None, "branch_unilateral.svg");
+    for wanted in [
+        "Gaps of branch 1: cam to follower, valve to seat (its lift leaves the chart)",
+        "gap (mm)",
+        "gap cam–y1.1",
+        "gap y1.2–seat",
+        "y1.2 lands on its seat",
+        "leaves the cam",
+        "back on the cam",
+    ] {
+        assert!(
+            has_text(&svg, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&svg)
+        );
+    }
+    // In the first colour the twist, y1.1 (perturbation and speed), the contact force and the
+    // cam gap, each a line and its legend swatch; in the second y1.2 likewise, and the seat gap
+    // in two parts, the valve's lift between them cut off the chart, and its swatch.
+    assert_eq!(lines_in(&svg, BLUE), 2 * 6);
+    assert_eq!(lines_in(&svg, ORANGE), 2 * 2 + 2 + 1);
+
+    // Held on its cam, the follower has no gap; the seat still has one.
+    let held = valve_bounce_figure(Some(ContactLaw::Bilateral), "branch_held.svg");
+    assert!(has_text(&held, "Gaps of branch 1: valve to seat"));
+    assert!(!has_text(&held, "gap cam–"));
+}
+
+#[test]
+fn the_branch_figure_of_a_bilateral_branch_has_no_gaps() {
+    let model = model();
+    let start = rigid_rotation(&model, RPM_600);
+    let mut simulation = Simulation::new(&model, dopri(&model), start, options(1.0, 90)).unwrap();
+    simulation.run().unwrap();
+    let path = out("branch_bilateral.svg");
+    branch_figure(&simulation, 1, &path).unwrap();
+    let svg = svg(&path);
+    assert!(has_text(&svg, "Contact force F1 between cam and follower"));
+    assert!(!has_text(&svg, "Gaps of branch"), "{:?}", texts(&svg));
+    assert!(!has_text(&svg, "gap (mm)"));
 }
 
 #[test]

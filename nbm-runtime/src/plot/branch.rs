@@ -6,9 +6,10 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
 use super::axis::{Axis, Zero};
-use super::cam_angle::{names, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS, WIDTH};
-use super::panel::{color, number, Curve, Figure, Panel, GREEN, RED};
+use super::cam_angle::{names, pretty, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS, WIDTH};
+use super::panel::{below, color, number, Curve, Figure, Panel, GREEN, RED};
 use super::PlotError;
+use crate::contact::Switch;
 use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
@@ -20,7 +21,8 @@ use crate::simulate::{Direction, Simulation};
 /// deflections in µm, with a second scale in % of the cam lift for the followers) and its
 /// perturbed speed on the right (rad/s, mm/s); then the contact force F between cam and follower
 /// (N, with the zero line below which contact is lost, and crosses where the follower leaves the
-/// cam and lands again) and the motor speed (rpm), all over the cam angle.
+/// cam and lands again), for a branch with unilateral elements their gaps (mm) beside it, and
+/// the motor speed (rpm), all over the cam angle.
 pub fn branch_figure<D, M, I>(
     simulation: &Simulation<'_, D, M, I>,
     branch: usize,
@@ -99,8 +101,19 @@ where
             .x_desc(CAM_ANGLE),
         );
     }
-    bottom.push(run.motor_speed_panel());
-    rows.push(bottom);
+    // The gaps read against the contact force, and need its width: the motor speed then takes
+    // a row of its own.
+    match gap_panel(&run, branch) {
+        Some(gaps) => {
+            bottom.push(gaps);
+            rows.push(bottom);
+            rows.push(vec![run.motor_speed_panel()]);
+        }
+        None => {
+            bottom.push(run.motor_speed_panel());
+            rows.push(bottom);
+        }
+    }
     Figure {
         title: format!(
             "Branch {branch}: dynamic perturbations and perturbed speeds over the cam angle"
@@ -114,6 +127,77 @@ where
         rows,
     }
     .save(path.as_ref())
+}
+
+/// The gaps of the branch's unilateral elements (mm): between cam and follower beyond the lash
+/// (the lash itself on the base circle), and between the seated mass and its seat, with crosses
+/// where that mass lands on the seat, so that bounces too small to see are counted too; none for
+/// a branch without unilateral elements. While the valve is open its seat gap is its lift, which
+/// would flatten the gaps a jump and a bounce leave: the chart stops at the largest gap between
+/// cam and follower, or at a twentieth of the lift where that is smaller, and the seat gap
+/// leaves it at the top.
+fn gap_panel<D: Dim>(run: &Run<'_, D>, branch: usize) -> Option<Panel>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let switches = run.switches_of(branch);
+    if switches.is_empty() {
+        return None;
+    }
+    let mains = run.of_kind(branch, Kind::Main);
+    let name = |i: Option<&usize>| i.map_or_else(String::new, |&i| pretty(&run.coordinates[i]));
+    let (follower, seated) = (name(mains.first()), name(mains.last()));
+    let largest = |runs: &[Vec<(f64, f64)>]| runs.iter().flatten().map(|p| p.1).reduce(f64::max);
+    let contact = switches
+        .iter()
+        .find(|(_, s)| matches!(s, Switch::Contact { .. }))
+        .map(|&(k, _)| run.gap(k));
+    let seat = switches
+        .iter()
+        .find(|(_, s)| matches!(s, Switch::Seat { .. }))
+        .map(|&(k, _)| run.gap(k));
+    let mut curves = Vec::new();
+    let mut parts = Vec::new();
+    let contact_gap = contact.as_deref().and_then(largest);
+    if let Some(gap) = contact {
+        parts.push("cam to follower");
+        curves.push(Curve::line(format!("gap cam–{follower}"), color(0), gap));
+    }
+    if let Some(gap) = seat {
+        let cap = match (contact_gap, largest(&gap)) {
+            (Some(c), Some(lift)) if lift > c => Some(c.max(lift / 20.0)),
+            _ => None,
+        };
+        let gap = match cap {
+            Some(cap) => {
+                parts.push("valve to seat (its lift leaves the chart)");
+                below(gap, cap)
+            }
+            None => {
+                parts.push("valve to seat");
+                gap
+            }
+        };
+        curves.push(Curve::line(format!("gap {seated}–seat"), color(1), gap));
+        let landings = run.seat_changes(branch, Direction::Rising);
+        if !landings.is_empty() {
+            curves.push(Curve::markers(
+                format!("{seated} lands on its seat"),
+                color(4),
+                landings,
+            ));
+        }
+    }
+    Some(
+        Panel::new(
+            format!("Gaps of branch {branch}: {}", parts.join(", ")),
+            String::from("gap (mm)"),
+            Axis::degrees(),
+            curves,
+            Zero::Edge,
+        )
+        .x_desc(CAM_ANGLE),
+    )
 }
 
 /// The second scale of a follower chart: µm in % of the lift `h` (m).

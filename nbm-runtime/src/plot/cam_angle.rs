@@ -31,6 +31,8 @@ where
     pub(crate) coordinates: &'s [NamedCoordinate],
     window: &'s [Sample<D>],
     cam_branches: &'s [usize],
+    /// The model's unilateral elements, in the order of `Sample::gaps`.
+    switches: &'s [Switch],
     crossings: &'s [Crossing],
     samples_per_revolution: usize,
     start_angle: f64,
@@ -53,6 +55,7 @@ where
             coordinates: simulation.coordinates(),
             window: simulation.window(),
             cam_branches: simulation.model().cam_branches(),
+            switches: simulation.model().switches(),
             crossings: simulation.crossings(),
             samples_per_revolution: simulation.options().samples_per_revolution,
             start_angle: simulation.start_angle(),
@@ -142,24 +145,52 @@ where
         self.over_angle(|s| s.contact_forces.get(cam).copied())
     }
 
+    /// The unilateral elements of `branch`: each one's index into `Sample::gaps`, and which it
+    /// is.
+    pub(crate) fn switches_of(&self, branch: usize) -> Vec<(usize, Switch)> {
+        self.switches
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| self.cam_branches.get(s.cam()) == Some(&branch))
+            .map(|(k, &s)| (k, s))
+            .collect()
+    }
+
+    /// The gap of unilateral element `k` in mm.
+    pub(crate) fn gap(&self, k: usize) -> Vec<Vec<(f64, f64)>> {
+        self.over_angle(|s| s.gaps.get(k).map(|g| g * 1e3))
+    }
+
     /// Where the follower of `branch` leaves the cam (`Falling`) or lands on it again, within
     /// the window: cam angles.
     pub(crate) fn contact_changes(&self, branch: usize, direction: Direction) -> Vec<(f64, f64)> {
+        self.changes(direction, |source| match source {
+            EventSource::Contact { branch: b }
+            | EventSource::Unilateral {
+                branch: b,
+                element: Switch::Contact { .. },
+            } => b == branch,
+            _ => false,
+        })
+    }
+
+    /// Where the seated mass of `branch` leaves its seat (`Falling`) or lands on it, within the
+    /// window: cam angles.
+    pub(crate) fn seat_changes(&self, branch: usize, direction: Direction) -> Vec<(f64, f64)> {
+        self.changes(direction, |source| {
+            matches!(source, EventSource::Unilateral { branch: b, element: Switch::Seat { .. } }
+                if b == branch)
+        })
+    }
+
+    fn changes(&self, direction: Direction, from: impl Fn(EventSource) -> bool) -> Vec<(f64, f64)> {
         let (Some(first), Some(last)) = (self.window.first(), self.window.last()) else {
             return Vec::new();
         };
         self.crossings
             .iter()
             .filter(|c| {
-                let from_cam = match c.source {
-                    EventSource::Contact { branch: b } => b == branch,
-                    EventSource::Unilateral {
-                        branch: b,
-                        element: Switch::Contact { .. },
-                    } => b == branch,
-                    _ => false,
-                };
-                from_cam && c.direction == direction && c.t >= first.t && c.t <= last.t
+                from(c.source) && c.direction == direction && c.t >= first.t && c.t <= last.t
             })
             .map(|c| (degrees_in_revolution(c.angle), 0.0))
             .collect()

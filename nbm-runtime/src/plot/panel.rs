@@ -170,6 +170,36 @@ pub(crate) fn angle_segments(points: impl IntoIterator<Item = (f64, f64)>) -> Ve
     runs
 }
 
+/// Runs cut where they rise above `cap`: each part ends (and the next starts) on the cap where
+/// the line crosses it, so that a curve leaves the top of a chart instead of stretching its
+/// scale.
+pub(crate) fn below(runs: Vec<Vec<(f64, f64)>>, cap: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut parts = Vec::new();
+    for run in runs {
+        let mut part: Vec<(f64, f64)> = Vec::new();
+        let mut previous: Option<(f64, f64)> = None;
+        for (x, y) in run {
+            if let Some((x0, y0)) = previous {
+                if (y0 > cap) != (y > cap) {
+                    let at = (x0 + (x - x0) * (cap - y0) / (y - y0), cap);
+                    part.push(at);
+                    if y > cap {
+                        parts.push(core::mem::take(&mut part));
+                    }
+                }
+            }
+            if y <= cap {
+                part.push((x, y));
+            }
+            previous = Some((x, y));
+        }
+        if !part.is_empty() {
+            parts.push(part);
+        }
+    }
+    parts
+}
+
 /// One chart.
 pub(crate) struct Panel {
     pub caption: String,
@@ -481,4 +511,24 @@ pub(crate) fn number(v: f64) -> String {
         2
     };
     format!("{v:.digits$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::below;
+
+    #[test]
+    fn a_run_above_the_cap_leaves_and_reenters_the_chart_on_the_cap() {
+        let run = vec![(0.0, 0.0), (1.0, 2.0), (2.0, 6.0), (3.0, 2.0), (4.0, 0.0)];
+        assert_eq!(
+            below(vec![run], 4.0),
+            vec![
+                vec![(0.0, 0.0), (1.0, 2.0), (1.5, 4.0)],
+                vec![(2.5, 4.0), (3.0, 2.0), (4.0, 0.0)],
+            ]
+        );
+        let low = vec![(0.0, 1.0), (1.0, 3.0)];
+        assert_eq!(below(vec![low.clone()], 4.0), vec![low]);
+        assert!(below(vec![vec![(0.0, 5.0), (1.0, 6.0)]], 4.0).is_empty());
+    }
 }
