@@ -934,3 +934,52 @@ fn floquet_multipliers_through_separations_and_bounces_equal_finite_differences(
         assert!((trivial - 1.0).norm() < 1e-5, "{rpm} rpm: {trivial}");
     }
 }
+
+const VALVE_BOUNCE: &str = include_str!("../examples/models/valve_bounce.yaml");
+
+/// The summary of a steady run of valve_bounce.yaml at `rpm`.
+fn valve_bounce_at(rpm: f64) -> nbm_runtime::simulate::BranchSummary {
+    let model = DynamicModel::from_yaml(VALVE_BOUNCE).unwrap();
+    let speed = rpm * TAU / 60.0;
+    let model = model.with_drive(model.drive().at_speed(speed));
+    let integrator = Dopri5::new(model.dim(), dopri(1e-6)).unwrap();
+    let options = SimulationOptions {
+        duration: Duration::steady_state(),
+        ..Default::default()
+    };
+    let start = rigid_rotation(&model, speed);
+    let mut simulation = Simulation::new(&model, integrator, start, options).unwrap();
+    assert!(matches!(simulation.run().unwrap(), Finish::Steady { .. }));
+    simulation.summary().branches.remove(0)
+}
+
+#[test]
+fn the_lash_opening_on_the_seated_valve_is_no_loss_of_contact_and_a_jump_is() {
+    let calm = valve_bounce_at(2000.0);
+    let contact = calm.contact.expect("a unilateral contact");
+    assert_eq!(contact.separations.len(), 1, "{contact:?}");
+    assert!(contact.separations[0].seated, "{contact:?}");
+    assert_eq!(calm.contact_loss, None);
+    let seat = calm.seat.expect("a seat");
+    assert!(
+        (seat.landings_per_revolution - 1.0).abs() < 0.05,
+        "{seat:?}"
+    );
+    assert_eq!(
+        seat.bounces_per_revolution,
+        seat.landings_per_revolution - 1.0
+    );
+
+    let floating = valve_bounce_at(2700.0);
+    let contact = floating.contact.expect("a unilateral contact");
+    let jump = contact
+        .separations
+        .iter()
+        .find(|s| !s.seated)
+        .expect("a jump");
+    assert_eq!(floating.contact_loss, Some(jump.lift_off));
+    assert!(jump
+        .landing
+        .is_some_and(|landing| landing.t > jump.lift_off.t));
+    assert!(floating.seat.expect("a seat").bounces_per_revolution >= 1.0);
+}

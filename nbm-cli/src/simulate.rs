@@ -250,11 +250,7 @@ fn simulate<I: Integrator<Dyn>>(
     println!("{summary}");
     // The first loss of each branch, and how many there are in all.
     let mut losses: Vec<(usize, &Crossing, usize)> = Vec::new();
-    for crossing in simulation
-        .crossings()
-        .iter()
-        .filter(|c| c.is_contact_loss())
-    {
+    for crossing in simulation.contact_losses() {
         let branch = match crossing.source {
             EventSource::Contact { branch } | EventSource::Unilateral { branch, .. } => branch,
             EventSource::User { .. } => 0,

@@ -239,9 +239,11 @@ impl<E> Sweep<E> {
     }
 
     /// For each branch, the lowest speed (rpm) of the sweep at which its follower leaves the
-    /// cam: where the smallest contact force crosses zero between two neighbouring rows (by
-    /// linear interpolation; the row's own speed when the first row already has a loss), `None`
-    /// when it never does. Rows are taken in ascending speed.
+    /// cam: for a bilateral contact, where the smallest contact force crosses zero between two
+    /// neighbouring rows (by linear interpolation; the row's own speed when the first row
+    /// already has a loss); for a unilateral one, the first row whose follower lifts off (not
+    /// the lash opening while its valve is seated). `None` when it never does. Rows are taken in
+    /// ascending speed.
     pub fn separation_speeds(&self) -> Vec<(usize, Option<f64>)> {
         let mut rows: Vec<(f64, &VariantResult)> = self
             .rows
@@ -252,23 +254,33 @@ impl<E> Sweep<E> {
         self.branches()
             .into_iter()
             .map(|branch| {
-                let force = |r: &VariantResult| {
+                let of_branch = |r: &VariantResult| {
                     r.summary
                         .branches
                         .iter()
                         .find(|b| b.branch == branch)
-                        .and_then(|b| b.min_contact_force)
-                        .map(|f| f.value)
+                        .cloned()
                 };
                 let mut previous: Option<(f64, f64)> = None;
                 let mut separation = None;
                 for &(rpm, result) in &rows {
-                    let Some(f) = force(result) else { continue };
+                    let Some(summary) = of_branch(result) else {
+                        continue;
+                    };
+                    let Some(f) = summary.min_contact_force.map(|f| f.value) else {
+                        continue;
+                    };
                     if f < 0.0 {
                         separation = Some(match previous {
                             Some((rpm0, f0)) => rpm0 + (rpm - rpm0) * f0 / (f0 - f),
                             None => rpm,
                         });
+                        break;
+                    }
+                    // A unilateral force never falls below zero: the follower's lift-off itself
+                    // tells, at the first speed it happens.
+                    if summary.contact_loss.is_some() {
+                        separation = Some(rpm);
                         break;
                     }
                     previous = Some((rpm, f));

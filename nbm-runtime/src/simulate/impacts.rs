@@ -32,6 +32,9 @@ pub struct Separation {
     pub landing: Option<Crossing>,
     /// The largest gap between cam and follower (m), over the samples of the flight.
     pub largest_gap: f64,
+    /// Whether the branch's valve rests on its seat at the lift-off: then the lash opens as it
+    /// should on the base circle, and the follower does not jump.
+    pub seated: bool,
 }
 
 /// A unilateral contact over a window.
@@ -142,6 +145,7 @@ where
                     lift_off,
                     landing,
                     largest_gap,
+                    seated: self.seated_at(cam, lift_off.t),
                 }
             })
             .collect();
@@ -192,6 +196,39 @@ where
                 .reduce(f64::max),
             chattering,
         })
+    }
+
+    /// Every time a follower left its cam so far (bilateral: would have left), but the lash
+    /// opening while its valve rests on its seat.
+    pub fn contact_losses(&self) -> impl Iterator<Item = &Crossing> {
+        self.crossings().iter().filter(|c| {
+            let cam = c
+                .source
+                .branch()
+                .and_then(|branch| self.model.cam_branches().iter().position(|&b| b == branch));
+            c.is_contact_loss() && !cam.is_some_and(|cam| self.seated_at(cam, c.t))
+        })
+    }
+
+    /// Whether the seat of the branch of cam `cam` holds its valve at time `t`: it landed last
+    /// before `t`, or, with no switch of it before `t`, it touched at the start.
+    pub(super) fn seated_at(&self, cam: usize, t: f64) -> bool {
+        let element = Switch::Seat { cam };
+        let Some(switch) = self.model.switches().iter().position(|&s| s == element) else {
+            return false;
+        };
+        let last = self.crossings().iter().rev().find(|c| {
+            c.t <= t
+                && matches!(c.source, EventSource::Unilateral { element: e, .. } if e == element)
+        });
+        match last {
+            Some(crossing) => crossing.direction == Direction::Rising,
+            None => self
+                .samples()
+                .first()
+                .and_then(|s| s.gaps.get(switch))
+                .is_some_and(|&gap| gap == 0.0),
+        }
     }
 
     fn landings(&self, switch: usize, (from, to): (f64, f64)) -> Vec<&Impact> {

@@ -44,7 +44,7 @@ pub struct BranchSummary {
     /// The smallest contact force between cam and follower.
     pub min_contact_force: Option<Extreme>,
     /// Where the follower first leaves the cam within the window (every loss of the run is in
-    /// `Simulation::crossings`).
+    /// `Simulation::crossings`); not where the lash opens while the valve rests on its seat.
     pub contact_loss: Option<Crossing>,
     /// The flights and impacts of a unilateral contact.
     pub contact: Option<ContactSummary>,
@@ -115,11 +115,10 @@ where
                     min_contact_force: cam
                         .zip(first_main)
                         .and_then(|(cam, coordinate)| min_contact(window, cam, coordinate)),
-                    contact_loss: self.crossings().iter().copied().find(|c| {
-                        c.is_contact_loss()
-                            && c.source.branch() == Some(branch)
-                            && (from..=to).contains(&c.t)
-                    }),
+                    contact_loss: self
+                        .contact_losses()
+                        .copied()
+                        .find(|c| c.source.branch() == Some(branch) && (from..=to).contains(&c.t)),
                     contact: cam.and_then(|cam| self.contact_summary(cam, window, (from, to))),
                     seat: cam.and_then(|cam| self.seat_summary(cam, window, (from, to))),
                 }
@@ -212,6 +211,10 @@ where
 fn write_contact(f: &mut fmt::Formatter<'_>, c: &ContactSummary) -> fmt::Result {
     let deg = degrees_in_revolution;
     write!(f, "    contact: {} separation(s)", c.separations.len())?;
+    let lash = c.separations.iter().filter(|s| s.seated).count();
+    if lash > 0 {
+        write!(f, " ({lash} with the valve on its seat: the lash opening)")?;
+    }
     if let Some(first) = c.separations.first() {
         write!(
             f,
