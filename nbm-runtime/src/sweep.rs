@@ -5,17 +5,21 @@
 //!
 //! From the table: the resonance curve (peak perturbation and smallest contact force against
 //! speed), the speed at which each branch's follower first leaves its cam, and a CSV of every
-//! variant.
+//! variant. With a [`PoincareSection`], each variant also records one coordinate where the motor
+//! angle crosses each multiple of 2π over its last revolutions: the points of a bifurcation
+//! diagram, and a CSV of them.
 
 use core::convert::Infallible;
+use core::f64::consts::TAU;
 use core::fmt;
 use std::io::{self, Write};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::allocator::Allocator;
-use nalgebra::{DefaultAllocator, Dim};
+use nalgebra::{DefaultAllocator, Dim, OVector};
 use rayon::prelude::*;
 
+use crate::contact::ContactLaw;
 use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, Stats};
 use crate::model::System;
 use crate::simulate::{
@@ -34,6 +38,39 @@ pub struct SweepOptions {
     pub threads: Option<usize>,
     /// Whether to draw a progress bar (only ever on a terminal).
     pub progress: bool,
+    /// A Poincaré section to record in every variant, or none.
+    pub poincare: Option<PoincareSection>,
+}
+
+/// The Poincaré section φ0 ≡ 0 (mod 2π) of one coordinate: its value and rate where the motor
+/// angle crosses each multiple of 2π, on each of the last `revolutions` revolutions of a
+/// variant. A run of [`Duration::Revolutions`] must have at least that many; a steady-state run
+/// goes on for `revolutions` more from where it ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PoincareSection {
+    /// An index into the model's coordinates.
+    pub coordinate: usize,
+    pub revolutions: usize,
+}
+
+impl PoincareSection {
+    /// Revolutions kept by default: enough to tell period 1, 2 or 4 from chaos by eye.
+    pub const DEFAULT_REVOLUTIONS: usize = 32;
+}
+
+/// The section's coordinate at one crossing of φ0 through a multiple of 2π, located on the
+/// integrator's dense output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SectionPoint {
+    /// The revolution the crossing completes, counted from the variant's start (the first is 1).
+    pub revolution: usize,
+    /// The time of the crossing (s).
+    pub t: f64,
+    /// φ0 there (rad): 2π · `revolution` to the precision of the location.
+    pub angle: f64,
+    /// The coordinate (m or rad, as in `write_states_csv`) and its rate (m/s or rad/s).
+    pub value: f64,
+    pub rate: f64,
 }
 
 impl Default for SweepOptions {
@@ -44,6 +81,7 @@ impl Default for SweepOptions {
             rtol: 1e-6,
             threads: None,
             progress: true,
+            poincare: None,
         }
     }
 }
@@ -51,10 +89,38 @@ impl Default for SweepOptions {
 /// What one variant gave.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VariantResult {
+    /// How the run the summary describes ended (a steady-state run's, before the revolutions a
+    /// Poincaré section adds).
     pub finish: Finish,
     /// Over the last revolution of a steady run, else over the whole run.
     pub summary: Summary,
+    /// Every integration of the variant, the Poincaré section's revolutions included.
     pub stats: Stats,
+    /// The contact law of each cam of the variant's model, in the order of `System::cams`.
+    pub contact_laws: Vec<ContactLaw>,
+    /// The Poincaré section's points in revolution order; empty without one.
+    pub section: Vec<SectionPoint>,
+}
+
+impl VariantResult {
+    /// Whether a follower left its cam in the summary's window: a located loss, or a smallest
+    /// contact force below zero (a follower already off its cam when the window opens).
+    pub fn lost_contact(&self) -> bool {
+        self.summary.branches.iter().any(|b| {
+            b.contact_loss.is_some() || b.min_contact_force.is_some_and(|f| f.value < 0.0)
+        })
+    }
+
+    /// Whether the results describe a follower held on its cam where a real one would have
+    /// lifted off: contact was lost and every contact law is bilateral (docs/model.md,
+    /// "Contact"). Past that point the motion is not the mechanism's.
+    pub fn held_on_cam(&self) -> bool {
+        self.lost_contact()
+            && self
+                .contact_laws
+                .iter()
+                .all(|&law| law == ContactLaw::Bilateral)
+    }
 }
 
 /// Why one variant of a sweep has no result. `E` is the error of the sweep's model builder.
@@ -194,7 +260,7 @@ fn parallel<T: Sync, R: Send>(
     Ok(rows)
 }
 
-/// One simulation from the rigid rotation at `rpm`.
+/// One simulation from the rigid rotation at `rpm`, and the options' Poincaré section.
 pub fn run_variant<D: Dim, M: System<D> + ?Sized>(
     model: &M,
     rpm: f64,
@@ -203,7 +269,51 @@ pub fn run_variant<D: Dim, M: System<D> + ?Sized>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let integrator = Dopri5::new(
+    if let Some(section) = options.poincare {
+        check_section(model, section, options.duration)?;
+    }
+    let start = rigid_rotation(model, rpm * TAU / 60.0);
+    let run = SimulationOptions {
+        duration: options.duration,
+        samples_per_revolution: options.samples_per_revolution,
+        ..Default::default()
+    };
+    let mut simulation = Simulation::new(model, dopri5(model, options)?, start, run)?;
+    let finish = simulation.run()?;
+    let mut stats = simulation.integrator().stats();
+    let section = match (options.poincare, options.duration) {
+        (None, _) => Vec::new(),
+        (Some(section), Duration::Revolutions(_)) => section_points(&simulation, section, 0),
+        (Some(section), Duration::SteadyState { .. }) => {
+            let more = SimulationOptions {
+                duration: Duration::Revolutions(section.revolutions as f64),
+                ..run
+            };
+            let end = simulation.state().clone();
+            let done = libm::round((end.q[0] - simulation.start_angle()) / TAU) as usize;
+            let mut continued = Simulation::new(model, dopri5(model, options)?, end, more)?;
+            continued.run()?;
+            stats = total(stats, continued.integrator().stats());
+            section_points(&continued, section, done)
+        }
+    };
+    Ok(VariantResult {
+        finish,
+        summary: simulation.summary(),
+        stats,
+        contact_laws: model.contact_laws().to_vec(),
+        section,
+    })
+}
+
+fn dopri5<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    options: &SweepOptions,
+) -> Result<Dopri5<D>, SimulationError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    Ok(Dopri5::new(
         model.dim(),
         Dopri5Options {
             rtol: options.rtol,
@@ -211,20 +321,83 @@ where
             max_steps: usize::MAX,
             ..Default::default()
         },
-    )?;
-    let start = rigid_rotation(model, rpm * core::f64::consts::TAU / 60.0);
-    let run = SimulationOptions {
-        duration: options.duration,
-        samples_per_revolution: options.samples_per_revolution,
-        ..Default::default()
+    )?)
+}
+
+/// Whether `section` can be recorded on `model` over `duration`.
+fn check_section<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    section: PoincareSection,
+    duration: Duration,
+) -> Result<(), SimulationError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let invalid = |why| Err(SimulationError::InvalidOptions(why));
+    if section.coordinate >= model.dim().value() {
+        return invalid("the Poincaré section's coordinate is not one of the model's");
+    }
+    if section.revolutions == 0 {
+        return invalid("a Poincaré section keeps at least one revolution");
+    }
+    match duration {
+        Duration::Revolutions(k) if k < section.revolutions as f64 => {
+            invalid("a Poincaré section keeps more revolutions than the run has")
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The last `section.revolutions` crossings of φ0 through a multiple of 2π in `simulation`
+/// (started at φ0 = 2π · `done`, `done` revolutions into the variant): its samples on whole
+/// revolutions, located on the dense output like every sample, and its end when that is one.
+fn section_points<D: Dim, M: System<D> + ?Sized, I: Integrator<D>>(
+    simulation: &Simulation<'_, D, M, I>,
+    section: PoincareSection,
+    done: usize,
+) -> Vec<SectionPoint>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let i = section.coordinate;
+    let point = |revolution: usize, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>| {
+        SectionPoint {
+            revolution: done + revolution,
+            t,
+            angle: q[0],
+            value: q[i],
+            rate: qd[i],
+        }
     };
-    let mut simulation = Simulation::new(model, integrator, start, run)?;
-    let finish = simulation.run()?;
-    Ok(VariantResult {
-        finish,
-        summary: simulation.summary(),
-        stats: simulation.integrator().stats(),
-    })
+    let s = simulation.options().samples_per_revolution;
+    let mut points: Vec<SectionPoint> = simulation
+        .samples()
+        .iter()
+        .enumerate()
+        .skip(s)
+        .step_by(s)
+        .map(|(k, sample)| point(k / s, sample.t, &sample.q, &sample.qd))
+        .collect();
+    // A run of whole revolutions ends on a crossing, which is its state rather than a sample.
+    if let Some(Finish::Completed { revolutions }) = simulation.finish() {
+        if revolutions.fract() == 0.0 {
+            let end = simulation.state();
+            points.push(point(revolutions as usize, end.t, &end.q, &end.qd));
+        }
+    }
+    points.split_off(points.len().saturating_sub(section.revolutions))
+}
+
+/// The work of two integrations together.
+fn total(a: Stats, b: Stats) -> Stats {
+    Stats {
+        steps: a.steps + b.steps,
+        accepted: a.accepted + b.accepted,
+        rejected: a.rejected + b.rejected,
+        evaluations: a.evaluations + b.evaluations,
+        jacobians: a.jacobians + b.jacobians,
+        factorizations: a.factorizations + b.factorizations,
+    }
 }
 
 impl<E> Sweep<E> {
@@ -279,7 +452,8 @@ impl<E> Sweep<E> {
     }
 
     /// One line per variant: `rpm`, the parameter (unless the sweep is over speed), `status`
-    /// (`ok` or the error), `finish`, `revolutions`, `speed_fluctuation`, and per branch
+    /// (`ok` or the error), `finish`, `revolutions`, `speed_fluctuation`, `lost_contact`
+    /// (`true` when a follower left its cam, [`VariantResult::lost_contact`]), and per branch
     /// `peak<j>` (the largest follower perturbation, normalized by the lift where there is one),
     /// `peak<j>_m` (the same in metres), `min_contact<j>` (N), `min_contact<j>_deg` and
     /// `leaves<j>_deg` (the cam angle where the follower first leaves, empty if it does not).
@@ -293,7 +467,13 @@ impl<E> Sweep<E> {
             header.push(self.parameter.clone());
         }
         header.extend(
-            ["status", "finish", "revolutions", "speed_fluctuation"]
+            [
+                "status",
+                "finish",
+                "revolutions",
+                "speed_fluctuation",
+                "lost_contact",
+            ]
                 .iter()
                 .map(|s| s.to_string()),
         );
@@ -329,6 +509,7 @@ impl<E> Sweep<E> {
                         finish.to_string(),
                         revolutions.to_string(),
                         r.summary.speed.fluctuation.to_string(),
+                        r.lost_contact().to_string(),
                     ]);
                     let text = |x: Option<f64>| x.map_or_else(String::new, |x| x.to_string());
                     let degrees = crate::simulate::degrees_in_revolution;
@@ -348,6 +529,42 @@ impl<E> Sweep<E> {
                 }
             }
             writeln!(out, "{}", cells.join(","))?;
+        }
+        out.flush()
+    }
+
+    /// One line per point of every variant's Poincaré section ([`SweepOptions::poincare`]):
+    /// `rpm`, the parameter (unless the sweep is over speed), `revolution`, `t` (s), then
+    /// `coordinate` (its name: m or rad) and `<coordinate>_dot` (m/s or rad/s). Failed variants
+    /// have no points (their errors are in [`Sweep::write_csv`]).
+    pub fn write_poincare_csv(&self, coordinate: &str, mut out: impl Write) -> io::Result<()> {
+        let over_speed = self.parameter == "rpm";
+        let mut header = vec!["rpm".to_string()];
+        if !over_speed {
+            header.push(self.parameter.clone());
+        }
+        header.extend([
+            "revolution".to_string(),
+            "t".to_string(),
+            coordinate.to_string(),
+            format!("{coordinate}_dot"),
+        ]);
+        writeln!(out, "{}", header.join(","))?;
+        for row in &self.rows {
+            let Ok(result) = &row.result else { continue };
+            for point in &result.section {
+                let mut cells = vec![row.rpm.to_string()];
+                if !over_speed {
+                    cells.push(row.value.to_string());
+                }
+                cells.extend([
+                    point.revolution.to_string(),
+                    point.t.to_string(),
+                    point.value.to_string(),
+                    point.rate.to_string(),
+                ]);
+                writeln!(out, "{}", cells.join(","))?;
+            }
         }
         out.flush()
     }

@@ -1,5 +1,5 @@
 //! Figures as SVG: the paper's Figs 5.2–5.6 from a simulation, natural frequencies over the cam
-//! angle, and the resonance curve of a speed sweep.
+//! angle, the resonance curve of a sweep and its bifurcation diagram.
 //!
 //! ```no_run
 //! # use nbm_runtime::{DynamicModel, System};
@@ -27,6 +27,7 @@
 //! needed or read. Non-finite values leave gaps; nothing to plot at all is an error.
 
 mod axis;
+mod bifurcation;
 mod branch;
 mod branches;
 mod cam_angle;
@@ -36,10 +37,15 @@ mod resonance;
 
 use plotters::drawing::DrawingAreaErrorKind;
 
+pub use bifurcation::bifurcation_figure;
 pub use branch::branch_figure;
 pub use branches::branches_figure;
 pub use frequencies::frequencies_figure;
 pub use resonance::resonance_figure;
+
+/// The legend of results in which the bilateral contact law holds a follower on its cam past
+/// the loss of contact (docs/model.md, "Contact"): not the mechanism's motion.
+pub(crate) const HELD_ON_CAM: &str = "non-physical: follower held on its cam (bilateral contact)";
 
 /// Why a figure was not written.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]

@@ -20,6 +20,8 @@ const AXIS: RGBColor = RGBColor(80, 80, 80);
 pub(crate) const REFERENCE: RGBColor = RGBColor(60, 60, 60);
 pub(crate) const RED: RGBColor = RGBColor(214, 39, 40);
 pub(crate) const GREEN: RGBColor = RGBColor(44, 160, 44);
+/// Results that are not the mechanism's motion.
+pub(crate) const GREY: RGBColor = RGBColor(150, 150, 150);
 
 /// Ten colours that tell apart on white and in print (those of Tableau 10).
 const PALETTE: [RGBColor; 10] = [
@@ -54,7 +56,14 @@ pub(crate) enum Style {
     Dashed,
     /// A cross at each point, no line.
     Markers,
+    /// A small filled dot at each point, no line: a scatter such as a bifurcation diagram.
+    Dots,
 }
+
+/// The radius of a [`Style::Dots`] dot in the chart, and of its swatch in the legend (larger,
+/// to read).
+pub(crate) const DOT_RADIUS: u32 = 2;
+const DOT_SWATCH_RADIUS: u32 = 4;
 
 /// One series: what the legend calls it, and its points in runs that are drawn joined.
 #[derive(Clone, Debug)]
@@ -99,6 +108,25 @@ impl Curve {
             width: 2,
             points: false,
             segments: vec![points],
+        }
+    }
+
+    pub(crate) fn dots(label: String, color: RGBColor, points: Vec<(f64, f64)>) -> Self {
+        Curve {
+            label,
+            color,
+            style: Style::Dots,
+            width: 1,
+            points: false,
+            segments: vec![points],
+        }
+    }
+
+    /// The same curve as a dashed line.
+    pub(crate) fn dashed_line(self) -> Self {
+        Curve {
+            style: Style::Dashed,
+            ..self
         }
     }
 
@@ -302,6 +330,8 @@ impl Panel {
                     (_, 0) => continue,
                     (Style::Markers, _) => chart
                         .draw_series(points.map(|p| Cross::new(p, 5, color.stroke_width(2))))?,
+                    (Style::Dots, _) => chart
+                        .draw_series(points.map(|p| Circle::new(p, DOT_RADIUS, color.filled())))?,
                     (_, 1) => {
                         chart.draw_series(points.map(|p| Circle::new(p, 3, color.filled())))?
                     }
@@ -333,6 +363,9 @@ impl Panel {
                         }),
                         Style::Markers => series.legend(move |(x, y)| {
                             Cross::new((x + 12, y), 5, color.stroke_width(2))
+                        }),
+                        Style::Dots => series.legend(move |(x, y)| {
+                            Circle::new((x + 12, y), DOT_SWATCH_RADIUS, color.filled())
                         }),
                     };
                 }
@@ -375,19 +408,22 @@ impl Panel {
             (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
         ];
         // Points along the lines, not only at their ends: a reference line of two points
-        // hides behind a legend as much as a curve does.
+        // hides behind a legend as much as a curve does. Markers and dots are not joined.
         let along: Vec<(f64, f64)> = self
             .curves
             .iter()
-            .flat_map(|c| &c.segments)
-            .flat_map(|segment| {
+            .flat_map(|c| {
+                let joined = matches!(c.style, Style::Line | Style::Dashed);
+                c.segments.iter().map(move |segment| (joined, segment))
+            })
+            .flat_map(|(joined, segment)| {
                 let fractions = segment
                     .iter()
                     .map(|&(x, y)| (self.x.fraction(x), self.y.fraction(y)));
                 let mut points = Vec::new();
                 let mut previous: Option<(f64, f64)> = None;
                 for (fx, fy) in fractions {
-                    if let Some((px, py)) = previous {
+                    if let Some((px, py)) = previous.filter(|_| joined) {
                         let steps = (((fx - px).abs() + (fy - py).abs()) * 100.0)
                             .ceil()
                             .min(200.0) as usize;

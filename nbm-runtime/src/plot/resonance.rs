@@ -3,29 +3,26 @@
 use std::path::Path;
 
 use super::axis::{self, Axis, Zero};
-use super::panel::{color, number, segments, Curve, Figure, Panel, RED};
-use super::PlotError;
+use super::panel::{color, number, segments, Curve, Figure, Panel, GREY, RED};
+use super::{PlotError, HELD_ON_CAM};
 use crate::simulate::{BranchSummary, Extreme};
-use crate::sweep::{Sweep, VariantResult};
+use crate::sweep::{Sweep, SweepRow, VariantResult};
 
 /// The resonance curve of a sweep: the peak follower perturbation of each branch (in % of its
 /// cam lift where every variant has one, else in µm) against the speed (rpm; for a parameter
 /// sweep, against the parameter), and the smallest contact force of each branch (N) with the
 /// zero line. The speeds at which followers first leave their cams
 /// ([`Sweep::separation_speeds`]) are marked by dashed lines; failed variants are left out of the
-/// curves and marked by red crosses along the bottom of the first chart.
+/// curves and marked by red crosses along the bottom of the first chart. Variants held on their
+/// cams past a loss of contact ([`VariantResult::held_on_cam`]: bilateral contact laws) are
+/// drawn grey and dashed, with a legend saying they are not the mechanism's motion; with a law
+/// that lets the follower lift off they are real results, drawn as the others.
 pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(), PlotError> {
     let speed = sweep.parameter == "rpm";
-    let x_of = |rpm: f64, value: f64| if speed { rpm } else { value };
     let mut ok: Vec<(f64, &VariantResult)> = sweep
         .rows
         .iter()
-        .filter_map(|row| {
-            row.result
-                .as_ref()
-                .ok()
-                .map(|r| (x_of(row.rpm, row.value), r))
-        })
+        .filter_map(|row| row.result.as_ref().ok().map(|r| (sweep_x(sweep, row), r)))
         .filter(|(x, _)| axis::plottable(*x))
         .collect();
     ok.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -41,7 +38,7 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
         .rows
         .iter()
         .filter(|row| row.result.is_err())
-        .map(|row| x_of(row.rpm, row.value))
+        .map(|row| sweep_x(sweep, row))
         .filter(|x| axis::plottable(*x))
         .collect();
     let branches = sweep.branches();
@@ -56,12 +53,7 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
         let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         Axis::nice(lo, hi, 8, 0.02)
     };
-    let x_desc = if speed {
-        String::from("motor speed (rpm)")
-    } else {
-        let rpm = sweep.rows.first().map_or(f64::NAN, |r| r.rpm);
-        format!("{} (at {} rpm)", sweep.parameter, number(rpm))
-    };
+    let x_desc = sweep_x_desc(sweep);
     let mut top = Panel::new(
         String::from("Peak dynamic perturbation of the followers"),
         String::from(if normalized {
@@ -100,6 +92,9 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
     if !failed.is_empty() {
         subtitle += &format!(", {} failed (red crosses)", failed.len());
     }
+    if ok.iter().any(|(_, r)| r.held_on_cam()) {
+        subtitle += "; grey dashed: held on the cam past the loss of contact";
+    }
     if speed {
         subtitle += &if separations.is_empty() {
             String::from("; every follower keeps contact over the sweep")
@@ -124,6 +119,26 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
     .save(path.as_ref())
 }
 
+/// Where a row of a sweep goes along the x axis: its speed (rpm), or for a parameter sweep its
+/// value.
+pub(crate) fn sweep_x<E>(sweep: &Sweep<E>, row: &SweepRow<E>) -> f64 {
+    if sweep.parameter == "rpm" {
+        row.rpm
+    } else {
+        row.value
+    }
+}
+
+/// The name of the x axis of [`sweep_x`].
+pub(crate) fn sweep_x_desc<E>(sweep: &Sweep<E>) -> String {
+    if sweep.parameter == "rpm" {
+        String::from("motor speed (rpm)")
+    } else {
+        let rpm = sweep.rows.first().map_or(f64::NAN, |r| r.rpm);
+        format!("{} (at {} rpm)", sweep.parameter, number(rpm))
+    }
+}
+
 /// A variant's summary of branch `b`.
 fn branch_summary(r: &VariantResult, b: usize) -> Option<BranchSummary> {
     r.summary.branches.iter().find(|s| s.branch == b).cloned()
@@ -131,6 +146,7 @@ fn branch_summary(r: &VariantResult, b: usize) -> Option<BranchSummary> {
 
 /// Each branch's peak follower perturbation and smallest contact force over the variants (`ok`,
 /// sorted by x), and whether the peaks are in proportion to the lift (when every variant has one).
+/// Variants held on their cams make grey dashed curves of their own, the first labelled.
 fn curves(ok: &[(f64, &VariantResult)], branches: &[usize]) -> (Vec<Curve>, Vec<Curve>, bool) {
     let peaks: Vec<Option<Extreme>> = ok
         .iter()
@@ -149,29 +165,57 @@ fn curves(ok: &[(f64, &VariantResult)], branches: &[usize]) -> (Vec<Curve>, Vec<
     let mut force_curves = Vec::new();
     let many = ok.len() <= 60;
     for (k, &b) in branches.iter().enumerate() {
-        let peak = ok.iter().map(|&(x, r)| {
-            let p = branch_summary(r, b).and_then(|s| s.peak_follower);
-            let y = match p {
-                Some(p) if normalized => p.normalized.map_or(f64::NAN, |n| 100.0 * n.abs()),
-                Some(p) => 1e6 * p.value.abs(),
-                None => f64::NAN,
-            };
-            (x, y)
-        });
-        let peak = segments(peak);
-        if !peak.is_empty() {
-            peak_curves.push(Curve::line(format!("branch {b}"), color(k), peak).with_points(many));
-        }
-        let force = segments(ok.iter().map(|&(x, r)| {
-            let f = branch_summary(r, b).and_then(|s| s.min_contact_force);
-            (x, f.map_or(f64::NAN, |f| f.value))
-        }));
-        if !force.is_empty() {
-            force_curves
-                .push(Curve::line(format!("branch {b}"), color(k), force).with_points(many));
+        let peak: Vec<(f64, f64, bool)> = ok
+            .iter()
+            .map(|&(x, r)| {
+                let p = branch_summary(r, b).and_then(|s| s.peak_follower);
+                let y = match p {
+                    Some(p) if normalized => p.normalized.map_or(f64::NAN, |n| 100.0 * n.abs()),
+                    Some(p) => 1e6 * p.value.abs(),
+                    None => f64::NAN,
+                };
+                (x, y, r.held_on_cam())
+            })
+            .collect();
+        let force: Vec<(f64, f64, bool)> = ok
+            .iter()
+            .map(|&(x, r)| {
+                let f = branch_summary(r, b).and_then(|s| s.min_contact_force);
+                (x, f.map_or(f64::NAN, |f| f.value), r.held_on_cam())
+            })
+            .collect();
+        for (points, curves) in [(peak, &mut peak_curves), (force, &mut force_curves)] {
+            let (physical, held) = split_held(&points);
+            if !physical.is_empty() {
+                curves.push(
+                    Curve::line(format!("branch {b}"), color(k), physical).with_points(many),
+                );
+            }
+            if !held.is_empty() {
+                let labelled = curves.iter().any(|c| c.label == HELD_ON_CAM);
+                let label = if labelled { "" } else { HELD_ON_CAM };
+                curves.push(Curve::line(String::from(label), GREY, held).dashed_line());
+            }
         }
     }
     (peak_curves, force_curves, normalized)
+}
+
+/// A curve's points `(x, y, held on the cam)` as the runs of the variants not held, and the runs
+/// around the held ones (with the neighbour on each side, so that the curve goes on unbroken
+/// where it changes style).
+fn split_held(points: &[(f64, f64, bool)]) -> (Vec<Vec<(f64, f64)>>, Vec<Vec<(f64, f64)>>) {
+    let physical = segments(
+        points
+            .iter()
+            .map(|&(x, y, held)| (x, if held { f64::NAN } else { y })),
+    );
+    let held_shown = |k: usize| points.get(k).is_some_and(|p| p.2 && axis::plottable(p.1));
+    let held = segments(points.iter().enumerate().map(|(k, &(x, y, _))| {
+        let near = held_shown(k) || held_shown(k + 1) || k.checked_sub(1).is_some_and(held_shown);
+        (x, if near { y } else { f64::NAN })
+    }));
+    (physical, held)
 }
 
 /// Dashed lines at the speeds where followers first leave their cams; their descriptions.
