@@ -43,6 +43,7 @@ fn sweep(c: &mut Criterion) {
             rtol: 1e-6,
             threads: Some(threads),
             progress: false,
+            poincare: None,
         };
         group.bench_function(format!("threads_{threads}"), |b| {
             b.iter(|| speed_sweep(black_box(&rpms), at_speed, &options).expect("the sweep runs"))

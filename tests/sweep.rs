@@ -21,6 +21,7 @@ fn options(threads: usize) -> SweepOptions {
         rtol: 1e-7,
         threads: Some(threads),
         progress: false,
+        poincare: None,
     }
 }
 

@@ -43,9 +43,9 @@ pub struct SweepOptions {
 }
 
 /// The Poincaré section φ0 ≡ 0 (mod 2π) of one coordinate: its value and rate where the motor
-/// angle crosses each multiple of 2π, on each of the last `revolutions` revolutions of a
-/// variant. A run of [`Duration::Revolutions`] must have at least that many; a steady-state run
-/// goes on for `revolutions` more from where it ends.
+/// angle crosses each multiple of 2π, on each of `revolutions` revolutions that follow the
+/// variant's run (its [`Duration`], which then must be whole revolutions or a steady state): the
+/// run takes the motion past its transient, and these revolutions are kept.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PoincareSection {
     /// An index into the model's coordinates.
@@ -89,8 +89,7 @@ impl Default for SweepOptions {
 /// What one variant gave.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VariantResult {
-    /// How the run the summary describes ended (a steady-state run's, before the revolutions a
-    /// Poincaré section adds).
+    /// How the run the summary describes ended (before the revolutions of a Poincaré section).
     pub finish: Finish,
     /// Over the last revolution of a steady run, else over the whole run.
     pub summary: Summary,
@@ -281,20 +280,19 @@ where
     let mut simulation = Simulation::new(model, dopri5(model, options)?, start, run)?;
     let finish = simulation.run()?;
     let mut stats = simulation.integrator().stats();
-    let section = match (options.poincare, options.duration) {
-        (None, _) => Vec::new(),
-        (Some(section), Duration::Revolutions(_)) => section_points(&simulation, section, 0),
-        (Some(section), Duration::SteadyState { .. }) => {
+    let section = match options.poincare {
+        None => Vec::new(),
+        Some(section) => {
             let more = SimulationOptions {
                 duration: Duration::Revolutions(section.revolutions as f64),
                 ..run
             };
             let end = simulation.state().clone();
             let done = libm::round((end.q[0] - simulation.start_angle()) / TAU) as usize;
-            let mut continued = Simulation::new(model, dopri5(model, options)?, end, more)?;
-            continued.run()?;
-            stats = total(stats, continued.integrator().stats());
-            section_points(&continued, section, done)
+            let mut kept = Simulation::new(model, dopri5(model, options)?, end, more)?;
+            kept.run()?;
+            stats = total(stats, kept.integrator().stats());
+            section_points(&kept, section.coordinate, done)
         }
     };
     Ok(VariantResult {
@@ -341,51 +339,45 @@ where
         return invalid("a Poincaré section keeps at least one revolution");
     }
     match duration {
-        Duration::Revolutions(k) if k < section.revolutions as f64 => {
-            invalid("a Poincaré section keeps more revolutions than the run has")
+        Duration::Revolutions(k) if k.fract() != 0.0 => {
+            invalid("a Poincaré section follows whole revolutions")
         }
         _ => Ok(()),
     }
 }
 
-/// The last `section.revolutions` crossings of φ0 through a multiple of 2π in `simulation`
-/// (started at φ0 = 2π · `done`, `done` revolutions into the variant): its samples on whole
-/// revolutions, located on the dense output like every sample, and its end when that is one.
+/// The crossings of φ0 through a multiple of 2π in `kept`, a run of whole revolutions that
+/// starts on one, `done` revolutions into the variant: its samples on whole revolutions, located
+/// on the dense output like every sample, and its end.
 fn section_points<D: Dim, M: System<D> + ?Sized, I: Integrator<D>>(
-    simulation: &Simulation<'_, D, M, I>,
-    section: PoincareSection,
+    kept: &Simulation<'_, D, M, I>,
+    coordinate: usize,
     done: usize,
 ) -> Vec<SectionPoint>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let i = section.coordinate;
     let point = |revolution: usize, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>| {
         SectionPoint {
             revolution: done + revolution,
             t,
             angle: q[0],
-            value: q[i],
-            rate: qd[i],
+            value: q[coordinate],
+            rate: qd[coordinate],
         }
     };
-    let s = simulation.options().samples_per_revolution;
-    let mut points: Vec<SectionPoint> = simulation
-        .samples()
+    let s = kept.options().samples_per_revolution;
+    let samples = kept.samples();
+    let end = kept.state();
+    samples
         .iter()
         .enumerate()
         .skip(s)
         .step_by(s)
         .map(|(k, sample)| point(k / s, sample.t, &sample.q, &sample.qd))
-        .collect();
-    // A run of whole revolutions ends on a crossing, which is its state rather than a sample.
-    if let Some(Finish::Completed { revolutions }) = simulation.finish() {
-        if revolutions.fract() == 0.0 {
-            let end = simulation.state();
-            points.push(point(revolutions as usize, end.t, &end.q, &end.qd));
-        }
-    }
-    points.split_off(points.len().saturating_sub(section.revolutions))
+        // The run's end is its last crossing, where it stops rather than samples.
+        .chain([point(samples.len() / s, end.t, &end.q, &end.qd)])
+        .collect()
 }
 
 /// The work of two integrations together.

@@ -282,6 +282,7 @@ fn quick_sweep(rpms: &[f64]) -> Sweep {
         rtol: 1e-5,
         threads: Some(2),
         progress: false,
+        poincare: None,
     };
     let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
     speed_sweep(rpms, at_speed, &options).unwrap()
