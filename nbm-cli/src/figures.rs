@@ -1,5 +1,5 @@
 //! The SVG figures the commands write: a run's branches and frequencies (`simulate --plot`), the
-//! resonance curve of a sweep.
+//! resonance curve of a sweep and its bifurcation diagram.
 
 use std::path::{Path, PathBuf};
 
@@ -7,9 +7,10 @@ use nbm_runtime::analysis::modes_over_revolution;
 use nbm_runtime::integrate::Integrator;
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
-    branch_figure, branches_figure, frequencies_figure, resonance_figure, PlotError,
+    bifurcation_figure, branch_figure, branches_figure, frequencies_figure, resonance_figure,
+    PlotError,
 };
-use nbm_runtime::simulate::Simulation;
+use nbm_runtime::simulate::{NamedCoordinate, Simulation};
 use nbm_runtime::sweep::Sweep;
 use nbm_runtime::DynamicModel;
 
@@ -27,6 +28,14 @@ fn failed(path: &Path, error: PlotError) -> Failure {
 
 pub fn resonance<E>(sweep: &Sweep<E>, path: &Path) -> Result<(), Failure> {
     resonance_figure(sweep, path).map_err(|e| failed(path, e))
+}
+
+pub fn bifurcation<E>(
+    sweep: &Sweep<E>,
+    coordinate: &NamedCoordinate,
+    path: &Path,
+) -> Result<(), Failure> {
+    bifurcation_figure(sweep, coordinate, path).map_err(|e| failed(path, e))
 }
 
 /// `branch<j>.svg` for every branch, `branches.svg` comparing the (up to) three branches with

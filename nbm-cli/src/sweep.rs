@@ -1,13 +1,16 @@
 //! `nbm sweep`: one simulation per speed, or per value of a parameter, in parallel; the table as
-//! CSV, the resonance curve as SVG, and over speeds where each follower leaves its cam.
+//! CSV, the resonance curve as SVG, over speeds where each follower leaves its cam, and with
+//! `--poincare` a Poincaré section of every variant and its bifurcation diagram.
 
 use std::fs::{self, File};
 use std::io::BufWriter;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nbm_core::yaml::{with_param, OverrideError};
-use nbm_runtime::simulate::{Duration, Finish};
-use nbm_runtime::sweep::{parameter_sweep, speed_sweep, Sweep, SweepOptions, SweepRow};
+use nbm_runtime::simulate::{coordinates_of, Duration, Finish, NamedCoordinate};
+use nbm_runtime::sweep::{
+    parameter_sweep, speed_sweep, PoincareSection, Sweep, SweepOptions, SweepRow,
+};
 use nbm_runtime::{DynamicModel, LoadError};
 
 use crate::{figures, model, values, Failure};
@@ -17,7 +20,8 @@ const MAX_VARIANTS: usize = 100_000;
 
 pub const USAGE: &str = "\
 nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
-                 [--revs K | --steady] [--threads T] --out DIR";
+                 [--revs K | --steady] [--poincare COORD [--keep-revs K]] [--threads T]
+                 --out DIR";
 
 /// Runs the model at every speed of a range, or at one speed for every value of a parameter, in
 /// parallel.
@@ -25,7 +29,9 @@ nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
 /// Each run starts from the rigid rotation and lasts K revolutions or until a steady state. The
 /// sweep writes DIR/sweep.csv (one row per variant) and DIR/resonance.svg (peaks and smallest
 /// contact forces against the speed or the parameter); over speeds it prints the speed at which
-/// each follower leaves its cam.
+/// each follower leaves its cam. Where the contact is bilateral, results past a loss of contact
+/// hold the follower on its cam, which a real one would leave: the figure draws them grey and
+/// dashed. With --poincare, DIR/poincare.csv and DIR/bifurcation.svg as well.
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
@@ -49,11 +55,23 @@ pub struct Args {
     /// Runs each speed to a steady state instead
     #[arg(long)]
     steady: bool,
+    /// Records the coordinate COORD (a name of states.csv: phi0, phi1, y1, ...) and its rate
+    /// where the motor angle crosses each multiple of 2π, on --keep-revs revolutions run after
+    /// the --revs (whole revolutions) or the steady state; writes DIR/poincare.csv and the
+    /// bifurcation diagram DIR/bifurcation.svg
+    #[arg(long, value_name = "COORD")]
+    poincare: Option<String>,
+    /// Revolutions kept for --poincare, one point each
+    #[arg(long, value_name = "K", default_value_t = PoincareSection::DEFAULT_REVOLUTIONS,
+          value_parser = values::at_least(1), allow_negative_numbers = true,
+          requires = "poincare")]
+    keep_revs: usize,
     /// Threads [default: one per core]
     #[arg(long, value_name = "T", value_parser = values::at_least(1),
           allow_negative_numbers = true)]
     threads: Option<usize>,
-    /// The folder for sweep.csv and resonance.svg, made if missing
+    /// The folder for sweep.csv, resonance.svg and with --poincare poincare.csv and
+    /// bifurcation.svg, made if missing
     #[arg(long, value_name = "DIR")]
     out: String,
 }
@@ -85,12 +103,17 @@ pub fn run(args: Args) -> Result<(), Failure> {
         param,
         revs,
         steady,
+        poincare,
+        keep_revs,
         threads,
         out,
     } = args;
     let duration = model::duration(revs, steady);
     let text = model::read(&path)?;
     let model = DynamicModel::from_yaml(&text).map_err(|e| model::load_error(&path, e))?;
+    let section = poincare
+        .map(|name| section(&model, &path, &name, keep_revs, duration))
+        .transpose()?;
     let rpm = match (&param, &rpms[..]) {
         (Some(_), &[rpm]) => Some(rpm),
         (Some(_), _) => {
@@ -105,13 +128,20 @@ pub fn run(args: Args) -> Result<(), Failure> {
         duration,
         threads,
         progress: true,
+        poincare: section.as_ref().map(|s| s.section),
         ..Default::default()
     };
-    let how_long = match duration {
+    let mut how_long = match duration {
         Duration::Revolutions(1.0) => "1 revolution each".to_string(),
         Duration::Revolutions(k) => format!("{k} revolutions each"),
         _ => "each to its steady state".to_string(),
     };
+    if let Some(section) = &section {
+        how_long += &format!(
+            ", then {keep_revs} more for the Poincaré section of {}",
+            section.coordinate.name
+        );
+    }
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let csv = Path::new(&out).join("sweep.csv");
@@ -138,7 +168,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 None => println!("branch {branch}: keeps contact up to {top} rpm"),
             }
         }
-        println!("wrote {} and {}", csv.display(), svg.display());
+        write_section_and_notes(&sweep, section.as_ref(), &out, vec![csv.clone(), svg])?;
         return all_rows_ran(&sweep, &csv);
     };
 
@@ -159,8 +189,94 @@ pub fn run(args: Args) -> Result<(), Failure> {
         .map_err(|e| Failure::Runtime(e.to_string()))?;
     write_table(&sweep, &csv)?;
     figures::resonance(&sweep, &svg)?;
-    println!("wrote {} and {}", csv.display(), svg.display());
+    write_section_and_notes(&sweep, section.as_ref(), &out, vec![csv.clone(), svg])?;
     all_rows_ran(&sweep, &csv)
+}
+
+/// The Poincaré section asked for, with its coordinate.
+struct Section {
+    section: PoincareSection,
+    coordinate: NamedCoordinate,
+}
+
+/// `--poincare NAME --keep-revs K` on `model`.
+fn section(
+    model: &DynamicModel,
+    path: &str,
+    name: &str,
+    revolutions: usize,
+    duration: Duration,
+) -> Result<Section, Failure> {
+    if matches!(duration, Duration::Revolutions(k) if k.fract() != 0.0) {
+        return Err(Failure::Usage(
+            "with --poincare, --revs must be whole revolutions: the section is at whole \
+             revolutions of the motor"
+                .to_string(),
+        ));
+    }
+    let coordinates = coordinates_of(model);
+    let Some(index) = coordinates.iter().position(|c| c.name == name) else {
+        let names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
+        return Err(Failure::Usage(format!(
+            "--poincare: {path} has no coordinate {name:?}; its coordinates are {}",
+            names.join(", ")
+        )));
+    };
+    Ok(Section {
+        section: PoincareSection {
+            coordinate: index,
+            revolutions,
+        },
+        coordinate: coordinates[index].clone(),
+    })
+}
+
+/// What every sweep does last: the Poincaré section's files, what the loss of contact means for
+/// the results, and the files written.
+fn write_section_and_notes<E>(
+    sweep: &Sweep<E>,
+    section: Option<&Section>,
+    out: &str,
+    mut written: Vec<PathBuf>,
+) -> Result<(), Failure> {
+    if let Some(section) = section {
+        let csv = Path::new(out).join("poincare.csv");
+        File::create(&csv)
+            .map(BufWriter::new)
+            .and_then(|file| sweep.write_poincare_csv(&section.coordinate.name, file))
+            .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", csv.display())))?;
+        let svg = Path::new(out).join("bifurcation.svg");
+        figures::bifurcation(sweep, &section.coordinate, &svg)?;
+        written.extend([csv, svg]);
+    }
+    if let Some(note) = contact_note(sweep) {
+        println!("{note}");
+    }
+    let written: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    println!("wrote {}", written.join(", "));
+    Ok(())
+}
+
+/// What the variants that lost contact stand for, if any did.
+fn contact_note<E>(sweep: &Sweep<E>) -> Option<String> {
+    let results = sweep.rows.iter().filter_map(|r| r.result.as_ref().ok());
+    let lost = results.clone().filter(|r| r.lost_contact()).count();
+    let held = results.filter(|r| r.held_on_cam()).count();
+    let of = sweep.rows.len();
+    if held > 0 {
+        Some(format!(
+            "{held} of {of} variants lose contact and are non-physical past it: the bilateral \
+             contact holds each follower on its cam, where the real one would lift off (grey in \
+             the figures)"
+        ))
+    } else if lost > 0 {
+        Some(format!(
+            "{lost} of {of} variants lose contact: their followers lift off and land again, as \
+             their contact laws let them"
+        ))
+    } else {
+        None
+    }
 }
 
 /// Writes the CSV and prints the short table, a row per variant.

@@ -284,6 +284,22 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
             "cannot be used with '--steady'",
         ),
         ("sweep {structure} --rpm 100:200:10 --out {dir}", "params"),
+        (
+            "sweep {model} --rpm 100:200:10 --poincare y1 --keep-revs 0 --out {dir}",
+            "--keep-revs",
+        ),
+        (
+            "sweep {model} --rpm 100:200:10 --keep-revs 4 --out {dir}",
+            "--poincare",
+        ),
+        (
+            "sweep {model} --rpm 100:200:10 --poincare q7 --out {dir}",
+            "has no coordinate \"q7\"; its coordinates are phi0, phi1, ",
+        ),
+        (
+            "sweep {model} --rpm 100:200:10 --poincare y1 --revs 2.5 --out {dir}",
+            "whole revolutions",
+        ),
     ];
     for (line, expected) in cases {
         let args: Vec<&str> = line
@@ -778,6 +794,89 @@ fn a_sweep_writes_one_row_per_speed_and_brackets_the_separation_speed() {
         "{}",
         stdout(&output)
     );
+}
+
+#[test]
+fn a_poincare_sweep_writes_k_points_a_speed_and_one_dot_each() {
+    let out = scratch("poincare");
+    let dir = out.to_str().unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            WEAK_SPRING,
+            "--revs",
+            "2",
+            "--poincare",
+            "y1",
+            "--keep-revs",
+            "3",
+            "--out",
+            dir,
+        ];
+        args.extend(extra);
+        let output = nbm(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        stdout(&output)
+    };
+    let text = sweep(&["--rpm", "600:1000:200"]);
+    assert!(
+        text.contains("then 3 more for the Poincaré section of y1"),
+        "{text}"
+    );
+    let (header, rows) = read_csv(&out.join("poincare.csv"));
+    assert_eq!(header, ["rpm", "revolution", "t", "y1", "y1_dot"]);
+    assert_eq!(rows.len(), 3 * 3);
+    // φ0 ≡ 0 is in the dwell before the rise, where the follower rests on the cam with the
+    // closing spring's preload F0 through the contact: y1 = −F0 / (c1 + c′).
+    let resting = -60.0 / (1.0e8 + 1.0e3);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], [600.0, 800.0, 1000.0][k / 3], "{row:?}");
+        assert_eq!(row[1], (3 + k % 3) as f64, "{row:?}");
+        // The motor turns at about the speed asked for (its drive holds it within 1e-3).
+        let period = 60.0 / row[0];
+        assert!((row[2] / (row[1] * period) - 1.0).abs() < 1e-3, "{row:?}");
+        assert!((row[3] / resting - 1.0).abs() < 1e-4, "{row:?}");
+        assert!(row[4].abs() < 1e-3, "{row:?}");
+    }
+    // 1000 rpm loses contact: its dots are grey, with the legend saying so.
+    assert!(text.contains("1 of 3 variants lose contact and are non-physical"), "{text}");
+    let figure = std::fs::read_to_string(out.join("bifurcation.svg")).unwrap();
+    let document = roxmltree::Document::parse(&figure).expect("the figure is XML");
+    let circles: Vec<roxmltree::Node> = document
+        .descendants()
+        .filter(|n| n.tag_name().name() == "circle")
+        .collect();
+    let dots = |fill: &str| {
+        circles
+            .iter()
+            .filter(|c| c.attribute("r") == Some("2") && c.attribute("fill") == Some(fill))
+            .count()
+    };
+    assert_eq!(dots("#1F77B4"), 2 * 3);
+    assert_eq!(dots("#969696"), 3);
+    let legend = "non-physical: follower held on its cam (bilateral contact)";
+    assert!(document
+        .descendants()
+        .any(|n| n.text().map(str::trim) == Some(legend)));
+
+    // Over a parameter, against the parameter; no variant loses contact, so no legend.
+    sweep(&["--rpm", "600", "--param", "branch.main.closing.force=60:80:20"]);
+    let (header, rows) = read_csv(&out.join("poincare.csv"));
+    assert_eq!(
+        header,
+        ["rpm", "branch.main.closing.force", "revolution", "t", "y1", "y1_dot"]
+    );
+    assert_eq!(rows.len(), 2 * 3);
+    for row in &rows {
+        assert!((row[4] / (-row[1] / (1.0e8 + 1.0e3)) - 1.0).abs() < 1e-4, "{row:?}");
+    }
+    let figure = std::fs::read_to_string(out.join("bifurcation.svg")).unwrap();
+    let document = roxmltree::Document::parse(&figure).expect("the figure is XML");
+    let circles = document
+        .descendants()
+        .filter(|n| n.tag_name().name() == "circle")
+        .count();
+    assert_eq!(circles, 2 * 3);
 }
 
 fn svg(path: &Path) -> String {

@@ -15,8 +15,8 @@ use crate::sweep::{SectionPoint, Sweep};
 /// per variant and kept revolution, the coordinate at the section against the speed (rpm; for a
 /// parameter sweep, against the parameter). Period-1 motion gives one dot per speed, period
 /// doubling two, chaos a cloud. A deflection (y, z, w) is drawn in µm, a station as its twist
-/// `φ_s − φ0` in mrad, and the motor, whose angle at the section is 0 by definition, by its
-/// speed (rad/s). Variants held on their cams past a loss of contact
+/// `φ_s − φ0` in mrad, on an axis that holds 0, and the motor, whose angle at the section is 0
+/// by definition, by its speed (rad/s). Variants held on their cams past a loss of contact
 /// ([`VariantResult::held_on_cam`](crate::sweep::VariantResult::held_on_cam)) are grey dots
 /// with a legend saying they are not the mechanism's motion.
 pub fn bifurcation_figure<E>(
@@ -28,6 +28,14 @@ pub fn bifurcation_figure<E>(
         return Err(PlotError::NoData(String::from("the sweep has no rows")));
     }
     let (ordinate, y_desc) = ordinate(coordinate);
+    // A perturbation reads against 0, the ideal motion: zoomed to its own spread, the scatter
+    // of a period-1 motion would be the integration's noise. The motor's speed has no such
+    // reference.
+    let zero = if coordinate.layout.kind == Kind::Motor {
+        Zero::Free
+    } else {
+        Zero::Within
+    };
     let mut physical = Vec::new();
     let mut held = Vec::new();
     let mut ran = 0;
@@ -79,7 +87,7 @@ pub fn bifurcation_figure<E>(
         y_desc,
         x_axis,
         curves,
-        Zero::Free,
+        zero,
     )
     .x_desc(&sweep_x_desc(sweep));
     Figure {
