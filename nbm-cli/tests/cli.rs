@@ -758,6 +758,14 @@ fn a_sweep_writes_one_row_per_speed_and_brackets_the_separation_speed() {
         .expect("contact kept");
     let first_negative = (0..5).find(|&k| forces[k] < 0.0).expect("contact lost");
     assert_eq!(first_negative, last_positive + 1, "{forces:?}");
+    let lost: Vec<&str> = rows.iter().map(|r| r[column("lost_contact")]).collect();
+    for (k, lost) in lost.iter().enumerate() {
+        assert_eq!(
+            *lost,
+            if forces[k] < 0.0 { "true" } else { "false" },
+            "{csv}"
+        );
+    }
 
     let line = text
         .lines()
@@ -839,7 +847,10 @@ fn a_poincare_sweep_writes_k_points_a_speed_and_one_dot_each() {
         assert!(row[4].abs() < 1e-3, "{row:?}");
     }
     // 1000 rpm loses contact: its dots are grey, with the legend saying so.
-    assert!(text.contains("1 of 3 variants lose contact and are non-physical"), "{text}");
+    assert!(
+        text.contains("1 of 3 variants lose contact and are non-physical"),
+        "{text}"
+    );
     let figure = std::fs::read_to_string(out.join("bifurcation.svg")).unwrap();
     let document = roxmltree::Document::parse(&figure).expect("the figure is XML");
     let circles: Vec<roxmltree::Node> = document
@@ -860,15 +871,30 @@ fn a_poincare_sweep_writes_k_points_a_speed_and_one_dot_each() {
         .any(|n| n.text().map(str::trim) == Some(legend)));
 
     // Over a parameter, against the parameter; no variant loses contact, so no legend.
-    sweep(&["--rpm", "600", "--param", "branch.main.closing.force=60:80:20"]);
+    sweep(&[
+        "--rpm",
+        "600",
+        "--param",
+        "branch.main.closing.force=60:80:20",
+    ]);
     let (header, rows) = read_csv(&out.join("poincare.csv"));
     assert_eq!(
         header,
-        ["rpm", "branch.main.closing.force", "revolution", "t", "y1", "y1_dot"]
+        [
+            "rpm",
+            "branch.main.closing.force",
+            "revolution",
+            "t",
+            "y1",
+            "y1_dot"
+        ]
     );
     assert_eq!(rows.len(), 2 * 3);
     for row in &rows {
-        assert!((row[4] / (-row[1] / (1.0e8 + 1.0e3)) - 1.0).abs() < 1e-4, "{row:?}");
+        assert!(
+            (row[4] / (-row[1] / (1.0e8 + 1.0e3)) - 1.0).abs() < 1e-4,
+            "{row:?}"
+        );
     }
     let figure = std::fs::read_to_string(out.join("bifurcation.svg")).unwrap();
     let document = roxmltree::Document::parse(&figure).expect("the figure is XML");

@@ -105,9 +105,10 @@ impl VariantResult {
     /// Whether a follower left its cam in the summary's window: a located loss, or a smallest
     /// contact force below zero (a follower already off its cam when the window opens).
     pub fn lost_contact(&self) -> bool {
-        self.summary.branches.iter().any(|b| {
-            b.contact_loss.is_some() || b.min_contact_force.is_some_and(|f| f.value < 0.0)
-        })
+        self.summary
+            .branches
+            .iter()
+            .any(|b| b.contact_loss.is_some() || b.min_contact_force.is_some_and(|f| f.value < 0.0))
     }
 
     /// Whether the results describe a follower held on its cam where a real one would have
@@ -357,15 +358,14 @@ fn section_points<D: Dim, M: System<D> + ?Sized, I: Integrator<D>>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let point = |revolution: usize, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>| {
-        SectionPoint {
+    let point =
+        |revolution: usize, t: f64, q: &OVector<f64, D>, qd: &OVector<f64, D>| SectionPoint {
             revolution: done + revolution,
             t,
             angle: q[0],
             value: q[coordinate],
             rate: qd[coordinate],
-        }
-    };
+        };
     let s = kept.options().samples_per_revolution;
     let samples = kept.samples();
     let end = kept.state();
@@ -466,8 +466,8 @@ impl<E> Sweep<E> {
                 "speed_fluctuation",
                 "lost_contact",
             ]
-                .iter()
-                .map(|s| s.to_string()),
+            .iter()
+            .map(|s| s.to_string()),
         );
         for j in &branches {
             header.extend([

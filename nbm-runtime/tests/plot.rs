@@ -9,10 +9,11 @@ use nbm_runtime::analysis::modes_over_revolution;
 use nbm_runtime::integrate::{Dopri5, Dopri5Options};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
-    branch_figure, branches_figure, frequencies_figure, resonance_figure, PlotError,
+    bifurcation_figure, branch_figure, branches_figure, frequencies_figure, resonance_figure,
+    PlotError,
 };
 use nbm_runtime::simulate::{
-    rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
+    coordinates_of, rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
 };
 use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow, VariantError};
 use nbm_runtime::{DynamicModel, System};
@@ -357,6 +358,68 @@ fn the_resonance_figure_marks_separation_speeds_and_failed_variants() {
     );
 }
 
+/// A follower held by a weak spring, which leaves its cam above about 908 rpm
+/// (tests/sweep.rs checks that speed against the quasi-static one).
+const WEAK_SPRING: &str = include_str!("../../examples/models/weak_spring.yaml");
+const GREY: &str = "#969696";
+const HELD_ON_CAM: &str = "non-physical: follower held on its cam (bilateral contact)";
+
+/// The lines of a colour (`#RRGGBB`) at any width: a dashed line is many.
+fn any_lines_in(svg: &str, color: &str) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|p| p[..p.find("/>").unwrap_or(p.len())].contains(&format!("stroke=\"{color}\"")))
+        .count()
+}
+
+#[test]
+fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
+    let options = SweepOptions {
+        duration: Duration::Revolutions(2.0),
+        samples_per_revolution: 90,
+        rtol: 1e-6,
+        threads: Some(2),
+        progress: false,
+        poincare: None,
+    };
+    let sweep: Sweep = speed_sweep(&[700.0, 800.0, 1000.0, 1100.0], at_speed, &options).unwrap();
+    let held: Vec<bool> = sweep
+        .rows
+        .iter()
+        .map(|r| r.result.as_ref().unwrap().held_on_cam())
+        .collect();
+    assert_eq!(held, [false, false, true, true]);
+    let path = out("resonance_held.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    let figure = svg(&path);
+    // In both charts: the legend, and the held stretch from 800 rpm on in grey dashes.
+    assert_eq!(
+        texts(&figure).iter().filter(|t| *t == HELD_ON_CAM).count(),
+        2
+    );
+    assert!(any_lines_in(&figure, GREY) >= 2, "{figure}");
+    assert!(has_text(
+        &figure,
+        "grey dashed: held on the cam past the loss of contact"
+    ));
+
+    // Below the separation nothing is held, and nothing is grey.
+    let below: Sweep = speed_sweep(&[700.0, 800.0], at_speed, &options).unwrap();
+    assert!(below
+        .rows
+        .iter()
+        .all(|r| !r.result.as_ref().unwrap().lost_contact()));
+    let path = out("resonance_kept.svg");
+    resonance_figure(&below, &path).unwrap();
+    let figure = svg(&path);
+    assert!(!has_text(&figure, HELD_ON_CAM));
+    assert_eq!(any_lines_in(&figure, GREY), 0);
+    // The branch's line and its legend's swatch in each chart.
+    assert_eq!(lines_in(&figure, BLUE), 2 * 2);
+}
+
 #[test]
 fn degenerate_input_gives_an_error_or_a_valid_figure() {
     let model = model();
@@ -391,6 +454,17 @@ fn degenerate_input_gives_an_error_or_a_valid_figure() {
     };
     assert!(matches!(
         resonance_figure(&empty, out("resonance_empty.svg")),
+        Err(PlotError::NoData(_))
+    ));
+    let y1 = &coordinates_of(&model)[4];
+    assert_eq!(y1.name, "y1");
+    assert!(matches!(
+        bifurcation_figure(&empty, y1, out("bifurcation_empty.svg")),
+        Err(PlotError::NoData(_))
+    ));
+    // A sweep without a Poincaré section has nothing to draw in the diagram.
+    assert!(matches!(
+        bifurcation_figure(&quick_sweep(&[600.0]), y1, out("bifurcation_none.svg")),
         Err(PlotError::NoData(_))
     ));
     let failed: Sweep = Sweep {

@@ -52,13 +52,7 @@ impl Model<2> for Forced {
         qdd[0] = 0.0;
         qdd[1] = FORCING * q[0].cos() - 2.0 * ZETA * OMEGA * qd[1] - OMEGA * OMEGA * q[1];
     }
-    fn matrices(
-        &self,
-        _t: f64,
-        q: &SVector<f64, 2>,
-        _qd: &SVector<f64, 2>,
-        out: &mut Matrices<2>,
-    ) {
+    fn matrices(&self, _t: f64, q: &SVector<f64, 2>, _qd: &SVector<f64, 2>, out: &mut Matrices<2>) {
         *out = Matrices::zeros();
         out.mj[(0, 0)] = 1.0;
         out.mj[(1, 1)] = 1.0;
@@ -142,7 +136,11 @@ fn the_section_of_a_forced_linear_oscillator_is_its_closed_form_steady_response(
         // damped oscillator well within 1e-8 of it.
         let amplitude = y.hypot(yd / speed);
         for p in &result.section {
-            assert!((p.value - y).abs() < 1e-8 * amplitude, "{} rpm: {p:?}, y {y}", row.rpm);
+            assert!(
+                (p.value - y).abs() < 1e-8 * amplitude,
+                "{} rpm: {p:?}, y {y}",
+                row.rpm
+            );
             assert!(
                 (p.rate - yd).abs() < 1e-8 * amplitude * speed,
                 "{} rpm: {p:?}, y' {yd}",

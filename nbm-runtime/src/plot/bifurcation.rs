@@ -83,7 +83,10 @@ pub fn bifurcation_figure<E>(
         ]
     };
     let panel = Panel::new(
-        format!("{} where the motor angle crosses each multiple of 2π", coordinate.name),
+        format!(
+            "{} where the motor angle crosses each multiple of 2π",
+            coordinate.name
+        ),
         y_desc,
         x_axis,
         curves,

@@ -187,9 +187,8 @@ fn curves(ok: &[(f64, &VariantResult)], branches: &[usize]) -> (Vec<Curve>, Vec<
         for (points, curves) in [(peak, &mut peak_curves), (force, &mut force_curves)] {
             let (physical, held) = split_held(&points);
             if !physical.is_empty() {
-                curves.push(
-                    Curve::line(format!("branch {b}"), color(k), physical).with_points(many),
-                );
+                curves
+                    .push(Curve::line(format!("branch {b}"), color(k), physical).with_points(many));
             }
             if !held.is_empty() {
                 let labelled = curves.iter().any(|c| c.label == HELD_ON_CAM);
