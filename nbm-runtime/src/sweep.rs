@@ -6,8 +6,8 @@
 //! From the table: the resonance curve (peak perturbation and smallest contact force against
 //! speed), the speed at which each branch's follower first leaves its cam, and a CSV of every
 //! variant. With a [`PoincareSection`], each variant also records one coordinate where the motor
-//! angle crosses each multiple of 2π over its last revolutions: the points of a bifurcation
-//! diagram, and a CSV of them.
+//! angle crosses each multiple of 2π, over revolutions run after its transient: the points of a
+//! bifurcation diagram, and a CSV of them.
 
 use core::convert::Infallible;
 use core::f64::consts::TAU;
@@ -50,6 +50,7 @@ pub struct SweepOptions {
 pub struct PoincareSection {
     /// An index into the model's coordinates.
     pub coordinate: usize,
+    /// Revolutions kept, a point each.
     pub revolutions: usize,
 }
 
@@ -305,6 +306,7 @@ where
     })
 }
 
+/// The integrator of every run of a sweep.
 fn dopri5<D: Dim, M: System<D> + ?Sized>(
     model: &M,
     options: &SweepOptions,
