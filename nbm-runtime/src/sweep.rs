@@ -285,8 +285,11 @@ where
     let section = match options.poincare {
         None => Vec::new(),
         Some(section) => {
+            // One sample a revolution, on the section: nothing else of these revolutions is
+            // kept, and locating a sample costs about as much as a step.
             let more = SimulationOptions {
                 duration: Duration::Revolutions(section.revolutions as f64),
+                samples_per_revolution: 1,
                 ..run
             };
             let end = simulation.state().clone();
@@ -349,9 +352,9 @@ where
     }
 }
 
-/// The crossings of φ0 through a multiple of 2π in `kept`, a run of whole revolutions that
-/// starts on one, `done` revolutions into the variant: its samples on whole revolutions, located
-/// on the dense output like every sample, and its end.
+/// The crossings of φ0 through a multiple of 2π in `kept`, a run of whole revolutions sampled
+/// once a revolution that starts on one, `done` revolutions into the variant: its samples after
+/// the start, located on the dense output like every sample, and its end.
 fn section_points<D: Dim, M: System<D> + ?Sized, I: Integrator<D>>(
     kept: &Simulation<'_, D, M, I>,
     coordinate: usize,
@@ -368,17 +371,15 @@ where
             value: q[coordinate],
             rate: qd[coordinate],
         };
-    let s = kept.options().samples_per_revolution;
     let samples = kept.samples();
     let end = kept.state();
     samples
         .iter()
         .enumerate()
-        .skip(s)
-        .step_by(s)
-        .map(|(k, sample)| point(k / s, sample.t, &sample.q, &sample.qd))
+        .skip(1)
+        .map(|(k, sample)| point(k, sample.t, &sample.q, &sample.qd))
         // The run's end is its last crossing, where it stops rather than samples.
-        .chain([point(samples.len() / s, end.t, &end.q, &end.qd)])
+        .chain([point(samples.len(), end.t, &end.q, &end.qd)])
         .collect()
 }
 

@@ -88,7 +88,8 @@ fn closed_form(speed: f64) -> (f64, f64) {
     (x_re, -speed * x_im)
 }
 
-/// So few samples a revolution that the nearest sample to a crossing would be up to 26° away.
+/// Seven samples a revolution in the runs before the section: a crossing read from them rather
+/// than located would be up to 26° off.
 fn options(duration: Duration, coordinate: usize) -> SweepOptions {
     SweepOptions {
         duration,
