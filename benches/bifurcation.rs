@@ -58,7 +58,11 @@ fn bifurcation(c: &mut Criterion) {
     let without = options(None, TRANSIENT_REVOLUTIONS + KEPT_REVOLUTIONS as f64);
 
     let sweep: Sweep<String> = speed_sweep(&rpms, at_speed, &with_section).expect("the sweep");
-    let results: Vec<_> = sweep.rows.iter().filter_map(|r| r.result.as_ref().ok()).collect();
+    let results: Vec<_> = sweep
+        .rows
+        .iter()
+        .filter_map(|r| r.result.as_ref().ok())
+        .collect();
     let points: usize = results.iter().map(|r| r.section.len()).sum();
     let held = results.iter().filter(|r| r.held_on_cam()).count();
     println!(

@@ -200,10 +200,13 @@ fn curves(ok: &[(f64, &VariantResult)], branches: &[usize]) -> (Vec<Curve>, Vec<
     (peak_curves, force_curves, normalized)
 }
 
+/// Runs of points, each drawn joined.
+type Runs = Vec<Vec<(f64, f64)>>;
+
 /// A curve's points `(x, y, held on the cam)` as the runs of the variants not held, and the runs
 /// around the held ones (with the neighbour on each side, so that the curve goes on unbroken
 /// where it changes style).
-fn split_held(points: &[(f64, f64, bool)]) -> (Vec<Vec<(f64, f64)>>, Vec<Vec<(f64, f64)>>) {
+fn split_held(points: &[(f64, f64, bool)]) -> (Runs, Runs) {
     let physical = segments(
         points
             .iter()
