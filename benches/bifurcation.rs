@@ -65,10 +65,13 @@ fn bifurcation(c: &mut Criterion) {
         .collect();
     let points: usize = results.iter().map(|r| r.section.len()).sum();
     let held = results.iter().filter(|r| r.held_on_cam()).count();
+    let steps: usize = results.iter().map(|r| r.stats.accepted).sum();
+    let revolutions = results.len() as f64 * (TRANSIENT_REVOLUTIONS + KEPT_REVOLUTIONS as f64);
     println!(
-        "{} of {SPEEDS} speeds ran, {points} section points; {held} speeds hold their follower \
-         on its cam past a loss of contact",
-        results.len()
+        "{} of {SPEEDS} speeds ran, {points} section points, {:.0} steps a revolution; {held} \
+         speeds hold their follower on its cam past a loss of contact",
+        results.len(),
+        steps as f64 / revolutions
     );
 
     let mut group = c.benchmark_group(format!("bifurcation_{SPEEDS}x{KEPT_REVOLUTIONS}"));
