@@ -359,7 +359,7 @@ fn help_lists_every_command() {
         "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]",
         "stability MODEL.yaml --rpm R",
         "sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP",
-        "[--revs K | --steady] [--threads T] --out DIR",
+        "[--revs K | --steady] [--poincare COORD [--keep-revs K]] [--threads T]",
         "codegen MODEL.yaml [--name NAME]",
         "simulate MODEL.yaml --rpm R",
         "[--plot]",
