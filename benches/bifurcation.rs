@@ -1,5 +1,7 @@
-//! A bifurcation sweep of the weak-spring follower (`examples/models/weak_spring.yaml`, generated
-//! model): 200 speeds from 600 to 1197 rpm, each run 16 revolutions from the rigid rotation past
+//! A bifurcation sweep of the weak-spring follower on a unilateral contact
+//! (`benches/models/weak_spring_unilateral.yaml`, `examples/models/weak_spring.yaml` with
+//! `contact: unilateral`; generated model), so that past its separation near 908 rpm it flies,
+//! lands and bounces: 200 speeds from 600 to 1197 rpm, each run 16 revolutions from the rigid rotation past
 //! its transient, then 64 kept revolutions whose Poincaré section φ0 ≡ 0 (mod 2π) of `y1` is
 //! recorded, on 2 threads. The baseline is the same 80 revolutions a speed without the section,
 //! measured in the same run: their ratio is what the section costs.
@@ -17,7 +19,7 @@ use nbm_runtime::sweep::{speed_sweep, PoincareSection, Sweep, SweepOptions};
 
 // The model swept, and with it its contact law (a branch's `contact` in the descriptor): point
 // this at another descriptor to time another follower.
-nbm_model! { struct Follower = "examples/models/weak_spring.yaml"; }
+nbm_model! { struct Follower = "benches/models/weak_spring_unilateral.yaml"; }
 
 const SPEEDS: usize = 200;
 const TRANSIENT_REVOLUTIONS: f64 = 16.0;

@@ -479,6 +479,48 @@ fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
 }
 
 #[test]
+fn with_unilateral_contact_the_results_past_separation_are_real_and_drawn_so() {
+    let model =
+        DynamicModel::from_yaml_with_law(WEAK_SPRING, Some(ContactLaw::Unilateral)).unwrap();
+    let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
+    let options = SweepOptions {
+        duration: Duration::Revolutions(2.0),
+        samples_per_revolution: 90,
+        rtol: 1e-6,
+        threads: Some(2),
+        progress: false,
+        poincare: None,
+    };
+    let sweep: Sweep = speed_sweep(&[700.0, 800.0, 1000.0, 1100.0], at_speed, &options).unwrap();
+    let results: Vec<_> = sweep
+        .rows
+        .iter()
+        .map(|r| r.result.as_ref().unwrap())
+        .collect();
+    let lost: Vec<bool> = results.iter().map(|r| r.lost_contact()).collect();
+    assert_eq!(lost, [false, false, true, true]);
+    assert!(results.iter().all(|r| !r.held_on_cam()));
+    // The follower flies: its contact force never pulls.
+    for r in &results {
+        let force = r.summary.branches[0].min_contact_force.unwrap().value;
+        assert!(force >= 0.0, "{force}");
+    }
+    let separation = sweep.separation_speeds();
+    assert_eq!(separation, [(1, Some(1000.0))]);
+    let path = out("resonance_unilateral.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    let figure = svg(&path);
+    assert!(!has_text(&figure, HELD_ON_CAM));
+    assert_eq!(any_lines_in(&figure, GREY), 0);
+    // Drawn as any real result, and the separation still marked.
+    assert!(
+        has_text(&figure, "branch 1 leaves the cam at ≈ 1000 rpm"),
+        "{:?}",
+        texts(&figure)
+    );
+}
+
+#[test]
 fn degenerate_input_gives_an_error_or_a_valid_figure() {
     let model = model();
     let start = rigid_rotation(&model, RPM_600);
