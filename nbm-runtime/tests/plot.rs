@@ -430,9 +430,8 @@ fn any_lines_in(svg: &str, color: &str) -> usize {
         .count()
 }
 
-#[test]
-fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
-    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+/// Two revolutions of `model` (the weak spring) at each of `rpms`, its drive moved there.
+fn weak_spring_sweep(model: &DynamicModel, rpms: &[f64]) -> Sweep {
     let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
     let options = SweepOptions {
         duration: Duration::Revolutions(2.0),
@@ -442,7 +441,13 @@ fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
         progress: false,
         poincare: None,
     };
-    let sweep: Sweep = speed_sweep(&[700.0, 800.0, 1000.0, 1100.0], at_speed, &options).unwrap();
+    speed_sweep(rpms, at_speed, &options).unwrap()
+}
+
+#[test]
+fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let sweep = weak_spring_sweep(&model, &[700.0, 800.0, 1000.0, 1100.0]);
     let held: Vec<bool> = sweep
         .rows
         .iter()
@@ -464,7 +469,7 @@ fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
     ));
 
     // Below the separation nothing is held, and nothing is grey.
-    let below: Sweep = speed_sweep(&[700.0, 800.0], at_speed, &options).unwrap();
+    let below = weak_spring_sweep(&model, &[700.0, 800.0]);
     assert!(below
         .rows
         .iter()
@@ -482,16 +487,7 @@ fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
 fn with_unilateral_contact_the_results_past_separation_are_real_and_drawn_so() {
     let model =
         DynamicModel::from_yaml_with_law(WEAK_SPRING, Some(ContactLaw::Unilateral)).unwrap();
-    let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
-    let options = SweepOptions {
-        duration: Duration::Revolutions(2.0),
-        samples_per_revolution: 90,
-        rtol: 1e-6,
-        threads: Some(2),
-        progress: false,
-        poincare: None,
-    };
-    let sweep: Sweep = speed_sweep(&[700.0, 800.0, 1000.0, 1100.0], at_speed, &options).unwrap();
+    let sweep = weak_spring_sweep(&model, &[700.0, 800.0, 1000.0, 1100.0]);
     let results: Vec<_> = sweep
         .rows
         .iter()
