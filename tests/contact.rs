@@ -846,26 +846,10 @@ fn section_map(model: &DynamicModel, start: &State<Dyn>) -> DMatrix<f64> {
     map
 }
 
-/// A follower on a cam on a heavy motor with a linear drive, on a soft, lightly damped
-/// unilateral contact: its own motion lasts over a revolution (the contact mode keeps about a
-/// third of its amplitude), so the multipliers carry what happens at each switch. At 850 rpm it
+/// A follower whose own motion lasts over a revolution (the contact mode keeps about a third of
+/// its amplitude), so that the multipliers carry what happens at each switch: at 850 rpm it
 /// leaves its cam once a revolution; at 900 rpm it lands, bounces twice and lands again.
-const LIVELY_FOLLOWER: &str = "de:
-  - [1, 0]
-  - [0, 1]
-  - [0, 0]
-params:
-  motor: { inertia: 50.0, drive: { linear: { torque: 0.0, speed: 104.72, slope: 1000.0 } } }
-  branch:
-    cam:
-      profile:
-        - { rise: { law: cycloidal, angle_deg: 90, lift: 0.01 } }
-        - { dwell: { angle_deg: 90 } }
-        - { return: { law: cycloidal, angle_deg: 90 } }
-        - { dwell: { angle_deg: 90 } }
-    main: { mass: 0.3, stiffness: 1.0e6, zeta: 0.01, closing: { stiffness: 1.0e3, force: 60.0 } }
-    contact: unilateral
-";
+const BOUNCING_FOLLOWER: &str = include_str!("../examples/models/bouncing_follower.yaml");
 
 /// The moduli above 1e-6 of `multipliers`, by descending size.
 fn moduli(multipliers: impl IntoIterator<Item = Complex<f64>>) -> Vec<f64> {
@@ -880,7 +864,7 @@ fn moduli(multipliers: impl IntoIterator<Item = Complex<f64>>) -> Vec<f64> {
 
 #[test]
 fn floquet_multipliers_through_separations_and_bounces_equal_finite_differences() {
-    let model = DynamicModel::from_yaml(LIVELY_FOLLOWER).unwrap();
+    let model = DynamicModel::from_yaml(BOUNCING_FOLLOWER).unwrap();
     for (rpm, landings) in [(850.0, 1), (900.0, 3)] {
         let speed = rpm * TAU / 60.0;
         let model = model.with_drive(model.drive().at_speed(speed));
