@@ -359,16 +359,6 @@ impl Ir {
         self.layout.cams[cam].station
     }
 
-    /// The contact whose element `force` is, if it is one: a law then decides what of the
-    /// element's force it transmits.
-    pub fn contact_of(&self, force: Force) -> Option<&Contact> {
-        let Force::Chain(i) = force else {
-            return None;
-        };
-        let main = self.layout.mains.get(i).filter(|main| main.index == 1)?;
-        self.contacts.get(main.cam)
-    }
-
     /// The rate δ̇ of unilateral element `k`'s compression as terms (m/s): `ẇ − ẏ₁` for a
     /// contact, `−P′ φ̇c − ẏ_R` for a seat.
     pub fn compression_rate_terms(&self, k: usize) -> Vec<Term> {
@@ -644,14 +634,65 @@ mod tests {
             ir.contacts,
             [contact(0, Force::Chain(0)), contact(1, Force::Chain(2))]
         );
-        assert_eq!(ir.contact_of(Force::Chain(2)), Some(&ir.contacts[1]));
-        for other in [
-            Force::Chain(1),
-            Force::Shaft(0),
-            Force::Bending(0),
-            Force::Drive,
+        assert!(ir.switches.is_empty() && ir.seats.is_empty());
+    }
+
+    #[test]
+    fn unilateral_contacts_and_seats_are_switches_whose_terms_they_gate() {
+        // Branch 1: two main masses, unilateral and seated; branch 2: one bilateral main mass,
+        // seated.
+        let de = [vec![1, 1, 1], vec![0, 2, 1], vec![0, 0, 0]];
+        let structure = ContactStructure {
+            laws: vec![ContactLaw::Unilateral, ContactLaw::Bilateral],
+            seated: vec![true, true],
+        };
+        let ir = Ir::new(validate(&de, None).unwrap(), &structure);
+        let switch = |kind, cam, element| Switch { kind, cam, element };
+        assert_eq!(
+            ir.switches,
+            [
+                switch(SwitchKind::Contact, 0, Force::Chain(0)),
+                switch(SwitchKind::Seat, 0, Force::Seat(0)),
+                switch(SwitchKind::Seat, 1, Force::Seat(1)),
+            ]
+        );
+        // Each seat stops its branch's last main mass, pushing it up.
+        assert_eq!(
+            ir.seats,
+            [Seat { cam: 0, main: 1 }, Seat { cam: 1, main: 2 }]
+        );
+        let y = ir.layout.mains[1].coord;
+        assert!(ir.rows[y].forces.contains(&ForceUse {
+            negative: true,
+            force: Force::Seat(0),
+            through_cam: None,
+        }));
+        // A switch's terms carry its gate, a bilateral contact's none; the lash enters the
+        // unilateral contact's force and compression.
+        for (force, gate) in [
+            (Force::Chain(0), Some(0)),
+            (Force::Seat(1), Some(2)),
+            (Force::Chain(2), None),
+            (Force::Chain(1), None),
         ] {
-            assert_eq!(ir.contact_of(other), None, "{other:?}");
+            assert_eq!(ir.switch_of(force), gate, "{force:?}");
+            assert!(
+                ir.force_terms(force).iter().all(|t| t.gate == gate),
+                "{force:?}"
+            );
         }
+        let lash = Var::Constant(Param::Lash(0));
+        assert!(ir
+            .force_terms(Force::Chain(0))
+            .iter()
+            .any(|t| t.var == lash));
+        assert!(ir
+            .compression_terms(0)
+            .iter()
+            .any(|t| t.var == lash && t.negative));
+        assert!(!ir
+            .force_terms(Force::Chain(2))
+            .iter()
+            .any(|t| t.var == lash));
     }
 }
