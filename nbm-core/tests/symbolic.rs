@@ -41,3 +41,26 @@ fn every_form_writes_every_equation() {
         assert!(text.contains(diagonal), "{format:?}");
     }
 }
+
+/// A unilateral contact with lash and a seat print as what they are: the compression, the
+/// clamped force while compressed, and the engagement that gates their terms in the matrices.
+#[test]
+fn unilateral_elements_print_their_law_and_its_switching_condition() {
+    let model = ir(include_str!("../../examples/models/valve_bounce.yaml"));
+    let text = render(&model, Format::Text);
+    for line in [
+        "dF1.1 = -y1.1 - L1",
+        "F1.1 = max(0, -c1.1*y1.1 - b1.1*y1.1' - c1.1*L1) if dF1.1 > 0, else 0",
+        "eF1.1 = 1 if F1.1 > 0, else 0",
+        "dFs1.2 = xs1.2 - P1 - y1.2",
+        "eFs1.2 = 1 if Fs1.2 > 0, else 0",
+        "Mc[y1.2, y1.2] = c1.2 + c'1.2 + eFs1.2*ks1.2",
+    ] {
+        assert!(text.lines().any(|l| l == line), "no {line:?} in\n{text}");
+    }
+    let mathematica = render(&model, Format::Mathematica);
+    assert!(
+        mathematica.contains("F[1, 1] = If[dF[1, 1] > 0, Max[0, "),
+        "{mathematica}"
+    );
+}
