@@ -10,12 +10,12 @@ use nbm_runtime::contact::{ContactLaw, Switch};
 use nbm_runtime::integrate::{default_atol, Dopri5, Dopri5Options, Rk4, State};
 use nbm_runtime::nalgebra::{Complex, Const, DMatrix, DVector, Dyn};
 use nbm_runtime::simulate::{
-    rigid_rotation, Crossing, Direction, Duration, Event, EventSource, Finish, Sample, Simulation,
+    rigid_rotation, Crossing, Direction, Duration, Event, EventSource, Finish, Simulation,
     SimulationOptions,
 };
 use nbm_runtime::{DynamicModel, Model, System};
 use nbm_testkit::descriptors::{random_descriptor, Regime};
-use nbm_testkit::oracle::{self, Generated, State as OracleState};
+use nbm_testkit::oracle::{self, largest_sample_difference, Generated, State as OracleState};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -548,35 +548,6 @@ fn generated_and_dynamic_models_agree_engaged_and_released() {
     );
 }
 
-/// The largest difference between two runs' samples, per coordinate relative to the range the
-/// first run sweeps, over positions and rates.
-fn largest_difference<D1, D2>(a: &[Sample<D1>], b: &[Sample<D2>]) -> f64
-where
-    D1: nbm_runtime::nalgebra::Dim,
-    D2: nbm_runtime::nalgebra::Dim,
-    nbm_runtime::nalgebra::DefaultAllocator: nbm_runtime::nalgebra::allocator::Allocator<D1>
-        + nbm_runtime::nalgebra::allocator::Allocator<D2>,
-{
-    assert_eq!(a.len(), b.len());
-    let mut worst = 0.0_f64;
-    for i in 0..a[0].q.len() {
-        for rate in [false, true] {
-            let pick = |s: &Sample<D1>| if rate { s.qd[i] } else { s.q[i] };
-            let pick_b = |s: &Sample<D2>| if rate { s.qd[i] } else { s.q[i] };
-            let xs: Vec<f64> = a.iter().map(pick).collect();
-            let range = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-                - xs.iter().cloned().fold(f64::INFINITY, f64::min);
-            let difference = xs
-                .iter()
-                .zip(b.iter().map(pick_b))
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0, f64::max);
-            worst = worst.max(difference / range.max(1e-300));
-        }
-    }
-    worst
-}
-
 #[test]
 fn generated_and_dynamic_models_run_alike_through_separations() {
     let generated = ValveTrain::from_yaml(VALVE_TRAIN).unwrap();
@@ -598,7 +569,7 @@ fn generated_and_dynamic_models_run_alike_through_separations() {
     )
     .unwrap();
     assert_eq!(a.run().unwrap(), b.run().unwrap());
-    let difference = largest_difference(a.samples(), b.samples());
+    let difference = largest_sample_difference(a.samples(), b.samples());
     let (ca, cb) = (a.crossings(), b.crossings());
     let switched = |element: Switch, direction: Direction| {
         unilateral_crossings(ca, element)

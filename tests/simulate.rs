@@ -17,6 +17,7 @@ use nbm_runtime::simulate::{
 };
 use nbm_runtime::{DynamicModel, Jacobians, Matrices, Model, PositionLaw, System};
 use nbm_testkit::models::Camshaft16;
+use nbm_testkit::oracle::largest_sample_difference;
 
 const CAMSHAFT16: &str = include_str!("../examples/models/camshaft16.yaml");
 const RPM_600: f64 = 600.0 * TAU / 60.0;
@@ -422,36 +423,6 @@ fn energy_of_the_free_undamped_16bm_drifts_less_than_1e_6_over_10_revolutions() 
     assert!(peak.value.abs() > 1e-7, "{peak:?}");
 }
 
-/// The largest difference between two runs' samples, per coordinate relative to the range the
-/// first run sweeps, over positions and rates.
-fn largest_difference<D1, D2>(a: &[Sample<D1>], b: &[Sample<D2>]) -> f64
-where
-    D1: nbm_runtime::nalgebra::Dim,
-    D2: nbm_runtime::nalgebra::Dim,
-    nbm_runtime::nalgebra::DefaultAllocator: nbm_runtime::nalgebra::allocator::Allocator<D1>
-        + nbm_runtime::nalgebra::allocator::Allocator<D2>,
-{
-    assert_eq!(a.len(), b.len());
-    let n = a[0].q.len();
-    let mut worst = 0.0_f64;
-    for i in 0..n {
-        for rate in [false, true] {
-            let pick = |q: f64, qd: f64| if rate { qd } else { q };
-            let xs: Vec<f64> = a.iter().map(|s| pick(s.q[i], s.qd[i])).collect();
-            let ys: Vec<f64> = b.iter().map(|s| pick(s.q[i], s.qd[i])).collect();
-            let range = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-                - xs.iter().cloned().fold(f64::INFINITY, f64::min);
-            let difference = xs
-                .iter()
-                .zip(&ys)
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0, f64::max);
-            worst = worst.max(difference / range.max(1e-300));
-        }
-    }
-    worst
-}
-
 #[test]
 fn generated_and_dynamic_models_simulate_alike() {
     let generated = Camshaft16::from_yaml(CAMSHAFT16).unwrap();
@@ -477,7 +448,7 @@ fn generated_and_dynamic_models_simulate_alike() {
         )
         .unwrap();
         assert_eq!(a.run().unwrap(), b.run().unwrap());
-        let difference = largest_difference(a.samples(), b.samples());
+        let difference = largest_sample_difference(a.samples(), b.samples());
         println!("{stepping:?}: largest difference {difference:.2e} of the range");
         // At a fixed step only the models' rounding differs; adaptive runs may also take
         // different steps, within the tolerance.

@@ -5,6 +5,7 @@
 //! `DynamicModel` both implement, so one set of oracles keeps both honest.
 
 use nbm_runtime::nalgebra::{DMatrix, DVector, Dyn, SVector};
+use nbm_runtime::simulate::Sample;
 use nbm_runtime::{
     Coordinate, DynamicModel, Jacobians, JacobiansOf, Matrices, MatricesOf, Model, System,
 };
@@ -438,4 +439,34 @@ pub fn agree(
         }
     }
     Ok(())
+}
+
+/// The largest difference between two runs' samples, per coordinate relative to the range the
+/// first run sweeps, over positions and rates.
+pub fn largest_sample_difference<D1, D2>(a: &[Sample<D1>], b: &[Sample<D2>]) -> f64
+where
+    D1: nbm_runtime::nalgebra::Dim,
+    D2: nbm_runtime::nalgebra::Dim,
+    nbm_runtime::nalgebra::DefaultAllocator: nbm_runtime::nalgebra::allocator::Allocator<D1>
+        + nbm_runtime::nalgebra::allocator::Allocator<D2>,
+{
+    assert_eq!(a.len(), b.len());
+    let n = a[0].q.len();
+    let mut worst = 0.0_f64;
+    for i in 0..n {
+        for rate in [false, true] {
+            let pick = |q: f64, qd: f64| if rate { qd } else { q };
+            let xs: Vec<f64> = a.iter().map(|s| pick(s.q[i], s.qd[i])).collect();
+            let ys: Vec<f64> = b.iter().map(|s| pick(s.q[i], s.qd[i])).collect();
+            let range = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+            let difference = xs
+                .iter()
+                .zip(&ys)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            worst = worst.max(difference / range.max(1e-300));
+        }
+    }
+    worst
 }
