@@ -938,3 +938,20 @@ fn the_lash_opening_on_the_seated_valve_is_no_loss_of_contact_and_a_jump_is() {
         .is_some_and(|landing| landing.t > jump.lift_off.t));
     assert!(floating.seat.expect("a seat").bounces_per_revolution >= 1.0);
 }
+
+#[test]
+fn parameters_without_a_compiled_seat_are_refused_by_name() {
+    // Branch 1's valve without its seat; branch 2 keeps its own.
+    let seated = "closing: { stiffness: 2.0e4, zeta: 0.02, force: 250.0 },\n            \
+                  seat: { stiffness: 1.0e8, zeta: 0.1, position: 0.0 } }";
+    assert!(VALVE_TRAIN.contains(seated));
+    let unseated = VALVE_TRAIN.replace(
+        seated,
+        "closing: { stiffness: 2.0e4, zeta: 0.02, force: 250.0 } }",
+    );
+    let error = ValveTrain::from_yaml(&unseated).unwrap_err().to_string();
+    assert_eq!(
+        error,
+        "the parameters have 1 seats (compiled from the descriptor's `seat`s) for a model with 2"
+    );
+}

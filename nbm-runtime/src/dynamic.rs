@@ -19,7 +19,7 @@ use nbm_core::Layout;
 use crate::contact::{self, ContactLaw, Engagement, Switch};
 use crate::coordinate::Coordinate;
 use crate::drive::{Drive, Torque};
-use crate::load::LoadError;
+use crate::load::{count_error, LoadError};
 use crate::model::{JacobiansOf, MatricesOf, System};
 use crate::params::{self, validate_drive, ParamError};
 use crate::position::{Cam, Lift};
@@ -112,12 +112,6 @@ fn check_counts(l: &Layout, values: &ResolvedParams) -> Result<(), LoadError> {
         }
     }
     Ok(())
-}
-
-fn count_error(what: &str, expected: usize, found: usize) -> LoadError {
-    LoadError::Structure(format!(
-        "the parameters have {found} {what} for a model with {expected}"
-    ))
 }
 
 /// Every coordinate's inertia, in coordinate order, and the bending stiffness and damping

@@ -60,14 +60,20 @@ pub fn resolve_params(spec: &ParamsSpec, descriptor: &str) -> Result<ResolvedPar
     })
 }
 
-/// A chain's records as the fixed-size array of a generated model's parameters.
-pub fn array<T: Clone, const K: usize>(values: &[T]) -> Result<[T; K], LoadError> {
-    values.to_vec().try_into().map_err(|_| {
-        LoadError::Structure(std::format!(
-            "expected {K} elements, found {}",
-            values.len()
-        ))
-    })
+/// A chain's records (`what`: "main masses", "seats", ...) as the fixed-size array of a
+/// generated model's parameters.
+pub fn array<T: Clone, const K: usize>(values: &[T], what: &str) -> Result<[T; K], LoadError> {
+    values
+        .to_vec()
+        .try_into()
+        .map_err(|_| count_error(what, K, values.len()))
+}
+
+/// Parameters with `found` elements of a kind for a model with `expected` of them.
+pub(crate) fn count_error(what: &str, expected: usize, found: usize) -> LoadError {
+    LoadError::Structure(std::format!(
+        "the parameters have {found} {what} for a model with {expected}"
+    ))
 }
 
 /// The bending subsystem with the fixed number of stations of a generated model.
@@ -79,7 +85,7 @@ pub fn bending_params<const B: usize>(
     })?;
     Ok(BendingParams {
         zeta: values.zeta,
-        stations: array(&values.stations)?,
+        stations: array(&values.stations, "bending stations")?,
         shaft: values.shaft.clone(),
     })
 }

@@ -29,11 +29,11 @@ pub fn from_values(ir: &Ir, name: &Ident, params_name: &Ident) -> TokenStream {
                     use ::nbm_runtime::__private as nbm;
                     ::core::result::Result::Ok(Self {
                         motor: ::core::clone::Clone::clone(&values.motor),
-                        stations: nbm::array(&values.stations)?,
-                        cams: nbm::array(&values.cams)?,
-                        mains: nbm::array(&values.mains)?,
-                        additionals: nbm::array(&values.additionals)?,
-                        seats: nbm::array(&values.seats)?,
+                        stations: nbm::array(&values.stations, "shaft stations")?,
+                        cams: nbm::array(&values.cams, "cams")?,
+                        mains: nbm::array(&values.mains, "main masses")?,
+                        additionals: nbm::array(&values.additionals, "additional masses")?,
+                        seats: nbm::array(&values.seats, "seats (compiled from the descriptor's `seat`s)")?,
                         #bending
                     })
                 }
