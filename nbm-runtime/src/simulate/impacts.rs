@@ -112,7 +112,26 @@ where
         let EventSource::Unilateral { element, .. } = crossing.source else {
             return None;
         };
+        self.index_of(element)
+    }
+
+    /// The index of `element` in `System::switches`.
+    fn index_of(&self, element: Switch) -> Option<usize> {
         self.model.switches().iter().position(|&s| s == element)
+    }
+
+    /// The crossings of unilateral element `element`, in time order.
+    fn crossings_of(&self, element: Switch) -> impl DoubleEndedIterator<Item = &Crossing> {
+        self.crossings().iter().filter(
+            move |c| matches!(c.source, EventSource::Unilateral { element: e, .. } if e == element),
+        )
+    }
+
+    /// The switches of `element` in `[from, to]` that the driver stepped over (chattering).
+    fn chattering(&self, element: Switch, (from, to): (f64, f64)) -> usize {
+        self.crossings_of(element)
+            .filter(|c| c.chatter && (from..=to).contains(&c.t))
+            .count()
     }
 
     /// The unilateral contact of cam `cam` over the window `[from, to]` of `window`'s samples.
@@ -123,9 +142,8 @@ where
         (from, to): (f64, f64),
     ) -> Option<ContactSummary> {
         let element = Switch::Contact { cam };
-        let switch = self.model.switches().iter().position(|&s| s == element)?;
-        let own = |c: &&Crossing| matches!(c.source, EventSource::Unilateral { element: e, .. } if e == element);
-        let crossings: Vec<&Crossing> = self.crossings().iter().filter(own).collect();
+        let switch = self.index_of(element)?;
+        let crossings: Vec<&Crossing> = self.crossings_of(element).collect();
         let separations = crossings
             .iter()
             .enumerate()
@@ -158,10 +176,7 @@ where
                 .iter()
                 .filter_map(|i| i.landing.rate)
                 .reduce(f64::max),
-            chattering: crossings
-                .iter()
-                .filter(|c| c.chatter && (from..=to).contains(&c.t))
-                .count(),
+            chattering: self.chattering(element, (from, to)),
         })
     }
 
@@ -173,20 +188,11 @@ where
         (from, to): (f64, f64),
     ) -> Option<SeatSummary> {
         let element = Switch::Seat { cam };
-        let switch = self.model.switches().iter().position(|&s| s == element)?;
+        let switch = self.index_of(element)?;
         let landings = self.landings(switch, (from, to));
         let revolutions = self.revolutions_in(window);
         // The cam opens the valve once a revolution: every landing beyond that is a bounce.
         let per_revolution = landings.len() as f64 / revolutions;
-        let chattering = self
-            .crossings()
-            .iter()
-            .filter(|c| {
-                c.chatter
-                    && (from..=to).contains(&c.t)
-                    && matches!(c.source, EventSource::Unilateral { element: e, .. } if e == element)
-            })
-            .count();
         Some(SeatSummary {
             landings_per_revolution: per_revolution,
             bounces_per_revolution: (per_revolution - 1.0).max(0.0),
@@ -194,7 +200,7 @@ where
                 .iter()
                 .filter_map(|i| i.landing.rate)
                 .reduce(f64::max),
-            chattering,
+            chattering: self.chattering(element, (from, to)),
         })
     }
 
@@ -214,13 +220,10 @@ where
     /// before `t`, or, with no switch of it before `t`, it touched at the start.
     pub(super) fn seated_at(&self, cam: usize, t: f64) -> bool {
         let element = Switch::Seat { cam };
-        let Some(switch) = self.model.switches().iter().position(|&s| s == element) else {
+        let Some(switch) = self.index_of(element) else {
             return false;
         };
-        let last = self.crossings().iter().rev().find(|c| {
-            c.t <= t
-                && matches!(c.source, EventSource::Unilateral { element: e, .. } if e == element)
-        });
+        let last = self.crossings_of(element).rev().find(|c| c.t <= t);
         match last {
             Some(crossing) => crossing.direction == Direction::Rising,
             None => self
