@@ -7,7 +7,7 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use nbm_core::yaml::{with_param, OverrideError};
-use nbm_runtime::simulate::{coordinates_of, Duration, Finish, NamedCoordinate};
+use nbm_runtime::simulate::{coordinates_of, Duration, NamedCoordinate};
 use nbm_runtime::sweep::{
     parameter_sweep, speed_sweep, PoincareSection, Sweep, SweepOptions, SweepRow,
 };
@@ -390,32 +390,20 @@ fn table_row<E: std::fmt::Display>(row: &SweepRow<E>) -> String {
         Ok(result) => result,
         Err(e) => return format!("{:>10}  failed: {e}", row.value),
     };
-    let finish = match result.finish {
-        Finish::Completed { .. } => "completed",
-        Finish::Steady { .. } => "steady",
-        Finish::NotSteady { .. } => "not steady",
-        Finish::Stopped { .. } => "stopped",
-    };
-    let branches = &result.summary.branches;
-    let peak = branches
-        .iter()
-        .filter_map(|b| {
-            b.peak_follower
-                .map(|p| (b.branch, p.normalized.unwrap_or(p.value).abs()))
-        })
-        .max_by(|a, b| a.1.total_cmp(&b.1))
+    let metrics = result.metrics();
+    let peak = metrics
+        .largest_peak()
         .map_or("-".to_string(), |(j, p)| format!("{p:.4e} (branch {j})"));
-    let contact = branches
-        .iter()
-        .filter_map(|b| b.min_contact_force.map(|c| (b.branch, c.value)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
+    let contact = metrics
+        .smallest_contact()
         // + 0.0: the unloaded start's −0 prints as 0.
         .map_or("-".to_string(), |(j, f)| {
             format!("{:.2} (branch {j})", f + 0.0)
         });
+    let finish = metrics.finish.replace('_', " ");
     format!(
         "{:>10}  {finish:<10}  {:>12.4e}  {peak:>22}  {contact:>22}",
-        row.value, result.summary.speed.fluctuation
+        row.value, metrics.speed_fluctuation
     )
 }
 

@@ -256,6 +256,7 @@ impl PartialEq for PositionLaw {
 /// How the contact element of a cam, the chain element between the cam and its first main mass,
 /// transmits force (docs/model.md, "Contact"). Chosen per branch (`contact` in the `params`
 /// schema); what each law does is nbm-runtime's `contact` module.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ContactLaw {
     /// The follower is held on its cam, as in a groove: the element transmits its whole force,

@@ -11,6 +11,7 @@
 pub use nbm_core::values::ContactLaw;
 
 /// A unilateral element of a model.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Switch {
     /// The unilateral contact between cam `cam` (an index into the model's cams) and its

@@ -61,7 +61,7 @@ impl PoincareSection {
 
 /// The section's coordinate at one crossing of φ0 through a multiple of 2π, located on the
 /// integrator's dense output.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SectionPoint {
     /// The revolution the crossing completes, counted from the variant's start (the first is 1).
     pub revolution: usize,
@@ -88,7 +88,7 @@ impl Default for SweepOptions {
 }
 
 /// What one variant gave.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VariantResult {
     /// How the run the summary describes ended (before the revolutions of a Poincaré section).
     pub finish: Finish,
@@ -121,6 +121,95 @@ impl VariantResult {
                 .contact_laws
                 .iter()
                 .all(|&law| law == ContactLaw::Bilateral)
+    }
+}
+
+/// The figures of merit of one variant: the columns of [`Sweep::write_csv`], of the design
+/// database and of the Python package's sweep table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VariantMetrics {
+    /// `completed`, `steady`, `not_steady` or `stopped`.
+    pub finish: &'static str,
+    /// Revolutions run (NaN for a run a user event stopped).
+    pub revolutions: f64,
+    /// The motor's `(max − min) / mean` speed over the summary's window.
+    pub speed_fluctuation: f64,
+    /// [`VariantResult::lost_contact`].
+    pub lost_contact: bool,
+    /// [`VariantResult::held_on_cam`].
+    pub held_on_cam: bool,
+    pub branches: Vec<BranchMetrics>,
+}
+
+/// One branch's figures of merit; `None` where the branch has no such quantity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BranchMetrics {
+    pub branch: usize,
+    /// The largest follower perturbation, normalized by the lift where there is one.
+    pub peak: Option<f64>,
+    /// The same in metres.
+    pub peak_m: Option<f64>,
+    /// The smallest contact force (N) and the cam angle where it occurs (degrees in the
+    /// revolution).
+    pub min_contact: Option<f64>,
+    pub min_contact_deg: Option<f64>,
+    /// The cam angle where the follower first leaves its cam (degrees in the revolution).
+    pub leaves_deg: Option<f64>,
+}
+
+impl VariantResult {
+    /// Its figures of merit.
+    pub fn metrics(&self) -> VariantMetrics {
+        let (finish, revolutions) = match self.finish {
+            Finish::Completed { revolutions } => ("completed", revolutions),
+            Finish::Steady { revolutions, .. } => ("steady", revolutions as f64),
+            Finish::NotSteady { revolutions, .. } => ("not_steady", revolutions as f64),
+            Finish::Stopped { .. } => ("stopped", f64::NAN),
+        };
+        let degrees = crate::simulate::degrees_in_revolution;
+        VariantMetrics {
+            finish,
+            revolutions,
+            speed_fluctuation: self.summary.speed.fluctuation,
+            lost_contact: self.lost_contact(),
+            held_on_cam: self.held_on_cam(),
+            branches: self
+                .summary
+                .branches
+                .iter()
+                .map(|b| {
+                    let peak = b.peak_follower;
+                    let contact = b.min_contact_force;
+                    BranchMetrics {
+                        branch: b.branch,
+                        peak: peak.map(|p| p.normalized.unwrap_or(p.value).abs()),
+                        peak_m: peak.map(|p| p.value.abs()),
+                        min_contact: contact.map(|c| c.value),
+                        min_contact_deg: contact.map(|c| degrees(c.angle)),
+                        leaves_deg: b.contact_loss.map(|c| degrees(c.angle)),
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
+impl VariantMetrics {
+    /// The branch with the largest follower peak (normalized where there is a lift), and that
+    /// peak.
+    pub fn largest_peak(&self) -> Option<(usize, f64)> {
+        self.branches
+            .iter()
+            .filter_map(|b| b.peak.map(|p| (b.branch, p)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    /// The branch with the smallest contact force, and that force (N).
+    pub fn smallest_contact(&self) -> Option<(usize, f64)> {
+        self.branches
+            .iter()
+            .filter_map(|b| b.min_contact.map(|f| (b.branch, f)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 }
 
@@ -505,32 +594,23 @@ impl<E> Sweep<E> {
                     cells.resize(header.len(), String::new());
                 }
                 Ok(r) => {
-                    let (finish, revolutions) = match r.finish {
-                        Finish::Completed { revolutions } => ("completed", revolutions),
-                        Finish::Steady { revolutions, .. } => ("steady", revolutions as f64),
-                        Finish::NotSteady { revolutions, .. } => ("not_steady", revolutions as f64),
-                        Finish::Stopped { .. } => ("stopped", f64::NAN),
-                    };
+                    let metrics = r.metrics();
                     cells.extend([
                         "ok".to_string(),
-                        finish.to_string(),
-                        revolutions.to_string(),
-                        r.summary.speed.fluctuation.to_string(),
-                        r.lost_contact().to_string(),
+                        metrics.finish.to_string(),
+                        metrics.revolutions.to_string(),
+                        metrics.speed_fluctuation.to_string(),
+                        metrics.lost_contact.to_string(),
                     ]);
                     let text = |x: Option<f64>| x.map_or_else(String::new, |x| x.to_string());
-                    let degrees = crate::simulate::degrees_in_revolution;
                     for j in &branches {
-                        let b = r.summary.branches.iter().find(|b| b.branch == *j);
-                        let peak = b.and_then(|b| b.peak_follower);
-                        let contact = b.and_then(|b| b.min_contact_force);
-                        let leaves = b.and_then(|b| b.contact_loss);
+                        let b = metrics.branches.iter().find(|b| b.branch == *j);
                         cells.extend([
-                            text(peak.map(|p| p.normalized.unwrap_or(p.value).abs())),
-                            text(peak.map(|p| p.value.abs())),
-                            text(contact.map(|c| c.value)),
-                            text(contact.map(|c| degrees(c.angle))),
-                            text(leaves.map(|c| degrees(c.angle))),
+                            text(b.and_then(|b| b.peak)),
+                            text(b.and_then(|b| b.peak_m)),
+                            text(b.and_then(|b| b.min_contact)),
+                            text(b.and_then(|b| b.min_contact_deg)),
+                            text(b.and_then(|b| b.leaves_deg)),
                         ]);
                     }
                 }

@@ -64,6 +64,7 @@ pub enum IntegrationError {
 }
 
 /// Work counters since the integrator was built.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
     /// Steps attempted: `accepted + rejected`, plus one that failed with an error.

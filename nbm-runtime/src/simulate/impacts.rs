@@ -14,6 +14,7 @@ use crate::model::System;
 
 /// A unilateral element engaging (a follower landing on its cam, a valve on its seat) and the
 /// largest force it transmitted before it released again.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Impact {
     /// Index into `System::switches`.
@@ -25,6 +26,7 @@ pub struct Impact {
 }
 
 /// A follower's flight: from lifting off its cam to landing on it again.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Separation {
     pub lift_off: Crossing,
@@ -38,6 +40,7 @@ pub struct Separation {
 }
 
 /// A unilateral contact over a window.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactSummary {
     /// Every flight that began in the window.
@@ -53,6 +56,7 @@ pub struct ContactSummary {
 }
 
 /// A seat over a window.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SeatSummary {
     /// Landings on the seat per revolution: 1 for a valve that closes cleanly.

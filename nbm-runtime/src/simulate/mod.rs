@@ -134,6 +134,7 @@ pub fn degrees_in_revolution(angle: f64) -> f64 {
 }
 
 /// Which sign changes an event reports.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Direction {
     /// From negative to positive.
@@ -247,6 +248,7 @@ struct Located {
 }
 
 /// What crossed zero.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EventSource {
     /// The contact force of the bilateral cam of `branch` (built in, both directions): falling,
@@ -261,6 +263,7 @@ pub enum EventSource {
 }
 
 /// One located sign change.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Crossing {
     pub source: EventSource,
@@ -321,6 +324,7 @@ where
 }
 
 /// How a run ended.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Finish {
     /// The requested revolutions are done.

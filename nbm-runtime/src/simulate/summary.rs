@@ -17,6 +17,7 @@ use crate::integrate::Integrator;
 use crate::model::System;
 
 /// The sample where a quantity is largest in magnitude (or smallest, for contact forces).
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Extreme {
     /// The signed value there (m, rad or N).
@@ -31,6 +32,7 @@ pub struct Extreme {
 }
 
 /// One branch's results over the summary's window.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Debug, PartialEq)]
 pub struct BranchSummary {
     pub branch: usize,
@@ -53,6 +55,7 @@ pub struct BranchSummary {
 }
 
 /// The motor speed φ̇0 over the window, rad/s.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpeedSummary {
     pub min: f64,
@@ -64,6 +67,7 @@ pub struct SpeedSummary {
 
 /// The results of a run over [`Simulation::window`]: the last complete revolution once two are
 /// complete, else the whole run.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     pub coordinates: Vec<String>,
