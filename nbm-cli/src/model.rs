@@ -44,7 +44,8 @@ pub fn source_errors(path: &str, errors: &[SourceError]) -> Failure {
     )
 }
 
-/// What [`at_rpm`] means for the user, in the help of every command that runs at a speed.
+/// What `DynamicModel::at_rpm` means for the user, in the help of every command that runs at a
+/// speed.
 pub const AT_RPM: &str = "A command that runs the model at R rpm moves a linear drive \
                           characteristic's nominal speed to R (its torque and slope kept); a \
                           constant drive torque is kept as it is.";
@@ -52,13 +53,6 @@ pub const AT_RPM: &str = "A command that runs the model at R rpm moves a linear 
 /// rpm to rad/s.
 pub fn rad_per_s(rpm: f64) -> f64 {
     rpm * std::f64::consts::TAU / 60.0
-}
-
-/// The model run at `rpm`: a linear drive characteristic gets `rpm` as its nominal speed (its
-/// torque and slope kept), so that the motor settles near the speed asked for rather than the
-/// descriptor's; a constant drive is kept as it is.
-pub fn at_rpm(model: &DynamicModel, rpm: f64) -> DynamicModel {
-    model.with_drive(model.drive().at_speed(rad_per_s(rpm)))
 }
 
 /// `--revs K`, or `--steady` (which clap keeps from coming with an explicit `--revs`).

@@ -38,7 +38,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         angle_deg,
         csv,
     } = args;
-    let model = model::at_rpm(&model::load(&path, None)?, rpm);
+    let model = model::load(&path, None)?.at_rpm(rpm);
     let state = frozen_state(&model, angle_deg.to_radians(), model::rad_per_s(rpm));
     let found = modes(&model, 0.0, &state.q, &state.qd)
         .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;

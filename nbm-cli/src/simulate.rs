@@ -126,10 +126,7 @@ impl Method {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let request = request(args)?;
-    let model = model::at_rpm(
-        &model::load(&request.model_path, request.contact)?,
-        request.rpm,
-    );
+    let model = model::load(&request.model_path, request.contact)?.at_rpm(request.rpm);
     fs::create_dir_all(&request.out)
         .map_err(|e| format!("cannot create the output folder {}: {e}", request.out))?;
     let dim = model.dim();
@@ -200,7 +197,7 @@ fn simulate<I: Integrator<Dyn>>(
     integrator: I,
     request: &Request,
 ) -> Result<(), Failure> {
-    let speed = request.rpm * std::f64::consts::TAU / 60.0;
+    let speed = model::rad_per_s(request.rpm);
     let options = SimulationOptions {
         duration: request.duration,
         samples_per_revolution: request.samples_per_revolution,

@@ -68,7 +68,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         max_revolutions,
         ..Default::default()
     };
-    let model = model::at_rpm(&model::load(&path, contact)?, rpm);
+    let model = model::load(&path, contact)?.at_rpm(rpm);
     let result = floquet(&model, model::rad_per_s(rpm), options).map_err(|e| {
         let hint = match &e {
             AnalysisError::NotSteady { .. } => {

@@ -160,7 +160,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             rpms[0],
             rpms[rpms.len() - 1],
         );
-        let sweep: Sweep = speed_sweep(&rpms, |rpm| Ok(model::at_rpm(&model, rpm)), &options)
+        let sweep: Sweep = speed_sweep(&rpms, |rpm| Ok(model.at_rpm(rpm)), &options)
             .map_err(|e| Failure::Runtime(e.to_string()))?;
         write_table(&sweep, &csv)?;
         figures::resonance(&sweep, &svg)?;
@@ -188,7 +188,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     // A value the override or the descriptor's rules refuse is a failed row, not a failed sweep.
     let variant = |value: f64| -> Result<DynamicModel, VariantModelError> {
         let variant = DynamicModel::from_yaml_with_law(&with_param(&text, &key, value)?, contact)?;
-        Ok(model::at_rpm(&variant, rpm))
+        Ok(variant.at_rpm(rpm))
     };
     let sweep = parameter_sweep(&key, &values, variant, rpm, &options)
         .map_err(|e| Failure::Runtime(e.to_string()))?;

@@ -402,6 +402,13 @@ impl DynamicModel {
         }
     }
 
+    /// The same model run at `rpm`: a linear drive characteristic gets `rpm` as its nominal speed
+    /// (its torque and slope kept), so that the motor settles near the speed asked for rather
+    /// than the descriptor's; a constant drive torque is kept as it is.
+    pub fn at_rpm(&self, rpm: f64) -> DynamicModel {
+        self.with_drive(self.drive.at_speed(rpm * core::f64::consts::TAU / 60.0))
+    }
+
     /// The branch (1-based) of each cam, in the order of [`DynamicModel::cams`].
     pub fn cam_branches(&self) -> &[usize] {
         &self.cam_branches
