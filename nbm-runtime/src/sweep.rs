@@ -46,7 +46,7 @@ pub struct SweepOptions {
 /// angle crosses each multiple of 2π, on each of `revolutions` revolutions that follow the
 /// variant's run (its [`Duration`], which then must be whole revolutions or a steady state): the
 /// run takes the motion past its transient, and these revolutions are kept.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct PoincareSection {
     /// An index into the model's coordinates.
     pub coordinate: usize,
@@ -312,8 +312,9 @@ where
     })
 }
 
-/// `run` over `items` on the options' threads, in order, advancing a progress bar.
-fn parallel<T: Sync, R: Send>(
+/// `run` over `items` on the options' threads (the rest of the options are for `run`), the
+/// results in the order of the items, advancing a progress bar.
+pub fn parallel<T: Sync, R: Send>(
     items: &[T],
     options: &SweepOptions,
     run: impl Fn(&T) -> R + Sync,

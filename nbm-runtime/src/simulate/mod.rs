@@ -55,6 +55,7 @@ pub use impacts::{ContactSummary, Impact, SeatSummary, Separation};
 pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation};
 
 /// How long to run.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Duration {
     /// This many revolutions of the motor (fractions allowed).

@@ -1,0 +1,220 @@
+//! A study: one descriptor, how each variant runs, and the records its variants give.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use nbm_core::yaml::with_param;
+use nbm_runtime::simulate::Duration;
+use nbm_runtime::sweep::{parallel, run_variant, PoincareSection, SweepError, SweepOptions};
+use nbm_runtime::sweep::{VariantMetrics, VariantResult};
+use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::grid::Variant;
+
+/// How every variant of a study runs: what makes its results, so part of a run's identity in a
+/// design database.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudyOptions {
+    /// Revolutions from the rigid rotation, or to a steady state.
+    pub duration: Duration,
+    pub samples_per_revolution: usize,
+    /// DOPRI5's relative tolerance (atol: `integrate::default_atol`).
+    pub rtol: f64,
+    /// A Poincaré section to record in every variant, or none.
+    pub poincare: Option<PoincareSection>,
+}
+
+impl Default for StudyOptions {
+    /// A sweep's defaults (`SweepOptions::default`).
+    fn default() -> Self {
+        let sweep = SweepOptions::default();
+        StudyOptions {
+            duration: sweep.duration,
+            samples_per_revolution: sweep.samples_per_revolution,
+            rtol: sweep.rtol,
+            poincare: sweep.poincare,
+        }
+    }
+}
+
+/// How a study is run here, which does not change its results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Worker threads; `None` for one per core.
+    pub threads: Option<usize>,
+    /// Whether to draw a progress bar (only ever on a terminal).
+    pub progress: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            threads: None,
+            progress: false,
+        }
+    }
+}
+
+/// A descriptor, with every parameter given, and how its variants run.
+#[derive(Clone, Debug)]
+pub struct Study {
+    text: String,
+    contact: Option<ContactLaw>,
+    options: StudyOptions,
+    model: DynamicModel,
+}
+
+/// What one variant gave: its result, or why it has none (a bad override, a descriptor the
+/// override made invalid, or a failed run), as the message the command line prints.
+pub type Outcome = Result<VariantResult, String>;
+
+/// One variant and its outcome; `index` is its place in the grid it came from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub index: usize,
+    pub variant: Variant,
+    pub outcome: Outcome,
+}
+
+/// Bytes that are not a record.
+#[derive(Debug, thiserror::Error)]
+#[error("not a study record: {0}")]
+pub struct DecodeError(#[from] postcard::Error);
+
+impl Record {
+    /// The record as bytes, every number to the bit: what a worker sends back.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        postcard::to_stdvec(self).expect("a record has no type postcard cannot write")
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Result<Record, DecodeError> {
+        Ok(postcard::from_bytes(bytes)?)
+    }
+
+    /// The figures of merit of a variant that ran.
+    pub fn metrics(&self) -> Option<VariantMetrics> {
+        self.outcome.as_ref().ok().map(VariantResult::metrics)
+    }
+}
+
+impl Study {
+    /// The study of `text` under `options`, every contact under `contact` when given; the
+    /// descriptor's errors as `DynamicModel` gives them.
+    pub fn new(
+        text: &str,
+        contact: Option<ContactLaw>,
+        options: StudyOptions,
+    ) -> Result<Study, LoadError> {
+        Ok(Study {
+            text: text.to_string(),
+            contact,
+            options,
+            model: DynamicModel::from_yaml_with_law(text, contact)?,
+        })
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    pub fn contact(&self) -> Option<ContactLaw> {
+        self.contact
+    }
+
+    pub fn options(&self) -> &StudyOptions {
+        &self.options
+    }
+
+    /// The descriptor's model, without overrides.
+    pub fn model(&self) -> &DynamicModel {
+        &self.model
+    }
+
+    /// The SHA-256 of the descriptor's text, in hex: which model a result belongs to.
+    pub fn model_hash(&self) -> String {
+        Sha256::digest(self.text.as_bytes())
+            .iter()
+            .map(|byte| format!("{byte:02x}"))
+            .collect()
+    }
+
+    /// The contact override and the options as JSON: with the model's hash, what makes a run's
+    /// results, so what identifies it.
+    pub fn options_json(&self) -> String {
+        #[derive(Serialize)]
+        struct Identity<'a> {
+            contact: Option<ContactLaw>,
+            #[serde(flatten)]
+            options: &'a StudyOptions,
+        }
+        serde_json::to_string(&Identity {
+            contact: self.contact,
+            options: &self.options,
+        })
+        .expect("the options are plain data")
+    }
+
+    /// The variant's model: the descriptor with its overrides, run at its speed.
+    pub fn model_of(&self, variant: &Variant) -> Result<DynamicModel, String> {
+        if variant.overrides.is_empty() {
+            return Ok(self.model.at_rpm(variant.rpm));
+        }
+        let mut text = self.text.clone();
+        for (path, value) in &variant.overrides {
+            text = with_param(&text, path, *value).map_err(|e| e.to_string())?;
+        }
+        let model = DynamicModel::from_yaml_with_law(&text, self.contact).map_err(|e| {
+            format!(
+                "{} makes the descriptor invalid: {e}",
+                variant.overrides_json()
+            )
+        })?;
+        Ok(model.at_rpm(variant.rpm))
+    }
+
+    /// Runs one variant from the rigid rotation at its speed, as a sweep runs each.
+    pub fn run(&self, index: usize, variant: &Variant) -> Record {
+        let options = self.sweep_options(RunOptions::default());
+        let outcome = self.model_of(variant).and_then(|model| {
+            run_variant(&model, variant.rpm, &options).map_err(|e| e.to_string())
+        });
+        Record {
+            index,
+            variant: variant.clone(),
+            outcome,
+        }
+    }
+
+    /// Runs `variants` (each with its index in the grid) in parallel, handing each record to
+    /// `done` as soon as it is made, from the worker that made it. Once `stop` is set, no more
+    /// variants start: the records of those that ran come back in the order of `variants`.
+    pub fn run_all(
+        &self,
+        variants: &[(usize, Variant)],
+        how: &RunOptions,
+        stop: &AtomicBool,
+        done: impl Fn(&Record) + Sync,
+    ) -> Result<Vec<Record>, SweepError> {
+        let records = parallel(variants, &self.sweep_options(*how), |(index, variant)| {
+            if stop.load(Ordering::Relaxed) {
+                return None;
+            }
+            let record = self.run(*index, variant);
+            done(&record);
+            Some(record)
+        })?;
+        Ok(records.into_iter().flatten().collect())
+    }
+
+    fn sweep_options(&self, how: RunOptions) -> SweepOptions {
+        SweepOptions {
+            duration: self.options.duration,
+            samples_per_revolution: self.options.samples_per_revolution,
+            rtol: self.options.rtol,
+            threads: how.threads,
+            progress: how.progress,
+            poincare: self.options.poincare,
+        }
+    }
+}
