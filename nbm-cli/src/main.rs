@@ -9,6 +9,7 @@ mod equations;
 mod figures;
 mod model;
 mod modes;
+mod query;
 mod simulate;
 mod stability;
 mod sweep;
@@ -34,6 +35,7 @@ enum Command {
     Modes(modes::Args),
     Stability(stability::Args),
     Sweep(sweep::Args),
+    Query(query::Args),
     Simulate(simulate::Args),
 }
 
@@ -45,6 +47,7 @@ fn command_line() -> clap::Command {
         modes::USAGE,
         stability::USAGE,
         sweep::USAGE,
+        query::USAGE,
         simulate::USAGE,
     ]
     // "Usage: " is as wide as the indent, so continuation lines stay aligned.
@@ -58,6 +61,8 @@ pub enum Failure {
     Usage(String),
     /// The work itself failed (a diverging simulation, an unwritable file): exit status 1.
     Runtime(String),
+    /// A signal stopped the work, which kept what it had done: exit status 130.
+    Interrupted(String),
 }
 
 impl From<String> for Failure {
@@ -84,6 +89,7 @@ fn main() -> ExitCode {
         Command::Modes(args) => modes::run(args),
         Command::Stability(args) => stability::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Query(args) => query::run(args),
         Command::Simulate(args) => simulate::run(args),
     };
     match outcome {
@@ -95,6 +101,10 @@ fn main() -> ExitCode {
         Err(Failure::Runtime(message)) => {
             eprintln!("nbm: {}", one_line(&message));
             ExitCode::from(1)
+        }
+        Err(Failure::Interrupted(message)) => {
+            eprintln!("nbm: {}", one_line(&message));
+            ExitCode::from(130)
         }
     }
 }

@@ -5,13 +5,13 @@
 use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
-use nbm_core::yaml::{with_param, OverrideError};
 use nbm_runtime::simulate::{coordinates_of, Duration, NamedCoordinate};
-use nbm_runtime::sweep::{
-    parameter_sweep, speed_sweep, PoincareSection, Sweep, SweepOptions, SweepRow,
-};
-use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
+use nbm_runtime::sweep::{PoincareSection, Sweep, SweepRow, VariantError};
+use nbm_runtime::{ContactLaw, DynamicModel};
+use nbm_study::{grid, Database, DbError, Record, RunOptions, Study, StudyOptions, Variant};
 
 use crate::{figures, model, values, Failure};
 
@@ -21,7 +21,7 @@ const MAX_VARIANTS: usize = 100_000;
 pub const USAGE: &str = "\
 nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
                  [--revs K | --steady] [--poincare COORD [--keep-revs K]] [--threads T]
-                 [--contact bilateral|unilateral]
+                 [--contact bilateral|unilateral] [--db FILE.sqlite]
                  --out DIR";
 
 /// Runs the model at every speed of a range, or at one speed for every value of a parameter, in
@@ -73,6 +73,12 @@ pub struct Args {
     threads: Option<usize>,
     #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]
     contact: Option<ContactLaw>,
+    /// Also keeps every variant in the SQLite design database FILE (made if missing) as it
+    /// finishes; the same sweep run again against it skips the variants already there, so a
+    /// sweep stopped by SIGINT, SIGTERM or even SIGKILL loses no finished variant (README,
+    /// "Design database")
+    #[arg(long, value_name = "FILE.sqlite")]
+    db: Option<String>,
     /// The folder for sweep.csv, resonance.svg and with --poincare poincare.csv and
     /// bifurcation.svg, made if missing
     #[arg(long, value_name = "DIR")]
@@ -90,15 +96,6 @@ struct Parameter {
     values: Vec<f64>,
 }
 
-/// Why a variant of a parameter sweep has no model.
-#[derive(Debug, thiserror::Error)]
-enum VariantModelError {
-    #[error(transparent)]
-    Override(#[from] OverrideError),
-    #[error(transparent)]
-    Load(#[from] LoadError),
-}
-
 pub fn run(args: Args) -> Result<(), Failure> {
     let Args {
         model: path,
@@ -110,32 +107,34 @@ pub fn run(args: Args) -> Result<(), Failure> {
         keep_revs,
         threads,
         contact,
+        db,
         out,
     } = args;
     let duration = model::duration(revs, steady);
     let text = model::read(&path)?;
-    let model = DynamicModel::from_yaml_with_law(&text, contact)
+    let base = Study::new(&text, contact, StudyOptions::default())
         .map_err(|e| model::load_error(&path, e))?;
     let section = poincare
-        .map(|name| section(&model, &path, &name, keep_revs, duration))
+        .map(|name| section(base.model(), &path, &name, keep_revs, duration))
         .transpose()?;
-    let rpm = match (&param, &rpms[..]) {
-        (Some(_), &[rpm]) => Some(rpm),
+    let options = StudyOptions {
+        duration,
+        poincare: section.as_ref().map(|s| s.section),
+        ..StudyOptions::default()
+    };
+    let study = Study::new(&text, contact, options).map_err(|e| model::load_error(&path, e))?;
+    let model = study.model();
+    let (parameter, params) = match (param, &rpms[..]) {
+        (Some(Parameter { path, values }), &[_]) => (path.clone(), vec![(path, values)]),
         (Some(_), _) => {
             return Err(Failure::Usage(
                 "with --param, --rpm is the one speed of every variant (--rpm R)".to_string(),
             ))
         }
-        (None, _) => None,
+        (None, _) => ("rpm".to_string(), Vec::new()),
     };
+    let variants = grid(&rpms, &params).map_err(|e| Failure::Usage(e.to_string()))?;
     fs::create_dir_all(&out).map_err(|e| format!("cannot create the output folder {out}: {e}"))?;
-    let options = SweepOptions {
-        duration,
-        threads,
-        progress: true,
-        poincare: section.as_ref().map(|s| s.section),
-        ..Default::default()
-    };
     let mut how_long = match duration {
         Duration::Revolutions(1.0) => "1 revolution each".to_string(),
         Duration::Revolutions(k) => format!("{k} revolutions each"),
@@ -147,23 +146,43 @@ pub fn run(args: Args) -> Result<(), Failure> {
             section.coordinate.name
         );
     }
+    let how = RunOptions {
+        threads,
+        progress: true,
+    };
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let csv = Path::new(&out).join("sweep.csv");
-    let svg = Path::new(&out).join("resonance.svg");
-
-    let (Some(Parameter { path: key, values }), Some(rpm)) = (param, rpm) else {
-        println!(
+    match &params[..] {
+        [(key, values)] => println!(
+            "{path}: {} coordinates; {key} from {} to {} in {} values at {} rpm, {how_long}, on \
+             {threads} threads",
+            model.dof(),
+            values[0],
+            values[values.len() - 1],
+            values.len(),
+            rpms[0],
+        ),
+        _ => println!(
             "{path}: {} coordinates; {} speeds from {} to {} rpm, {how_long}, on {threads} threads",
             model.dof(),
             rpms.len(),
             rpms[0],
             rpms[rpms.len() - 1],
-        );
-        let sweep: Sweep = speed_sweep(&rpms, |rpm| Ok(model.at_rpm(rpm)), &options)
-            .map_err(|e| Failure::Runtime(e.to_string()))?;
-        write_table(&sweep, &csv)?;
-        figures::resonance(&sweep, &svg)?;
+        ),
+    }
+    let records = match &db {
+        Some(db) => run_into(&study, &variants, &how, db)?,
+        None => study
+            .run_all(&indexed(&variants), &how, &AtomicBool::new(false), |_| {})
+            .map_err(|e| Failure::Runtime(e.to_string()))?,
+    };
+    let sweep = as_sweep(parameter, records);
+
+    let csv = Path::new(&out).join("sweep.csv");
+    let svg = Path::new(&out).join("resonance.svg");
+    write_table(&sweep, &csv)?;
+    figures::resonance(&sweep, &svg)?;
+    if params.is_empty() {
         let top = rpms[rpms.len() - 1];
         for (branch, speed) in sweep.separation_speeds() {
             match speed {
@@ -173,29 +192,98 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 None => println!("branch {branch}: keeps contact up to {top} rpm"),
             }
         }
-        write_section_and_notes(&sweep, section.as_ref(), &out, vec![csv.clone(), svg])?;
-        return all_rows_ran(&sweep, &csv);
-    };
-
-    println!(
-        "{path}: {} coordinates; {key} from {} to {} in {} values at {rpm} rpm, {how_long}, on \
-         {threads} threads",
-        model.dof(),
-        values[0],
-        values[values.len() - 1],
-        values.len(),
-    );
-    // A value the override or the descriptor's rules refuse is a failed row, not a failed sweep.
-    let variant = |value: f64| -> Result<DynamicModel, VariantModelError> {
-        let variant = DynamicModel::from_yaml_with_law(&with_param(&text, &key, value)?, contact)?;
-        Ok(variant.at_rpm(rpm))
-    };
-    let sweep = parameter_sweep(&key, &values, variant, rpm, &options)
-        .map_err(|e| Failure::Runtime(e.to_string()))?;
-    write_table(&sweep, &csv)?;
-    figures::resonance(&sweep, &svg)?;
-    write_section_and_notes(&sweep, section.as_ref(), &out, vec![csv.clone(), svg])?;
+    }
+    let mut written = vec![csv.clone(), svg];
+    if let Some(db) = db {
+        written.push(PathBuf::from(db));
+    }
+    write_section_and_notes(&sweep, section.as_ref(), &out, written)?;
     all_rows_ran(&sweep, &csv)
+}
+
+/// Each variant with its index in the grid.
+fn indexed(variants: &[Variant]) -> Vec<(usize, Variant)> {
+    variants.iter().cloned().enumerate().collect()
+}
+
+/// Runs the variants the design database at `db` does not hold yet, keeping each as it
+/// finishes, and gives every variant's record from the run and the database. SIGINT or SIGTERM
+/// stops the sweep once the variants under way are done and kept: a rerun finishes it.
+fn run_into(
+    study: &Study,
+    variants: &[Variant],
+    how: &RunOptions,
+    db: &str,
+) -> Result<Vec<Record>, Failure> {
+    let failed = |e: DbError| Failure::Runtime(format!("design database {db}: {e}"));
+    let mut database = Database::open(db).map_err(failed)?;
+    let run = database.run(study).map_err(failed)?;
+    let mut kept = database.done(run).map_err(failed)?;
+    let todo: Vec<(usize, Variant)> = indexed(variants)
+        .into_iter()
+        .filter(|(_, v)| !kept.contains_key(&v.key()))
+        .collect();
+    println!(
+        "{db}: run {run}, {} of {} variants already there",
+        variants.len() - todo.len(),
+        variants.len()
+    );
+    let stop = Arc::new(AtomicBool::new(false));
+    let on_signal = Arc::clone(&stop);
+    ctrlc::set_handler(move || on_signal.store(true, Ordering::SeqCst))
+        .map_err(|e| Failure::Runtime(format!("cannot watch for SIGINT and SIGTERM: {e}")))?;
+    let database = Mutex::new(database);
+    let write_error = Mutex::new(None);
+    let ran = study
+        .run_all(&todo, how, &stop, |record| {
+            let mut database = database.lock().unwrap_or_else(|e| e.into_inner());
+            if let Err(e) = database.insert(run, record) {
+                write_error
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_or_insert(e);
+                stop.store(true, Ordering::SeqCst);
+            }
+        })
+        .map_err(|e| Failure::Runtime(e.to_string()))?;
+    if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(failed(e));
+    }
+    if ran.len() < todo.len() {
+        return Err(Failure::Interrupted(format!(
+            "stopped by a signal with {} of {} variants done, each kept in {db}; the same \
+             command again runs the rest",
+            variants.len() - todo.len() + ran.len(),
+            variants.len()
+        )));
+    }
+    for record in ran {
+        kept.insert(record.variant.key(), record);
+    }
+    Ok(indexed(variants)
+        .into_iter()
+        .filter_map(|(index, variant)| {
+            kept.remove(&variant.key())
+                .map(|record| Record { index, ..record })
+        })
+        .collect())
+}
+
+/// The records as the rows of a sweep over `parameter` (`rpm` for a sweep over speed).
+fn as_sweep(parameter: String, records: Vec<Record>) -> Sweep<String> {
+    let rows = records
+        .into_iter()
+        .map(|record| SweepRow {
+            rpm: record.variant.rpm,
+            value: record
+                .variant
+                .overrides
+                .first()
+                .map_or(record.variant.rpm, |&(_, value)| value),
+            result: record.outcome.map_err(VariantError::Build),
+        })
+        .collect();
+    Sweep { parameter, rows }
 }
 
 /// The Poincaré section asked for, with its coordinate.

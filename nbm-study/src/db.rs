@@ -30,7 +30,9 @@ pub enum DbError {
     Empty,
     #[error("cannot rank or filter by `{0}`: a metric is one of {list}", list = METRICS.join(", "))]
     Metric(String),
-    #[error("cannot read the condition {0:?}: expected METRIC OP NUMBER, OP one of <, <=, >, >=, =")]
+    #[error(
+        "cannot read the condition {0:?}: expected METRIC OP NUMBER, OP one of <, <=, >, >=, ="
+    )]
     Condition(String),
 }
 
@@ -164,9 +166,9 @@ impl Database {
     pub fn done(&self, run: RunId) -> Result<HashMap<String, Record>, DbError> {
         let mut done = HashMap::new();
         for table in ["variants", "errors"] {
-            let mut statement = self
-                .connection
-                .prepare(&format!("SELECT key, record FROM {table} WHERE run_id = ?1"))?;
+            let mut statement = self.connection.prepare(&format!(
+                "SELECT key, record FROM {table} WHERE run_id = ?1"
+            ))?;
             let rows = statement.query_map(params![run], |row| {
                 Ok((row.get::<_, String>(0)?, row.get::<_, Vec<u8>>(1)?))
             })?;
@@ -268,7 +270,9 @@ impl Database {
                 .ok_or(DbError::NoRun(run))?,
             None => self
                 .connection
-                .query_row("SELECT max(id) FROM runs", [], |r| r.get::<_, Option<i64>>(0))?
+                .query_row("SELECT max(id) FROM runs", [], |r| {
+                    r.get::<_, Option<i64>>(0)
+                })?
                 .ok_or(DbError::Empty)?,
         };
         let by = metric(&query.by)?;

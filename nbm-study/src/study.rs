@@ -38,22 +38,14 @@ impl Default for StudyOptions {
     }
 }
 
-/// How a study is run here, which does not change its results.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How a study is run here, which does not change its results. By default on one thread per
+/// core, without a progress bar.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RunOptions {
     /// Worker threads; `None` for one per core.
     pub threads: Option<usize>,
     /// Whether to draw a progress bar (only ever on a terminal).
     pub progress: bool,
-}
-
-impl Default for RunOptions {
-    fn default() -> Self {
-        RunOptions {
-            threads: None,
-            progress: false,
-        }
-    }
 }
 
 /// A descriptor, with every parameter given, and how its variants run.

@@ -75,7 +75,14 @@ pub fn table(records: &[Record]) -> Vec<Column> {
     }
     columns.extend([
         text("status", &|row| {
-            Some(if records[row].outcome.is_ok() { "ok" } else { "failed" }.to_string())
+            Some(
+                if records[row].outcome.is_ok() {
+                    "ok"
+                } else {
+                    "failed"
+                }
+                .to_string(),
+            )
         }),
         text("error", &|row| records[row].outcome.clone().err()),
         text("finish", &|row| {
@@ -94,7 +101,10 @@ pub fn table(records: &[Record]) -> Vec<Column> {
             metrics[row].as_ref().is_some_and(|m| m.held_on_cam)
         }),
         number("largest_peak", &|row| {
-            metrics[row].as_ref().and_then(|m| m.largest_peak()).map(|p| p.1)
+            metrics[row]
+                .as_ref()
+                .and_then(|m| m.largest_peak())
+                .map(|p| p.1)
         }),
         number("largest_peak_branch", &|row| {
             metrics[row]

@@ -105,10 +105,7 @@ fn the_table_has_a_row_per_record_and_the_overrides_as_columns() {
     assert_eq!(&names[..4], ["index", "rpm", "branch.main.mass", "status"]);
     assert!(names.contains(&"peak1") && names.contains(&"leaves1_deg"));
     let mass = &columns[2].cells;
-    assert_eq!(
-        mass,
-        &Cells::Number(vec![0.3, 0.3, 0.3, 0.45, 0.45, 0.45])
-    );
+    assert_eq!(mass, &Cells::Number(vec![0.3, 0.3, 0.3, 0.45, 0.45, 0.45]));
     let min_contact = columns.iter().find(|c| c.name == "min_contact").unwrap();
     let Cells::Number(forces) = &min_contact.cells else {
         panic!("min_contact is a number")
