@@ -4,7 +4,8 @@
 //!
 //! Each record is committed on its own as it arrives, in WAL mode, so a study killed at any
 //! point loses no finished variant; a rerun of the same study (same descriptor text, contact
-//! override and options) finds its run and skips the variants already there.
+//! override and options, by the same version of nbm) finds its run and skips the variants
+//! already there.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -45,7 +46,7 @@ CREATE TABLE IF NOT EXISTS runs (
     model_text TEXT NOT NULL,
     version TEXT NOT NULL,
     started_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
-    UNIQUE (model_hash, options)
+    UNIQUE (model_hash, options, version)
 );
 CREATE TABLE IF NOT EXISTS variants (
     id INTEGER PRIMARY KEY,
@@ -147,7 +148,8 @@ impl Database {
         Ok(Database { connection })
     }
 
-    /// The run of `study`: the one made by an earlier run of the same study, or a new one.
+    /// The run of `study`: the one an earlier run of the same study by this version of nbm
+    /// made, or a new one.
     pub fn run(&mut self, study: &Study) -> Result<RunId, DbError> {
         let (hash, options) = (study.model_hash(), study.options_json());
         self.connection.execute(
@@ -156,8 +158,8 @@ impl Database {
             params![hash, options, study.text(), VERSION],
         )?;
         Ok(self.connection.query_row(
-            "SELECT id FROM runs WHERE model_hash = ?1 AND options = ?2",
-            params![hash, options],
+            "SELECT id FROM runs WHERE model_hash = ?1 AND options = ?2 AND version = ?3",
+            params![hash, options, VERSION],
             |row| row.get(0),
         )?)
     }
