@@ -171,7 +171,10 @@ fn query_lists_the_best_variants_that_meet_the_conditions() {
     let lines: Vec<String> = text(&best.stdout).lines().map(String::from).collect();
     assert_eq!(lines.len(), 3, "{lines:?}");
     assert!(lines[0].contains("largest_peak") && lines[0].contains("overrides"));
-    assert!(lines[1].ends_with(r#"{"branch.main.mass":0.2}"#), "{lines:?}");
+    assert!(
+        lines[1].ends_with(r#"{"branch.main.mass":0.2}"#),
+        "{lines:?}"
+    );
     assert!(lines[2].ends_with(r#"{"branch.main.mass":0.30000000000000004}"#));
 
     let strongest = query(&["--by", "min_contact", "--largest", "--top", "1"]);
@@ -181,7 +184,10 @@ fn query_lists_the_best_variants_that_meet_the_conditions() {
 
     for (args, expected) in [
         (vec!["--by", "peak"], "a metric is one of"),
-        (vec!["--where", "min_contact >> 5"], "cannot read the condition"),
+        (
+            vec!["--where", "min_contact >> 5"],
+            "cannot read the condition",
+        ),
         (vec!["--run", "7"], "no run 7"),
     ] {
         let failed = query(&args);
