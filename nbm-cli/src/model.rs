@@ -50,10 +50,7 @@ pub const AT_RPM: &str = "A command that runs the model at R rpm moves a linear 
                           characteristic's nominal speed to R (its torque and slope kept); a \
                           constant drive torque is kept as it is.";
 
-/// rpm to rad/s.
-pub fn rad_per_s(rpm: f64) -> f64 {
-    rpm * std::f64::consts::TAU / 60.0
-}
+pub use nbm_runtime::drive::rad_per_s;
 
 /// `--revs K`, or `--steady` (which clap keeps from coming with an explicit `--revs`).
 pub fn duration(revolutions: f64, steady: bool) -> Duration {

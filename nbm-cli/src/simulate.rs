@@ -4,10 +4,7 @@ use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::Path;
 
-use nbm_runtime::integrate::{
-    default_atol, AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha,
-    GeneralizedAlphaOptions, Integrator, Rk4, Stepping,
-};
+use nbm_runtime::integrate::{self, Integrator, Method, MethodError, Stepping};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
     degrees_in_revolution, rigid_rotation, Crossing, Duration, EventSource, Finish, Simulation,
@@ -99,28 +96,20 @@ struct Request {
     plot: bool,
 }
 
-enum Method {
-    Dopri5(Dopri5Options),
-    GeneralizedAlpha(AlphaCoefficients, GeneralizedAlphaOptions),
-    Rk4(f64),
-}
-
-impl Method {
-    fn describe(&self) -> String {
-        let stepping = |s: &Stepping, rtol: f64, atol: f64| match s {
-            Stepping::Fixed(h) => format!("fixed step {h} s"),
-            Stepping::Adaptive { .. } => format!("rtol {rtol:e}, atol {atol:e}"),
-        };
-        match self {
-            Method::Dopri5(o) => format!("dopri5, {}", stepping(&o.stepping, o.rtol, o.atol)),
-            Method::GeneralizedAlpha(c, o) => format!(
-                "generalized-alpha (alpha_m {:.4}, alpha_f {:.4}), {}",
-                c.alpha_m(),
-                c.alpha_f(),
-                stepping(&o.stepping, o.rtol, o.atol)
-            ),
-            Method::Rk4(h) => format!("rk4, fixed step {h} s"),
-        }
+fn describe(method: &Method) -> String {
+    let stepping = |s: &Stepping, rtol: f64, atol: f64| match s {
+        Stepping::Fixed(h) => format!("fixed step {h} s"),
+        Stepping::Adaptive { .. } => format!("rtol {rtol:e}, atol {atol:e}"),
+    };
+    match method {
+        Method::Dopri5(o) => format!("dopri5, {}", stepping(&o.stepping, o.rtol, o.atol)),
+        Method::GeneralizedAlpha(c, o) => format!(
+            "generalized-alpha (alpha_m {:.4}, alpha_f {:.4}), {}",
+            c.alpha_m(),
+            c.alpha_f(),
+            stepping(&o.stepping, o.rtol, o.atol)
+        ),
+        Method::Rk4(h) => format!("rk4, fixed step {h} s"),
     }
 }
 
@@ -129,57 +118,31 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let model = model::load(&request.model_path, request.contact)?.at_rpm(request.rpm);
     fs::create_dir_all(&request.out)
         .map_err(|e| format!("cannot create the output folder {}: {e}", request.out))?;
-    let dim = model.dim();
-    match &request.method {
-        Method::Dopri5(options) => {
-            let integrator = Dopri5::new(dim, *options).map_err(|e| e.to_string())?;
-            simulate(&model, integrator, &request)
-        }
-        Method::GeneralizedAlpha(coefficients, options) => {
-            let integrator =
-                GeneralizedAlpha::new(dim, *coefficients, *options).map_err(|e| e.to_string())?;
-            simulate(&model, integrator, &request)
-        }
-        Method::Rk4(step) => {
-            let integrator = Rk4::new(dim, *step).map_err(|e| e.to_string())?;
-            simulate(&model, integrator, &request)
-        }
-    }
+    let integrator = request
+        .method
+        .integrator(model.dim())
+        .map_err(|e| e.to_string())?;
+    simulate(&model, integrator, &request)
 }
 
 /// The checks that span several options.
 fn request(args: Args) -> Result<Request, Failure> {
-    if args.rho_inf.is_some() && args.method != MethodName::GenAlpha {
-        return Err("--rho-inf applies to --method gen-alpha only".into());
-    }
-    let rtol = args.rtol;
-    let atol = args.atol.unwrap_or_else(|| default_atol(rtol));
-    let stepping = args.step.map_or(Stepping::default(), Stepping::Fixed);
-    let method = match args.method {
-        MethodName::Dopri5 => Method::Dopri5(Dopri5Options {
-            stepping,
-            rtol,
-            atol,
-            max_steps: usize::MAX,
-            ..Default::default()
-        }),
-        MethodName::GenAlpha => {
-            let rho_inf = args.rho_inf.unwrap_or(0.9);
-            let coefficients = AlphaCoefficients::chung_hulbert(rho_inf)
-                .map_err(|_| format!("--rho-inf must lie in [0, 1], not {rho_inf}"))?;
-            Method::GeneralizedAlpha(
-                coefficients,
-                GeneralizedAlphaOptions {
-                    stepping,
-                    rtol,
-                    atol,
-                    max_steps: usize::MAX,
-                    ..Default::default()
-                },
-            )
-        }
-        MethodName::Rk4 => Method::Rk4(args.step.ok_or("--method rk4 needs --step H")?),
+    let name = match args.method {
+        MethodName::Dopri5 => integrate::MethodName::Dopri5,
+        MethodName::GenAlpha => integrate::MethodName::GenAlpha,
+        MethodName::Rk4 => integrate::MethodName::Rk4,
     };
+    let method = Method::new(name, args.rtol, args.atol, args.step, args.rho_inf).map_err(
+        |e| match e {
+            MethodError::RhoInfWithoutGenAlpha => {
+                "--rho-inf applies to --method gen-alpha only".to_string()
+            }
+            MethodError::RhoInfOutOfRange(rho_inf) => {
+                format!("--rho-inf must lie in [0, 1], not {rho_inf}")
+            }
+            MethodError::Rk4WithoutStep => "--method rk4 needs --step H".to_string(),
+        },
+    )?;
     Ok(Request {
         model_path: args.model,
         contact: args.contact,
@@ -216,7 +179,7 @@ fn simulate<I: Integrator<Dyn>>(
         model.dof(),
         model.cams().len(),
         request.rpm,
-        request.method.describe()
+        describe(&request.method)
     );
     let stats = simulation.integrator().stats();
     println!(

@@ -2,3 +2,8 @@
 //! nbm-core's, re-exported here where users look for them.
 
 pub use nbm_core::values::{Drive, DriveLaw, Torque};
+
+/// rpm to rad/s.
+pub fn rad_per_s(rpm: f64) -> f64 {
+    rpm * core::f64::consts::TAU / 60.0
+}

@@ -406,7 +406,7 @@ impl DynamicModel {
     /// (its torque and slope kept), so that the motor settles near the speed asked for rather
     /// than the descriptor's; a constant drive torque is kept as it is.
     pub fn at_rpm(&self, rpm: f64) -> DynamicModel {
-        self.with_drive(self.drive.at_speed(rpm * core::f64::consts::TAU / 60.0))
+        self.with_drive(self.drive.at_speed(crate::drive::rad_per_s(rpm)))
     }
 
     /// The branch (1-based) of each cam, in the order of [`DynamicModel::cams`].

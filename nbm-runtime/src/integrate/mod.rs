@@ -19,6 +19,7 @@
 mod dopri5;
 mod generalized_alpha;
 mod lu;
+mod method;
 mod rk4;
 
 use nalgebra::allocator::Allocator;
@@ -28,6 +29,7 @@ use crate::model::System;
 
 pub use dopri5::{Dopri5, Dopri5Options};
 pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha, GeneralizedAlphaOptions};
+pub use method::{AnyIntegrator, Method, MethodError, MethodName, DEFAULT_RHO_INF};
 pub use rk4::Rk4;
 
 /// What went wrong in a step, and when. `coordinate` indexes `Model::coordinates()`.

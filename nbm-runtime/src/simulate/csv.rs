@@ -15,10 +15,20 @@ impl<D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'_, D, M, I>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
+    /// The states as CSV: [`Simulation::states_table`], values in full precision.
+    pub fn write_states_csv(&self, out: impl Write) -> io::Result<()> {
+        self.states_table().write_csv(out)
+    }
+
+    /// The perturbations as CSV: [`Simulation::perturbations_table`], values in full precision.
+    pub fn write_perturbations_csv(&self, out: impl Write) -> io::Result<()> {
+        self.perturbations_table().write_csv(out)
+    }
+
     /// One row per sample: `angle_deg,t`, every coordinate, every rate (`<name>_dot`), `F<j>`,
     /// the force each branch's cam transmits (N), then `gap<j>` for each unilateral contact and
-    /// `seat_gap<j>` for each seat, the separation (m, 0 in contact). Values in full precision.
-    pub fn write_states_csv(&self, mut out: impl Write) -> io::Result<()> {
+    /// `seat_gap<j>` for each seat, the separation (m, 0 in contact).
+    pub fn states_table(&self) -> SampleTable {
         let names: Vec<&str> = self.coordinates().iter().map(|c| c.name.as_str()).collect();
         let mut header = vec!["angle_deg".to_string(), "t".to_string()];
         header.extend(names.iter().map(|n| n.to_string()));
@@ -32,23 +42,26 @@ where
                 Switch::Seat { .. } => format!("seat_gap{j}"),
             }
         }));
-        writeln!(out, "{}", header.join(","))?;
-        for sample in self.samples() {
-            let mut row = vec![sample.angle.to_degrees(), sample.t];
-            row.extend(sample.q.iter());
-            row.extend(sample.qd.iter());
-            row.extend(&sample.contact_forces);
-            row.extend(&sample.gaps);
-            write_row(&mut out, &row)?;
-        }
-        out.flush()
+        let rows = self
+            .samples()
+            .iter()
+            .map(|sample| {
+                let mut row = vec![sample.angle.to_degrees(), sample.t];
+                row.extend(sample.q.iter());
+                row.extend(sample.qd.iter());
+                row.extend(&sample.contact_forces);
+                row.extend(&sample.gaps);
+                row
+            })
+            .collect();
+        SampleTable { header, rows }
     }
 
     /// One row per sample: `angle_deg,t,phi0_dot`, then for every coordinate but the motor its
     /// dynamic perturbation (`d_<name>`: `φ_s − φ0` for stations, the value for y, z and w) and
     /// the perturbation's rate (`d_<name>_dot`), and for followers of a cam with a lift the
     /// perturbation normalized by the lift (`n_<name>`).
-    pub fn write_perturbations_csv(&self, mut out: impl Write) -> io::Result<()> {
+    pub fn perturbations_table(&self) -> SampleTable {
         let coordinates = self.coordinates();
         let mut header = vec![
             "angle_deg".to_string(),
@@ -70,18 +83,39 @@ where
                 .map(|&i| format!("d_{}_dot", coordinates[i].name)),
         );
         header.extend(lifted.iter().map(|&i| format!("n_{}", coordinates[i].name)));
-        writeln!(out, "{}", header.join(","))?;
-        for sample in self.samples() {
-            let mut row = vec![sample.angle.to_degrees(), sample.t, sample.qd[0]];
-            let value = |i, x| perturbation(coordinates, i, x).unwrap_or(f64::NAN);
-            row.extend(moving.iter().map(|&i| value(i, &sample.q)));
-            row.extend(moving.iter().map(|&i| value(i, &sample.qd)));
-            row.extend(
-                lifted.iter().map(|&i| {
+        let value = |i, x| perturbation(coordinates, i, x).unwrap_or(f64::NAN);
+        let rows = self
+            .samples()
+            .iter()
+            .map(|sample| {
+                let mut row = vec![sample.angle.to_degrees(), sample.t, sample.qd[0]];
+                row.extend(moving.iter().map(|&i| value(i, &sample.q)));
+                row.extend(moving.iter().map(|&i| value(i, &sample.qd)));
+                row.extend(lifted.iter().map(|&i| {
                     normalized_perturbation(coordinates, i, &sample.q).unwrap_or(f64::NAN)
-                }),
-            );
-            write_row(&mut out, &row)?;
+                }));
+                row
+            })
+            .collect();
+        SampleTable { header, rows }
+    }
+}
+
+/// Samples as a table of numbers under a header: what a CSV file of them holds, and what the
+/// Python package hands over as a DataFrame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleTable {
+    pub header: Vec<String>,
+    /// One row per sample, as many values as the header has names.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl SampleTable {
+    /// The header line, then one line per row.
+    pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
+        writeln!(out, "{}", self.header.join(","))?;
+        for row in &self.rows {
+            write_row(&mut out, row)?;
         }
         out.flush()
     }

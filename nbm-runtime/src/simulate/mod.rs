@@ -50,6 +50,8 @@ use crate::coordinate::Kind;
 use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
+#[cfg(feature = "std")]
+pub use csv::SampleTable;
 pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, NamedCoordinate};
 pub use impacts::{ContactSummary, Impact, SeatSummary, Separation};
 pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation};
@@ -421,6 +423,9 @@ where
     integrator: I,
     state: State<D>,
     options: SimulationOptions,
+    /// The latest time the run may reach: the options' limit, or the default one counted from
+    /// the start (fixed then, so that a run paused and resumed steps as one that is not).
+    time_limit: f64,
     coordinates: Vec<NamedCoordinate>,
     events: Vec<Event<'a, D>>,
     /// The functions whose sign changes are located: the bilateral cams' contact forces, the
@@ -493,9 +498,19 @@ where
         if start.qd[0] <= 0.0 {
             return invalid("the motor must turn forward at the start (phi0_dot > 0)");
         }
+        let revolutions = match options.duration {
+            Duration::Revolutions(k) => k,
+            Duration::SteadyState {
+                max_revolutions, ..
+            } => max_revolutions as f64,
+        };
+        let time_limit = options
+            .time_limit
+            .unwrap_or(start.t + 20.0 * revolutions * TAU / start.qd[0]);
         let coordinates = coordinates_of(model);
         let watched = built_in_watches(model);
         let mut simulation = Simulation {
+            time_limit,
             model,
             integrator,
             angle0: start.q[0],
@@ -601,10 +616,23 @@ where
 
     /// Runs to the end of the duration (or to a stopping event).
     pub fn run(&mut self) -> Result<Finish, SimulationError> {
-        if let Some(finish) = self.finish {
-            return Ok(finish);
+        loop {
+            if let Some(finish) = self.run_revolutions(usize::MAX)? {
+                return Ok(finish);
+            }
         }
-        let time_limit = self.time_limit();
+    }
+
+    /// Runs on until `count` more revolution boundaries have passed (`None`: the run goes on
+    /// at the next call, exactly as [`Simulation::run`] would have gone on) or the run ends
+    /// (`Some`). A caller that must answer in between (a Python interpreter honouring Ctrl-C)
+    /// runs a revolution at a time.
+    pub fn run_revolutions(&mut self, count: usize) -> Result<Option<Finish>, SimulationError> {
+        if let Some(finish) = self.finish {
+            return Ok(Some(finish));
+        }
+        let pause_at = self.revolutions.saturating_add(count);
+        let time_limit = self.time_limit;
         let can_switch = self
             .watched
             .iter()
@@ -622,7 +650,7 @@ where
             self.fill_event_values(&self.state, &mut values);
             if let Some(finish) = self.after_step(t0, phi0_start, values) {
                 self.finish = Some(finish);
-                return Ok(finish);
+                return Ok(Some(finish));
             }
             if let (Some(start), Some(restart)) = (start, self.restart.take()) {
                 self.step_to_switch(start, restart)?;
@@ -634,19 +662,10 @@ where
                     target: self.target_angle() - self.angle0,
                 });
             }
+            if self.revolutions >= pause_at {
+                return Ok(None);
+            }
         }
-    }
-
-    fn time_limit(&self) -> f64 {
-        let revolutions = match self.options.duration {
-            Duration::Revolutions(k) => k,
-            Duration::SteadyState {
-                max_revolutions, ..
-            } => max_revolutions as f64,
-        };
-        self.options
-            .time_limit
-            .unwrap_or(self.state.t + 20.0 * revolutions * TAU / self.state.qd[0])
     }
 
     /// The motor angle at which the run ends, as far as it is known now.
