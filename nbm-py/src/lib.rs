@@ -1,0 +1,20 @@
+//! `nbm._nbm`, the native part of the Python package `nbm`: models known at run time
+//! ([`nbm_runtime::DynamicModel`]), their simulation, modes and Floquet stability, on NumPy
+//! arrays. The package's Python modules re-export it (python/nbm/__init__.py).
+
+mod analysis;
+mod arrays;
+mod errors;
+mod model;
+mod run;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _nbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
+    m.add_class::<model::Model>()?;
+    m.add_class::<run::SimulationResult>()?;
+    Ok(())
+}
