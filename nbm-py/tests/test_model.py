@@ -1,0 +1,241 @@
+"""The model API: the reference values of the Rust tests to the bit, the matrix form and the
+residual consistent with the accelerations, arguments checked, errors as the tool words them."""
+
+import csv
+import signal
+import threading
+import time
+from collections import defaultdict
+
+import numpy as np
+import pytest
+
+import nbm
+from conftest import REPO, model_path
+
+FIXTURE = REPO / "nbm-py" / "tests" / "reference" / "acceleration.csv"
+
+
+@pytest.fixture(scope="module")
+def camshaft():
+    return nbm.Model.load(model_path("camshaft16"))
+
+
+def reference_states():
+    """The fixture of tests/reference_values.rs: per (model, case) t, q, qd, qdd and energy."""
+    cases = defaultdict(lambda: defaultdict(dict))
+    with open(FIXTURE, newline="") as f:
+        for row in csv.DictReader(f):
+            case = cases[(row["model"], int(row["case"]))]
+            case["t"] = float(row["t"])
+            case[row["quantity"]][int(row["index"])] = float(row["value"])
+    for (name, case), values in sorted(cases.items()):
+        vector = lambda key: np.array([values[key][i] for i in sorted(values[key])])
+        yield name, case, values["t"], vector("q"), vector("qd"), vector("qdd"), values["energy"][0]
+
+
+def test_acceleration_and_energy_equal_the_rust_reference_values():
+    seen = 0
+    for name, _, t, q, qd, qdd, energy in reference_states():
+        model = nbm.Model.load(model_path(name))
+        assert np.array_equal(model.acceleration(t, q, qd), qdd)
+        assert model.energy(q, qd) == energy
+        seen += 1
+    assert seen == 6
+
+
+def test_acceleration_solves_the_matrix_form_and_zeroes_the_residual():
+    for name, _, t, q, qd, _, _ in reference_states():
+        model = nbm.Model.load(model_path(name))
+        qdd = model.acceleration(t, q, qd)
+        m = model.matrices(t, q, qd)
+        assert set(m) == {"Mj", "Mb", "Mc", "Feq"}
+        assert m["Mj"].shape == (model.dof, model.dof) and m["Feq"].shape == (model.dof,)
+        # docs/model.md, "Matrix form": Mj q̈ + Mb q̇ + Mc q = Feq.
+        solved = np.linalg.solve(m["Mj"], m["Feq"] - m["Mb"] @ qd - m["Mc"] @ q)
+        assert np.allclose(solved, qdd, rtol=1e-12, atol=1e-12 * np.abs(qdd).max())
+        r = model.residual(t, q, qd, qdd)
+        scale = np.abs(m["Mj"] @ qdd).max() + np.abs(m["Feq"]).max()
+        assert np.abs(r).max() <= 1e-12 * scale
+        j = model.jacobians(t, q, qd, qdd)
+        assert set(j) == {"dr_dq", "dr_dqd", "dr_dqdd"}
+        assert np.allclose(j["dr_dqdd"], m["Mj"], rtol=1e-12, atol=0)
+
+
+def test_states_accept_lists(camshaft):
+    q = [0.0] * camshaft.dof
+    qd = [62.8] * camshaft.dof
+    assert np.array_equal(camshaft.acceleration(0.0, q, qd),
+                          camshaft.acceleration(0.0, np.zeros(camshaft.dof), np.full(camshaft.dof, 62.8)))
+
+
+@pytest.mark.parametrize(
+    "q,message",
+    [
+        (np.zeros(3), r"q must have shape \(65,\), got \(3,\)"),
+        (np.zeros((65, 1)), r"q must have shape \(65,\), got \(65, 1\)"),
+        (np.zeros(65, dtype=np.int64), "q must be a float64 array, got dtype int64"),
+        (np.zeros(65, dtype=np.complex128), "q must be a float64 array, got dtype complex128"),
+        (np.zeros(65, dtype=object), "q must be a float64 array, got dtype object"),
+        ([1.0, "x"], "q must be a 1-D float64 array of shape"),
+    ],
+)
+def test_wrong_shapes_and_dtypes_are_value_errors(camshaft, q, message):
+    with pytest.raises(ValueError, match=message):
+        camshaft.acceleration(0.0, q, np.zeros(camshaft.dof))
+
+
+def test_each_argument_is_named(camshaft):
+    n = camshaft.dof
+    with pytest.raises(ValueError, match=r"qdd must have shape \(65,\)"):
+        camshaft.residual(0.0, np.zeros(n), np.zeros(n), np.zeros(n + 1))
+    with pytest.raises(ValueError, match="^qd must"):
+        camshaft.energy(np.zeros(n), np.zeros(2))
+
+
+def test_bad_yaml_is_a_value_error_with_line_and_column():
+    text = model_path("camshaft16").read_text().replace("params:", "bogus: 1\nparams:", 1)
+    with pytest.raises(ValueError, match=r"^\d+:\d+: unknown field `bogus`") as error:
+        nbm.Model.from_yaml(text)
+    assert "camshaft16" not in str(error.value)
+    bad = REPO / "nbm-py" / "tests" / "bad.yaml"
+    try:
+        bad.write_text(text)
+        with pytest.raises(ValueError, match=rf"^{bad}:\d+:\d+: "):
+            nbm.Model.load(bad)
+    finally:
+        bad.unlink()
+    with pytest.raises(ValueError, match=r"^2:1: did not find expected node content"):
+        nbm.Model.from_yaml("de: [")
+
+
+def test_contact_override_is_checked():
+    with pytest.raises(ValueError, match="not a contact law"):
+        nbm.Model.load(model_path("weak_spring"), contact="sticky")
+    model = nbm.Model.load(model_path("weak_spring"), contact="unilateral")
+    assert model.contact == "unilateral"
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        (dict(rpm=-600), "invalid value '-600' for rpm: must be positive and finite"),
+        (dict(rpm=600, method="euler"), "invalid value 'euler' for method"),
+        (dict(rpm=600, method="rk4"), "needs a step"),
+        (dict(rpm=600, rho_inf=0.5), "rho_inf applies to"),
+        (dict(rpm=600, method="gen-alpha", rho_inf=2.0), r"rho_inf must lie in \[0, 1\], not 2"),
+        (dict(rpm=600, revs=2, steady=True), "exclude each other"),
+        (dict(rpm=600, samples_per_rev=0), "samples_per_rev: must be at least 1"),
+        (dict(rpm=600, rtol=0.0), "rtol: must be positive"),
+    ],
+)
+def test_bad_options_are_value_errors(camshaft, kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        camshaft.simulate(**kwargs)
+
+
+def test_a_failing_run_is_a_simulation_error_with_what_it_recorded(camshaft):
+    with pytest.raises(nbm.SimulationError, match="the simulation failed: ") as error:
+        camshaft.simulate(600, method="rk4", step=1e-2)
+    assert isinstance(error.value, RuntimeError)
+    assert error.value.result.finish is None
+    assert len(error.value.result.states) >= 1
+
+
+def test_result_summary_and_events():
+    model = nbm.Model.load(model_path("weak_spring"))
+    result = model.simulate(1000, revs=2)
+    summary = result.summary
+    assert summary["finish"] == {"kind": "completed", "revolutions": 2.0}
+    branch = summary["branches"][0]
+    assert branch["contact_loss"]["contact_loss"] is True
+    assert branch["min_contact_force"]["value"] < 0
+    assert any(e["contact_loss"] for e in result.events)
+    assert summary["speed"]["fluctuation"] > 0
+    unilateral = nbm.Model.load(model_path("valve_train")).simulate(1500, revs=2)
+    assert unilateral.impacts and {"branch", "element", "landing", "peak_force"} <= set(unilateral.impacts[0])
+
+
+def test_without_pandas_tables_are_dicts_of_arrays(camshaft, monkeypatch):
+    import sys
+
+    result = camshaft.simulate(600, revs=0.1)
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    states = result.states
+    assert isinstance(states, dict)
+    assert list(states)[:3] == ["angle_deg", "t", "phi0"]
+    assert states["t"].dtype == np.float64 and states["t"].shape == (len(states["angle_deg"]),)
+
+
+def test_steady_run_and_stability():
+    model = nbm.Model.load(model_path("valve_train"))
+    stability = model.stability(900)
+    assert stability["verdict"] in {"stable", "unstable", "not applicable", "grazing"}
+    assert stability["spectral_radius"] >= 0
+    assert stability["multipliers"].dtype == np.complex128
+
+
+def test_with_params_a_heavier_mass_lowers_the_first_frequency():
+    model = nbm.Model.load(model_path("weak_spring"))
+    heavier = model.with_params({"branch.main.mass": 3.0 * _first_mass(model)})
+    assert heavier.modes()["main_frequency"] < model.modes()["main_frequency"]
+    assert "mass" in heavier.text
+    with pytest.raises(ValueError, match="^`branch.main.mass.x`: "):
+        model.with_params({"branch.main.mass.x": 1.0})
+    with pytest.raises(ValueError, match="mass must be positive"):
+        model.with_params({"branch.main.mass": -1.0})
+
+
+def _first_mass(model):
+    import re
+
+    return float(re.search(r"mass:\s*([0-9.eE+-]+)", model.text.split("main:", 1)[1]).group(1))
+
+
+def test_equations_as_the_tool_prints_them(nbm_bin, camshaft):
+    from conftest import run_cli
+
+    for format in ["text", "latex", "mathematica"]:
+        expected = run_cli(nbm_bin, "equations", str(model_path("camshaft16")), "--format", format)
+        assert camshaft.equations(format) == expected
+    with pytest.raises(ValueError, match="format"):
+        camshaft.equations("html")
+
+
+def test_two_threads_run_at_once(camshaft):
+    def once():
+        camshaft.simulate(600, revs=6)
+
+    start = time.perf_counter()
+    once()
+    t_one = time.perf_counter() - start
+    threads = [threading.Thread(target=once) for _ in range(2)]
+    start = time.perf_counter()
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    t_two = time.perf_counter() - start
+    assert t_two < 1.8 * t_one, (t_one, t_two)
+
+
+def test_ctrl_c_interrupts_a_run(camshaft):
+    previous = signal.signal(signal.SIGALRM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt))
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.2)
+        start = time.perf_counter()
+        with pytest.raises(KeyboardInterrupt):
+            camshaft.simulate(600, revs=200)
+        assert time.perf_counter() - start < 2.0
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_docstrings_and_version():
+    assert nbm.__version__ == "0.1.0"
+    for item in [nbm.Model, nbm.Result, nbm.SimulationError, nbm.Model.simulate, nbm.Model.modes,
+                 nbm.Model.stability, nbm.Model.acceleration, nbm.Model.with_params]:
+        assert item.__doc__ and len(item.__doc__) > 40, item
+    assert "rpm" in nbm.Model.simulate.__text_signature__
+    assert "samples_per_rev" in nbm.Model.simulate.__doc__
