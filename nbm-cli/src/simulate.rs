@@ -132,8 +132,8 @@ fn request(args: Args) -> Result<Request, Failure> {
         MethodName::GenAlpha => integrate::MethodName::GenAlpha,
         MethodName::Rk4 => integrate::MethodName::Rk4,
     };
-    let method = Method::new(name, args.rtol, args.atol, args.step, args.rho_inf).map_err(
-        |e| match e {
+    let method =
+        Method::new(name, args.rtol, args.atol, args.step, args.rho_inf).map_err(|e| match e {
             MethodError::RhoInfWithoutGenAlpha => {
                 "--rho-inf applies to --method gen-alpha only".to_string()
             }
@@ -141,8 +141,7 @@ fn request(args: Args) -> Result<Request, Failure> {
                 format!("--rho-inf must lie in [0, 1], not {rho_inf}")
             }
             MethodError::Rk4WithoutStep => "--method rk4 needs --step H".to_string(),
-        },
-    )?;
+        })?;
     Ok(Request {
         model_path: args.model,
         contact: args.contact,

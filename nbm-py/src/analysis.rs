@@ -1,6 +1,8 @@
 //! `Model.modes` and `Model.stability`: what `nbm modes` and `nbm stability` compute.
 
-use nbm_runtime::analysis::{floquet, frozen_state, modes, modulus, FloquetOptions, ModeKind, Stability};
+use nbm_runtime::analysis::{
+    floquet, frozen_state, modes, modulus, FloquetOptions, ModeKind, Stability,
+};
 use nbm_runtime::drive;
 use nbm_runtime::nalgebra::Complex;
 use nbm_runtime::simulate::degrees_in_revolution;
@@ -23,13 +25,14 @@ pub fn modes_of<'py>(
     let rpm = errors::non_negative("rpm", rpm)?;
     let angle_deg = errors::finite("angle_deg", angle_deg)?;
     let dynamic = model.model.at_rpm(rpm);
-    let found = py.detach(|| {
-        guarded(|| {
-            let state = frozen_state(&dynamic, angle_deg.to_radians(), drive::rad_per_s(rpm));
-            modes(&dynamic, 0.0, &state.q, &state.qd)
-        })
-    })?
-    .map_err(|e| SimulationError::new_err(format!("no modes at this state: {e}")))?;
+    let found = py
+        .detach(|| {
+            guarded(|| {
+                let state = frozen_state(&dynamic, angle_deg.to_radians(), drive::rad_per_s(rpm));
+                modes(&dynamic, 0.0, &state.q, &state.qd)
+            })
+        })?
+        .map_err(|e| SimulationError::new_err(format!("no modes at this state: {e}")))?;
     let n = dynamic.dof();
     let dict = PyDict::new(py);
     let frequencies: Vec<f64> = found.modes.iter().map(|m| m.frequency_hz).collect();
@@ -98,11 +101,12 @@ pub fn stability_of<'py>(
     let dynamic = base.at_rpm(rpm);
     let result = py
         .detach(|| guarded(|| floquet(&dynamic, drive::rad_per_s(rpm), options)))?
-        .map_err(|e| {
-            SimulationError::new_err(format!("no Floquet analysis at {rpm} rpm: {e}"))
-        })?;
+        .map_err(|e| SimulationError::new_err(format!("no Floquet analysis at {rpm} rpm: {e}")))?;
     let dict = PyDict::new(py);
-    dict.set_item("multipliers", PyArray1::from_vec(py, result.multipliers.clone()))?;
+    dict.set_item(
+        "multipliers",
+        PyArray1::from_vec(py, result.multipliers.clone()),
+    )?;
     dict.set_item("trivial", result.trivial)?;
     dict.set_item("spectral_radius", result.spectral_radius)?;
     dict.set_item("period", result.period)?;
@@ -120,7 +124,10 @@ pub fn stability_of<'py>(
             force_angle,
         } => {
             dict.set_item("min_contact_force", force)?;
-            dict.set_item("min_contact_force_angle_deg", degrees_in_revolution(force_angle))?;
+            dict.set_item(
+                "min_contact_force_angle_deg",
+                degrees_in_revolution(force_angle),
+            )?;
             ("not applicable", Some(branch), Some(angle))
         }
         Stability::Grazing { branch, angle } => ("grazing", Some(branch), Some(angle)),

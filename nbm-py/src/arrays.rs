@@ -4,7 +4,7 @@
 use nbm_runtime::nalgebra::{DMatrix, DVector};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArray};
-use numpy::{PyUntypedArrayMethods, PyArrayDescrMethods};
+use numpy::{PyArrayDescrMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -41,7 +41,10 @@ pub fn vector(value: &Bound<'_, PyAny>, name: &str, len: usize) -> PyResult<DVec
         )));
     }
     let readonly: PyReadonlyArray1<'_, f64> = array.extract()?;
-    Ok(DVector::from_iterator(len, readonly.as_array().iter().copied()))
+    Ok(DVector::from_iterator(
+        len,
+        readonly.as_array().iter().copied(),
+    ))
 }
 
 /// A shape as Python writes it: `(3,)`, `(2, 3)`, `()`.

@@ -58,11 +58,21 @@ pub fn contact_law(name: Option<&str>) -> PyResult<Option<ContactLaw>> {
 
 /// `value` when it is positive and finite.
 pub fn positive(name: &str, value: f64) -> PyResult<f64> {
-    check(name, value, value > 0.0 && value.is_finite(), "must be positive and finite")
+    check(
+        name,
+        value,
+        value > 0.0 && value.is_finite(),
+        "must be positive and finite",
+    )
 }
 
 pub fn non_negative(name: &str, value: f64) -> PyResult<f64> {
-    check(name, value, value >= 0.0 && value.is_finite(), "must be non-negative and finite")
+    check(
+        name,
+        value,
+        value >= 0.0 && value.is_finite(),
+        "must be non-negative and finite",
+    )
 }
 
 pub fn finite(name: &str, value: f64) -> PyResult<f64> {
@@ -71,7 +81,12 @@ pub fn finite(name: &str, value: f64) -> PyResult<f64> {
 
 /// A tolerance relative to a range: above 0, below 1.
 pub fn fraction(name: &str, value: f64) -> PyResult<f64> {
-    check(name, value, value > 0.0 && value < 1.0, "must be positive and below 1")
+    check(
+        name,
+        value,
+        value > 0.0 && value < 1.0,
+        "must be positive and below 1",
+    )
 }
 
 fn check(name: &str, value: f64, holds: bool, rule: &str) -> PyResult<f64> {

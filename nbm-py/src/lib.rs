@@ -13,7 +13,10 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _nbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
+    m.add(
+        "SimulationError",
+        m.py().get_type::<errors::SimulationError>(),
+    )?;
     m.add_class::<model::Model>()?;
     m.add_class::<run::SimulationResult>()?;
     Ok(())

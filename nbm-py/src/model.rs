@@ -13,8 +13,8 @@ use pyo3::types::PyDict;
 
 use crate::analysis::{self, StabilityRequest};
 use crate::arrays::{matrix_out, vector, vector_out};
-use crate::run::{self, Request, SimulationResult};
 use crate::errors::{self, guarded, load_error};
+use crate::run::{self, Request, SimulationResult};
 
 /// A model of an n-BM loaded from its descriptor (docs/model.md), every parameter given.
 ///
@@ -30,7 +30,11 @@ pub struct Model {
 }
 
 impl Model {
-    pub(crate) fn build(text: String, contact: Option<ContactLaw>, origin: Option<&str>) -> PyResult<Model> {
+    pub(crate) fn build(
+        text: String,
+        contact: Option<ContactLaw>,
+        origin: Option<&str>,
+    ) -> PyResult<Model> {
         let model = guarded(|| DynamicModel::from_yaml_with_law(&text, contact))?
             .map_err(|e| load_error(origin, e))?;
         Ok(Model {

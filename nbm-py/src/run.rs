@@ -61,9 +61,18 @@ fn check(request: &Request) -> PyResult<Checked> {
             ))
         })?;
     let rtol = errors::positive("rtol", request.rtol)?;
-    let atol = request.atol.map(|x| errors::positive("atol", x)).transpose()?;
-    let step = request.step.map(|x| errors::positive("step", x)).transpose()?;
-    let rho_inf = request.rho_inf.map(|x| errors::finite("rho_inf", x)).transpose()?;
+    let atol = request
+        .atol
+        .map(|x| errors::positive("atol", x))
+        .transpose()?;
+    let step = request
+        .step
+        .map(|x| errors::positive("step", x))
+        .transpose()?;
+    let rho_inf = request
+        .rho_inf
+        .map(|x| errors::finite("rho_inf", x))
+        .transpose()?;
     let method = Method::new(name, rtol, atol, step, rho_inf).map_err(|e| {
         PyValueError::new_err(match e {
             MethodError::RhoInfWithoutGenAlpha => {

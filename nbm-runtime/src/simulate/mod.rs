@@ -50,9 +50,9 @@ use crate::coordinate::Kind;
 use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
+pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, NamedCoordinate};
 #[cfg(feature = "std")]
 pub use csv::SampleTable;
-pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, NamedCoordinate};
 pub use impacts::{ContactSummary, Impact, SeatSummary, Separation};
 pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation};
 
