@@ -7,7 +7,7 @@ use nbm_core::symbolic::{self, Format};
 use nbm_runtime::nalgebra::{DVector, Dyn};
 use nbm_runtime::{ContactLaw, DynamicModel, JacobiansOf, MatricesOf};
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -63,13 +63,14 @@ impl Model {
 
     /// The model of the descriptor file at `path`.
     ///
-    /// A malformed descriptor raises ValueError with `path:line:column: message` for each error.
+    /// A malformed descriptor raises ValueError with `path:line:column: message` for each error;
+    /// a file that cannot be read, OSError.
     #[staticmethod]
     #[pyo3(signature = (path, contact = None))]
     fn load(path: PathBuf, contact: Option<&str>) -> PyResult<Model> {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(&path)
-            .map_err(|e| PyValueError::new_err(format!("cannot read {shown}: {e}")))?;
+            .map_err(|e| PyOSError::new_err(format!("cannot read {shown}: {e}")))?;
         Model::build(text, errors::contact_law(contact)?, Some(&shown))
     }
 
@@ -87,7 +88,7 @@ impl Model {
             let value: f64 = value.extract().map_err(|_| {
                 PyValueError::new_err(format!("the value of `{path}` must be a number"))
             })?;
-            text = nbm_core::yaml::with_param(&text, &path, value)
+            text = guarded(|| nbm_core::yaml::with_param(&text, &path, value))?
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
         }
         Model::build(text, self.contact, None)

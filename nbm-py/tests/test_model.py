@@ -239,3 +239,8 @@ def test_docstrings_and_version():
         assert item.__doc__ and len(item.__doc__) > 40, item
     assert "rpm" in nbm.Model.simulate.__text_signature__
     assert "samples_per_rev" in nbm.Model.simulate.__doc__
+
+
+def test_an_unreadable_file_is_an_os_error():
+    with pytest.raises(OSError, match="cannot read .*missing.yaml"):
+        nbm.Model.load(model_path("missing"))
