@@ -89,15 +89,7 @@ pub fn stability_of<'py>(
         max_revolutions: request.max_revs as usize,
         ..Default::default()
     };
-    let contact = errors::contact_law(request.contact.as_deref())?;
-    let rebuilt;
-    let base = match contact {
-        Some(_) if contact != model.contact => {
-            rebuilt = Model::build(model.text.clone(), contact, None)?;
-            &rebuilt.model
-        }
-        _ => &model.model,
-    };
+    let base = model.under_contact(request.contact.as_deref())?;
     let dynamic = base.at_rpm(rpm);
     let result = py
         .detach(|| guarded(|| floquet(&dynamic, drive::rad_per_s(rpm), options)))?

@@ -1,5 +1,6 @@
 //! `nbm.Model`: a descriptor loaded at run time, evaluated on NumPy arrays.
 
+use std::borrow::Cow;
 use std::path::PathBuf;
 
 use nbm_core::ir::Ir;
@@ -25,16 +26,12 @@ use crate::run::{self, Request, SimulationResult};
 pub struct Model {
     pub(crate) model: DynamicModel,
     /// The descriptor as YAML, which `with_params` edits.
-    pub(crate) text: String,
-    pub(crate) contact: Option<ContactLaw>,
+    text: String,
+    contact: Option<ContactLaw>,
 }
 
 impl Model {
-    pub(crate) fn build(
-        text: String,
-        contact: Option<ContactLaw>,
-        origin: Option<&str>,
-    ) -> PyResult<Model> {
+    fn build(text: String, contact: Option<ContactLaw>, origin: Option<&str>) -> PyResult<Model> {
         let model = guarded(|| DynamicModel::from_yaml_with_law(&text, contact))?
             .map_err(|e| load_error(origin, e))?;
         Ok(Model {
@@ -42,6 +39,17 @@ impl Model {
             text,
             contact,
         })
+    }
+
+    /// The model under the contact law `contact` (by name) where it differs from this one's.
+    pub(crate) fn under_contact(&self, contact: Option<&str>) -> PyResult<Cow<'_, DynamicModel>> {
+        let law = errors::contact_law(contact)?;
+        if law.is_none() || law == self.contact {
+            return Ok(Cow::Borrowed(&self.model));
+        }
+        Ok(Cow::Owned(
+            Model::build(self.text.clone(), law, None)?.model,
+        ))
     }
 
     /// A state argument checked against the model's dimension.

@@ -120,15 +120,7 @@ enum Stop {
 
 pub fn simulate(py: Python<'_>, model: &Model, request: Request) -> PyResult<SimulationResult> {
     let checked = check(&request)?;
-    let contact = errors::contact_law(request.contact.as_deref())?;
-    let rebuilt;
-    let base = match contact {
-        Some(_) if contact != model.contact => {
-            rebuilt = Model::build(model.text.clone(), contact, None)?;
-            &rebuilt.model
-        }
-        _ => &model.model,
-    };
+    let base = model.under_contact(request.contact.as_deref())?;
     let dynamic = base.at_rpm(checked.rpm);
     let integrator = checked
         .method
