@@ -51,3 +51,15 @@ def test_modes_equal_the_cli_csv(nbm_bin, name, rpm, angle):
     assert np.array_equal(got, expected)
     assert modes["main_frequency"] == expected[0, 0]
     assert modes["shapes"].shape == (len(modes["coordinates"]), len(modes["kind"]))
+
+
+def test_stability_as_the_cli_prints_it(nbm_bin):
+    out = run_cli(nbm_bin, "stability", str(model_path("valve_train")), "--rpm", "900")
+    stability = nbm.Model.load(model_path("valve_train")).stability(900)
+    assert f"{stability['steps']} RK4 steps" in out
+    assert f"spectral radius (every other multiplier): {stability['spectral_radius']:.6f}" in out
+    assert f"{stability['switches']} switches of unilateral elements" in out
+    assert stability["verdict"] == "not applicable"
+    assert f"branch {stability['branch']} leaves its cam at {stability['angle_deg']:.2f}°" in out
+    assert stability["multipliers"].dtype == np.complex128
+    assert np.all(np.diff(np.abs(stability["multipliers"])) <= 0)

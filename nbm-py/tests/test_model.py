@@ -167,14 +167,6 @@ def test_without_pandas_tables_are_dicts_of_arrays(camshaft, monkeypatch):
     assert states["t"].dtype == np.float64 and states["t"].shape == (len(states["angle_deg"]),)
 
 
-def test_steady_run_and_stability():
-    model = nbm.Model.load(model_path("valve_train"))
-    stability = model.stability(900)
-    assert stability["verdict"] in {"stable", "unstable", "not applicable", "grazing"}
-    assert stability["spectral_radius"] >= 0
-    assert stability["multipliers"].dtype == np.complex128
-
-
 def test_with_params_a_heavier_mass_lowers_the_first_frequency():
     model = nbm.Model.load(model_path("weak_spring"))
     heavier = model.with_params({"branch.main.mass": 3.0 * _first_mass(model)})
