@@ -236,3 +236,13 @@ def test_docstrings_and_version():
 def test_an_unreadable_file_is_an_os_error():
     with pytest.raises(OSError, match="cannot read .*missing.yaml"):
         nbm.Model.load(model_path("missing"))
+
+
+def test_the_stubs_match_the_module():
+    pytest.importorskip("mypy")
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "mypy.stubtest", "nbm"], capture_output=True,
+                          text=True, check=False)
+    assert done.returncode == 0, done.stdout + done.stderr

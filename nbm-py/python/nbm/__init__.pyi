@@ -1,29 +1,33 @@
 """Type stubs of the native module, re-exported by ``nbm``."""
 
 from os import PathLike
-from typing import Any, Literal, Mapping, Optional, Sequence, Union
+from typing import Any, Literal, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import TypeAlias
 
+__all__ = ["Model", "Result", "SimulationError", "__version__"]
 __version__: str
 
-ArrayLike = Union[npt.NDArray[np.float64], Sequence[float]]
-Table = Any  # a pandas.DataFrame, or a dict[str, NDArray[float64]] without pandas
-ContactLaw = Literal["bilateral", "unilateral"]
+_ArrayLike: TypeAlias = Union[npt.NDArray[np.float64], Sequence[float]]
+# A pandas.DataFrame, or a dict[str, NDArray[float64]] without pandas.
+_Table: TypeAlias = Any
+_ContactLaw: TypeAlias = Literal["bilateral", "unilateral"]
 
 class SimulationError(RuntimeError):
     """A run or an analysis that failed on the way; ``result`` holds a failed run's records."""
 
     result: "Result"
 
+@final
 class Result:
     """The results of :meth:`Model.simulate`."""
 
     @property
-    def states(self) -> Table: ...
+    def states(self) -> _Table: ...
     @property
-    def perturbations(self) -> Table: ...
+    def perturbations(self) -> _Table: ...
     @property
     def summary(self) -> dict[str, Any]: ...
     @property
@@ -37,31 +41,32 @@ class Result:
     @property
     def coordinates(self) -> list[str]: ...
 
+@final
 class Model:
     """A model of an n-BM loaded from its descriptor, every parameter given."""
 
     @staticmethod
-    def from_yaml(text: str, contact: Optional[ContactLaw] = None) -> "Model": ...
+    def from_yaml(text: str, contact: Optional[_ContactLaw] = None) -> "Model": ...
     @staticmethod
-    def load(path: Union[str, "PathLike[str]"], contact: Optional[ContactLaw] = None) -> "Model": ...
+    def load(path: Union[str, "PathLike[str]"], contact: Optional[_ContactLaw] = None) -> "Model": ...
     def with_params(self, values: Mapping[str, float]) -> "Model": ...
     @property
     def text(self) -> str: ...
     @property
-    def contact(self) -> Optional[ContactLaw]: ...
+    def contact(self) -> Optional[_ContactLaw]: ...
     @property
     def dof(self) -> int: ...
     @property
     def coordinates(self) -> list[str]: ...
-    def acceleration(self, t: float, q: ArrayLike, qd: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def acceleration(self, t: float, q: _ArrayLike, qd: _ArrayLike) -> npt.NDArray[np.float64]: ...
     def residual(
-        self, t: float, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
+        self, t: float, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike
     ) -> npt.NDArray[np.float64]: ...
-    def matrices(self, t: float, q: ArrayLike, qd: ArrayLike) -> dict[str, npt.NDArray[np.float64]]: ...
+    def matrices(self, t: float, q: _ArrayLike, qd: _ArrayLike) -> dict[str, npt.NDArray[np.float64]]: ...
     def jacobians(
-        self, t: float, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
+        self, t: float, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike
     ) -> dict[str, npt.NDArray[np.float64]]: ...
-    def energy(self, q: ArrayLike, qd: ArrayLike) -> float: ...
+    def energy(self, q: _ArrayLike, qd: _ArrayLike) -> float: ...
     def equations(self, format: Literal["text", "latex", "mathematica"] = "text") -> str: ...
     def simulate(
         self,
@@ -75,7 +80,7 @@ class Model:
         step: Optional[float] = None,
         rho_inf: Optional[float] = None,
         samples_per_rev: int = 360,
-        contact: Optional[ContactLaw] = None,
+        contact: Optional[_ContactLaw] = None,
     ) -> Result: ...
     def modes(self, rpm: float = 0.0, angle_deg: float = 0.0) -> dict[str, Any]: ...
     def stability(
@@ -85,5 +90,5 @@ class Model:
         rtol: float = 1e-8,
         steady_tol: float = 1e-4,
         max_revs: int = 400,
-        contact: Optional[ContactLaw] = None,
+        contact: Optional[_ContactLaw] = None,
     ) -> dict[str, Any]: ...
