@@ -1,7 +1,8 @@
 //! `Model.modes` and `Model.stability`: what `nbm modes` and `nbm stability` compute.
 
 use nbm_runtime::analysis::{
-    floquet, frozen_state, modes, modulus, FloquetOptions, ModeKind, Stability,
+    floquet_of_steady, frozen_state, modes, modulus, steady_simulation, AnalysisError, Floquet,
+    FloquetOptions, ModeKind, Stability,
 };
 use nbm_runtime::drive;
 use nbm_runtime::nalgebra::Complex;
@@ -13,6 +14,7 @@ use pyo3::types::PyDict;
 
 use crate::errors::{self, guarded, SimulationError};
 use crate::model::Model;
+use crate::run::{run_to_end, Stop};
 
 /// The modes of the model linearized with every shaft station at `angle_deg` turning at `rpm`,
 /// every deflection 0 (the drive at `rpm`, as `nbm modes` runs it).
@@ -60,6 +62,27 @@ pub fn modes_of<'py>(
     Ok(dict)
 }
 
+/// Why `stability` has no result.
+enum Analysis {
+    Failed(AnalysisError),
+    Interrupted(PyErr),
+}
+
+impl From<AnalysisError> for Analysis {
+    fn from(error: AnalysisError) -> Self {
+        Analysis::Failed(error)
+    }
+}
+
+impl From<Stop> for Analysis {
+    fn from(stop: Stop) -> Self {
+        match stop {
+            Stop::Failed(error) => Analysis::Failed(error.into()),
+            Stop::Interrupted(interrupt) => Analysis::Interrupted(interrupt),
+        }
+    }
+}
+
 pub struct StabilityRequest {
     pub rpm: f64,
     pub rtol: f64,
@@ -91,9 +114,20 @@ pub fn stability_of<'py>(
     };
     let base = model.under_contact(request.contact.as_deref())?;
     let dynamic = base.at_rpm(rpm);
-    let result = py
-        .detach(|| guarded(|| floquet(&dynamic, drive::rad_per_s(rpm), options)))?
-        .map_err(|e| SimulationError::new_err(format!("no Floquet analysis at {rpm} rpm: {e}")))?;
+    // floquet(), with its run to the steady motion interruptible by Ctrl-C.
+    let analysed = py.detach(|| {
+        guarded(|| -> Result<Floquet, Analysis> {
+            let mut simulation = steady_simulation(&dynamic, drive::rad_per_s(rpm), &options)?;
+            run_to_end(&mut simulation)?;
+            Ok(floquet_of_steady(&simulation, options)?)
+        })
+    })?;
+    let result = analysed.map_err(|e| match e {
+        Analysis::Failed(e) => {
+            SimulationError::new_err(format!("no Floquet analysis at {rpm} rpm: {e}"))
+        }
+        Analysis::Interrupted(interrupt) => interrupt,
+    })?;
     let dict = PyDict::new(py);
     dict.set_item(
         "multipliers",

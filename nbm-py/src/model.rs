@@ -307,6 +307,9 @@ impl Model {
     /// shaft rotation's), "spectral_radius" (of the others), "verdict" ("stable", "unstable",
     /// "not applicable": a follower leaves its cam, or "grazing"), "branch" and "angle_deg"
     /// where it does not apply, "period", "start", "steps", "switches".
+    ///
+    /// The GIL is released, and Ctrl-C is honoured between the revolutions of the run to the
+    /// steady motion. An analysis that fails (no steady state) raises nbm.SimulationError.
     #[pyo3(signature = (rpm, *, rtol = 1e-8, steady_tol = 1e-4, max_revs = 400, contact = None))]
     fn stability<'py>(
         &self,

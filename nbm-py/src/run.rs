@@ -113,9 +113,25 @@ struct Recorded {
     switches: Vec<(usize, Switch)>,
 }
 
-enum Stop {
+/// Why a run stopped before its end.
+pub enum Stop {
     Failed(nbm_runtime::simulate::SimulationError),
+    /// Ctrl-C (or another signal handler's exception), to be raised as it is.
     Interrupted(PyErr),
+}
+
+/// Runs `simulation` to its end a revolution at a time, between revolutions taking the GIL
+/// for a moment to run the signal handlers, so that Ctrl-C stops a long run.
+pub fn run_to_end<I: Integrator<Dyn>>(
+    simulation: &mut Simulation<'_, Dyn, DynamicModel, I>,
+) -> Result<Finish, Stop> {
+    loop {
+        match simulation.run_revolutions(1) {
+            Ok(Some(finish)) => return Ok(finish),
+            Ok(None) => Python::attach(|py| py.check_signals()).map_err(Stop::Interrupted)?,
+            Err(error) => return Err(Stop::Failed(error)),
+        }
+    }
 }
 
 pub fn simulate(py: Python<'_>, model: &Model, request: Request) -> PyResult<SimulationResult> {
@@ -153,7 +169,6 @@ pub fn simulate(py: Python<'_>, model: &Model, request: Request) -> PyResult<Sim
 
 type Ran = (Recorded, Result<Finish, Stop>);
 
-/// The run, a revolution at a time so that Ctrl-C is seen between revolutions.
 fn run(
     model: &DynamicModel,
     integrator: AnyIntegrator<Dyn>,
@@ -161,17 +176,7 @@ fn run(
     options: SimulationOptions,
 ) -> Result<Ran, nbm_runtime::simulate::SimulationError> {
     let mut simulation = Simulation::new(model, integrator, start, options)?;
-    let finish = loop {
-        match simulation.run_revolutions(1) {
-            Ok(Some(finish)) => break Ok(finish),
-            Ok(None) => {
-                if let Err(interrupt) = Python::attach(|py| py.check_signals()) {
-                    break Err(Stop::Interrupted(interrupt));
-                }
-            }
-            Err(error) => break Err(Stop::Failed(error)),
-        }
-    };
+    let finish = run_to_end(&mut simulation);
     let branches = model.cam_branches();
     let recorded = Recorded {
         states: simulation.states_table(),

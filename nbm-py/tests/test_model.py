@@ -211,13 +211,15 @@ def test_two_threads_run_at_once(camshaft):
     assert t_two < 1.8 * t_one, (t_one, t_two)
 
 
-def test_ctrl_c_interrupts_a_run(camshaft):
+@pytest.mark.parametrize("call", [lambda m: m.simulate(600, revs=200), lambda m: m.stability(600)],
+                         ids=["simulate", "stability"])
+def test_ctrl_c_interrupts_a_run(camshaft, call):
     previous = signal.signal(signal.SIGALRM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt))
     try:
         signal.setitimer(signal.ITIMER_REAL, 0.2)
         start = time.perf_counter()
         with pytest.raises(KeyboardInterrupt):
-            camshaft.simulate(600, revs=200)
+            call(camshaft)
         assert time.perf_counter() - start < 2.0
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)

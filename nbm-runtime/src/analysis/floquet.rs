@@ -117,6 +117,21 @@ pub fn steady_run<'a, D: Dim, M: System<D> + ?Sized>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
+    let mut simulation = steady_simulation(model, speed, options)?;
+    simulation.run()?;
+    Ok(simulation)
+}
+
+/// [`steady_run`] before it runs, for a caller that runs it in parts
+/// ([`Simulation::run_revolutions`]).
+pub fn steady_simulation<'a, D: Dim, M: System<D> + ?Sized>(
+    model: &'a M,
+    speed: f64,
+    options: &FloquetOptions,
+) -> Result<Simulation<'a, D, M, Dopri5<D>>, AnalysisError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     let dopri = Dopri5Options {
         rtol: options.rtol,
         atol: default_atol(options.rtol),
@@ -133,9 +148,7 @@ where
         ..Default::default()
     };
     let start = rigid_rotation(model, speed);
-    let mut simulation = Simulation::new(model, integrator, start, run)?;
-    simulation.run()?;
-    Ok(simulation)
+    Ok(Simulation::new(model, integrator, start, run)?)
 }
 
 /// The Floquet multipliers of the last revolution of a simulation that has reached its steady

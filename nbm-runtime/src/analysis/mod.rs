@@ -24,8 +24,8 @@ use crate::model::{JacobiansOf, System};
 use crate::simulate::{coordinates_of, rigid_rotation, Finish, SimulationError};
 
 pub use floquet::{
-    floquet, floquet_of_steady, monodromy, steady_run, Floquet, FloquetOptions, Monodromy,
-    Stability,
+    floquet, floquet_of_steady, monodromy, steady_run, steady_simulation, Floquet, FloquetOptions,
+    Monodromy, Stability,
 };
 
 /// Why an analysis could not be done.
