@@ -58,6 +58,9 @@ impl Model {
     }
 }
 
+/// What `Model.from_yaml` takes: the descriptor text and the contact override.
+type FromYamlArguments = (String, Option<&'static str>);
+
 #[pymethods]
 impl Model {
     /// The model of a descriptor given as YAML text.
@@ -328,6 +331,16 @@ impl Model {
             contact: contact.map(str::to_string),
         };
         analysis::stability_of(py, self, request)
+    }
+
+    /// Pickles as its descriptor text and contact override, so that a model can be sent to
+    /// another process (multiprocessing, a cluster's workers).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, FromYamlArguments)> {
+        let model = slf.get();
+        Ok((
+            slf.get_type().getattr("from_yaml")?,
+            (model.text.clone(), model.contact()),
+        ))
     }
 
     fn __repr__(&self) -> String {

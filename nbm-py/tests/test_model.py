@@ -248,3 +248,13 @@ def test_the_stubs_match_the_module():
     done = subprocess.run([sys.executable, "-m", "mypy.stubtest", "nbm"], capture_output=True,
                           text=True, check=False)
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_a_model_pickles_as_its_descriptor():
+    import pickle
+
+    model = nbm.Model.load(model_path("weak_spring"), contact="unilateral")
+    copy = pickle.loads(pickle.dumps(model))
+    assert copy.text == model.text and copy.contact == "unilateral"
+    q, qd = np.zeros(model.dof), np.full(model.dof, 60.0)
+    assert np.array_equal(copy.acceleration(0.0, q, qd), model.acceleration(0.0, q, qd))
