@@ -7,6 +7,7 @@ mod arrays;
 mod errors;
 mod model;
 mod run;
+mod study;
 
 use pyo3::prelude::*;
 
@@ -19,5 +20,8 @@ fn _nbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add_class::<model::Model>()?;
     m.add_class::<run::SimulationResult>()?;
+    m.add_class::<study::Study>()?;
+    m.add_function(wrap_pyfunction!(study::records_table, m)?)?;
+    m.add_function(wrap_pyfunction!(study::variant_key, m)?)?;
     Ok(())
 }

@@ -25,9 +25,9 @@ use crate::run::{self, Request, SimulationResult};
 #[pyclass(module = "nbm", frozen)]
 pub struct Model {
     pub(crate) model: DynamicModel,
-    /// The descriptor as YAML, which `with_params` edits.
-    text: String,
-    contact: Option<ContactLaw>,
+    /// The descriptor as YAML, which `with_params` edits and a sweep ships to its workers.
+    pub(crate) text: String,
+    pub(crate) contact: Option<ContactLaw>,
 }
 
 impl Model {

@@ -1,4 +1,5 @@
-"""Type stubs of the native module, re-exported by ``nbm``."""
+"""Type stubs of the native module ``nbm._nbm``: what ``nbm`` re-exports, and the study that
+``nbm.sweep`` runs."""
 
 from os import PathLike
 from typing import Any, Literal, Mapping, Optional, Sequence, Union, final
@@ -7,7 +8,8 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import TypeAlias
 
-__all__ = ["Model", "Result", "SimulationError", "__version__"]
+__all__ = ["__version__", "SimulationError", "Model", "Result", "Study", "records_table", "variant_key"]
+
 __version__: str
 
 _ArrayLike: TypeAlias = Union[npt.NDArray[np.float64], Sequence[float]]
@@ -92,3 +94,39 @@ class Model:
         max_revs: int = 400,
         contact: Optional[_ContactLaw] = None,
     ) -> dict[str, Any]: ...
+
+# A variant as a sweep ships it: its index in the grid, its speed (rpm), its overrides by path.
+_Variant: TypeAlias = tuple[int, float, list[tuple[str, float]]]
+# What a worker needs to rebuild a study: descriptor text, contact override, revs, steady,
+# samples per revolution, rtol.
+_Spec: TypeAlias = tuple[str, Optional[str], float, bool, int, float]
+
+@final
+class Study:
+    """A design study: one descriptor and how each of its variants runs (``nbm.sweep``)."""
+
+    def __new__(
+        cls,
+        model: Model,
+        revs: float,
+        steady: bool,
+        samples_per_rev: int,
+        rtol: float,
+        contact: Optional[str] = None,
+    ) -> "Study": ...
+    @staticmethod
+    def from_spec(spec: _Spec) -> "Study": ...
+    @property
+    def spec(self) -> _Spec: ...
+    @property
+    def model_hash(self) -> str: ...
+    def grid(self, rpm: Sequence[float], params: Sequence[tuple[str, Sequence[float]]]) -> list[_Variant]: ...
+    def run(self, variants: Sequence[_Variant]) -> list[bytes]: ...
+    def run_local(
+        self, variants: Sequence[_Variant], threads: Optional[int] = None, db: Optional[str] = None
+    ) -> list[bytes]: ...
+    def kept(self, db: str) -> dict[str, bytes]: ...
+    def keep(self, db: str, records: Sequence[bytes]) -> None: ...
+
+def records_table(records: Sequence[bytes], indices: Sequence[int]) -> dict[str, Any]: ...
+def variant_key(plain: _Variant) -> str: ...

@@ -1,0 +1,299 @@
+//! `nbm._nbm.Study`: a design study (nbm-study) for `nbm.sweep`: its grid, its variants run
+//! here on every core or anywhere as plain data, the records as bytes, the design database and
+//! the table.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+use nbm_runtime::simulate::Duration;
+use nbm_study::{grid, table, Cells, Database, Record, RunOptions, StudyOptions, Variant};
+use numpy::PyArray1;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict};
+
+use crate::errors::{self, guarded, load_error};
+use crate::model::Model;
+
+/// A variant as Python ships it: its index in the grid, its speed (rpm) and its overrides.
+type PlainVariant = (usize, f64, Vec<(String, f64)>);
+
+/// Everything a worker needs to rebuild a study: the descriptor's text, the contact override,
+/// and how each variant runs (revolutions, steady, samples per revolution, rtol).
+type Spec = (String, Option<String>, f64, bool, usize, f64);
+
+/// A design study: one descriptor, how each of its variants runs, and the grid's variants.
+#[pyclass(module = "nbm._nbm", frozen)]
+pub struct Study {
+    study: nbm_study::Study,
+    spec: Spec,
+}
+
+fn database_error(path: &str, e: impl std::fmt::Display) -> PyErr {
+    PyRuntimeError::new_err(format!("design database {path}: {e}"))
+}
+
+fn plain(index: usize, variant: &Variant) -> PlainVariant {
+    (index, variant.rpm, variant.overrides.clone())
+}
+
+fn variant((index, rpm, overrides): PlainVariant) -> (usize, Variant) {
+    (index, Variant { rpm, overrides })
+}
+
+fn records(encoded: &[Vec<u8>]) -> PyResult<Vec<Record>> {
+    encoded
+        .iter()
+        .map(|bytes| Record::from_bytes(bytes).map_err(|e| PyValueError::new_err(e.to_string())))
+        .collect()
+}
+
+fn encoded<'py>(py: Python<'py>, records: &[Record]) -> Vec<Bound<'py, PyBytes>> {
+    records
+        .iter()
+        .map(|record| PyBytes::new(py, &record.to_bytes()))
+        .collect()
+}
+
+impl Study {
+    fn build(spec: Spec) -> PyResult<Study> {
+        let (text, contact, revs, steady, samples_per_rev, rtol) = &spec;
+        let duration = if *steady {
+            Duration::steady_state()
+        } else {
+            Duration::Revolutions(errors::positive("revs", *revs)?)
+        };
+        if *samples_per_rev == 0 {
+            return Err(PyValueError::new_err(
+                "invalid value '0' for samples_per_rev: must be at least 1",
+            ));
+        }
+        let options = StudyOptions {
+            duration,
+            samples_per_revolution: *samples_per_rev,
+            rtol: errors::fraction("rtol", *rtol)?,
+            poincare: None,
+        };
+        let contact = errors::contact_law(contact.as_deref())?;
+        let study = guarded(|| nbm_study::Study::new(text, contact, options))?
+            .map_err(|e| load_error(None, e))?;
+        Ok(Study { study, spec })
+    }
+}
+
+#[pymethods]
+impl Study {
+    /// The study of `model`'s descriptor, each variant run from the rigid rotation for `revs`
+    /// revolutions or, with `steady`, to a steady state.
+    #[new]
+    #[pyo3(signature = (model, revs, steady, samples_per_rev, rtol, contact = None))]
+    fn new(
+        model: &Model,
+        revs: f64,
+        steady: bool,
+        samples_per_rev: usize,
+        rtol: f64,
+        contact: Option<String>,
+    ) -> PyResult<Study> {
+        let contact = contact.or_else(|| model.contact.map(|law| law.as_str().to_string()));
+        Study::build((
+            model.text.clone(),
+            contact,
+            revs,
+            steady,
+            samples_per_rev,
+            rtol,
+        ))
+    }
+
+    /// The study a worker rebuilds from `spec` (`Study.spec`).
+    #[staticmethod]
+    fn from_spec(spec: Spec) -> PyResult<Study> {
+        Study::build(spec)
+    }
+
+    /// What a worker needs to rebuild the study: plain data.
+    #[getter]
+    fn spec(&self) -> Spec {
+        self.spec.clone()
+    }
+
+    /// The SHA-256 of the descriptor's text.
+    #[getter]
+    fn model_hash(&self) -> String {
+        self.study.model_hash()
+    }
+
+    /// Every combination of the speeds and the parameters' values, the first parameter varying
+    /// slowest and the speed fastest: `(index, rpm, [(path, value), ...])` each.
+    fn grid(&self, rpm: Vec<f64>, params: Vec<(String, Vec<f64>)>) -> PyResult<Vec<PlainVariant>> {
+        let variants = grid(&rpm, &params).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(variants
+            .iter()
+            .enumerate()
+            .map(|(index, v)| plain(index, v))
+            .collect())
+    }
+
+    /// Runs `variants` one after the other, here: a worker's share of a sweep. Each record
+    /// comes back as bytes (`table` reads them).
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        variants: Vec<PlainVariant>,
+    ) -> PyResult<Vec<Bound<'py, PyBytes>>> {
+        let variants: Vec<(usize, Variant)> = variants.into_iter().map(variant).collect();
+        let ran = py.detach(|| {
+            guarded(|| {
+                variants
+                    .iter()
+                    .map(|(index, v)| self.study.run(*index, v))
+                    .collect::<Vec<_>>()
+            })
+        })?;
+        Ok(encoded(py, &ran))
+    }
+
+    /// Runs `variants` on `threads` threads (every core by default), keeping each record in the
+    /// design database at `db` as it finishes when one is given. Ctrl-C stops the sweep once
+    /// the variants under way are done (and kept), raising KeyboardInterrupt.
+    #[pyo3(signature = (variants, threads = None, db = None))]
+    fn run_local<'py>(
+        &self,
+        py: Python<'py>,
+        variants: Vec<PlainVariant>,
+        threads: Option<usize>,
+        db: Option<String>,
+    ) -> PyResult<Vec<Bound<'py, PyBytes>>> {
+        if threads == Some(0) {
+            return Err(PyValueError::new_err(
+                "invalid value '0' for threads: must be at least 1",
+            ));
+        }
+        let variants: Vec<(usize, Variant)> = variants.into_iter().map(variant).collect();
+        let database = match &db {
+            Some(path) => {
+                let mut database = Database::open(path).map_err(|e| database_error(path, e))?;
+                let run = database
+                    .run(&self.study)
+                    .map_err(|e| database_error(path, e))?;
+                Some((Mutex::new(database), run))
+            }
+            None => None,
+        };
+        let stop = AtomicBool::new(false);
+        let finished = AtomicBool::new(false);
+        let write_error = Mutex::new(None);
+        let how = RunOptions {
+            threads,
+            progress: false,
+        };
+        let ran = py.detach(|| {
+            std::thread::scope(|scope| {
+                // The interpreter's signals are checked here while the workers run.
+                scope.spawn(|| {
+                    while !finished.load(Ordering::SeqCst) {
+                        if Python::attach(|py| py.check_signals()).is_err() {
+                            stop.store(true, Ordering::SeqCst);
+                            return;
+                        }
+                        std::thread::sleep(std::time::Duration::from_millis(50));
+                    }
+                });
+                let ran = guarded(|| {
+                    self.study.run_all(&variants, &how, &stop, |record| {
+                        let Some((database, run)) = &database else {
+                            return;
+                        };
+                        let mut database = database.lock().unwrap_or_else(|e| e.into_inner());
+                        if let Err(e) = database.insert(*run, record) {
+                            let mut first = write_error.lock().unwrap_or_else(|e| e.into_inner());
+                            first.get_or_insert(e.to_string());
+                            stop.store(true, Ordering::SeqCst);
+                        }
+                    })
+                });
+                finished.store(true, Ordering::SeqCst);
+                ran
+            })
+        })?
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            return Err(database_error(db.as_deref().unwrap_or_default(), e));
+        }
+        if ran.len() < variants.len() {
+            py.check_signals()?;
+            return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(format!(
+                "stopped with {} of {} variants done",
+                ran.len(),
+                variants.len()
+            )));
+        }
+        Ok(encoded(py, &ran))
+    }
+
+    /// The records the design database at `db` already holds for this study, by variant key
+    /// (as bytes): what a rerun skips.
+    fn kept<'py>(&self, py: Python<'py>, db: &str) -> PyResult<Bound<'py, PyDict>> {
+        let mut database = Database::open(db).map_err(|e| database_error(db, e))?;
+        let run = database.run(&self.study).map_err(|e| database_error(db, e))?;
+        let done = database.done(run).map_err(|e| database_error(db, e))?;
+        let dict = PyDict::new(py);
+        for (key, record) in done {
+            dict.set_item(key, PyBytes::new(py, &record.to_bytes()))?;
+        }
+        Ok(dict)
+    }
+
+    /// Keeps `records` (bytes, as `run` gives them) in the design database at `db`.
+    fn keep(&self, py: Python<'_>, db: &str, records: Vec<Vec<u8>>) -> PyResult<()> {
+        let records = self::records(&records)?;
+        py.detach(|| {
+            let mut database = Database::open(db)?;
+            let run = database.run(&self.study)?;
+            records
+                .iter()
+                .try_for_each(|record| database.insert(run, record))
+        })
+        .map_err(|e| database_error(db, e))
+    }
+}
+
+/// The key of a variant in a design database (`rpm=600;branch.main.mass=0.35`).
+#[pyfunction]
+pub fn variant_key(plain: PlainVariant) -> String {
+    variant(plain).1.key()
+}
+
+/// The table of `records` (bytes, as `Study.run` gives them), re-indexed by `indices` (their
+/// places in the caller's grid): a dict of column name to a NumPy array (numbers, flags) or a
+/// list (text, `None` where a row has none).
+#[pyfunction]
+pub fn records_table<'py>(
+    py: Python<'py>,
+    records: Vec<Vec<u8>>,
+    indices: Vec<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    if indices.len() != records.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} records for {} indices",
+            records.len(),
+            indices.len()
+        )));
+    }
+    let records: Vec<Record> = self::records(&records)?
+        .into_iter()
+        .zip(indices)
+        .map(|(record, index)| Record { index, ..record })
+        .collect();
+    let dict = PyDict::new(py);
+    for column in table(&records) {
+        match column.cells {
+            Cells::Number(values) => dict.set_item(column.name, PyArray1::from_vec(py, values))?,
+            Cells::Integer(values) => dict.set_item(column.name, PyArray1::from_vec(py, values))?,
+            Cells::Flag(values) => dict.set_item(column.name, PyArray1::from_vec(py, values))?,
+            Cells::Text(values) => dict.set_item(column.name, values)?,
+        }
+    }
+    Ok(dict)
+}
