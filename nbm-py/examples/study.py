@@ -23,10 +23,18 @@ print("lowest frequencies (Hz):", np.round(modes["frequency_hz"][:5], 2))
 # %% One run from the rigid rotation at 600 rpm to the steady state.
 run = model.simulate(600.0, steady=True)
 summary = run.summary
-print(f"finish: {summary['finish']}; speed fluctuation {summary['speed_fluctuation']:.3e}")
+finish = summary["finish"]
+print(f"{finish['kind']} after {finish['revolutions']} revolutions; "
+      f"speed fluctuation {summary['speed']['fluctuation']:.3e}")
 perturbations = run.perturbations
-worst = max(summary["branches"], key=lambda b: abs((b["peak"] or {}).get("normalized") or 0.0))
-print(f"largest follower perturbation on branch {worst['branch']}")
+followers = [b for b in summary["branches"] if b["peak_follower"] is not None]
+worst = max(followers, key=lambda b: abs(b["peak_follower"]["normalized"] or 0.0))
+peak = worst["peak_follower"]
+print(f"largest follower perturbation: branch {worst['branch']}, {peak['coordinate']}, "
+      f"{abs(peak['normalized']):.3%} of the lift at {peak['angle_deg']:.0f}°")
+weakest = min(followers, key=lambda b: b["min_contact_force"]["value"])
+print(f"smallest contact force: {weakest['min_contact_force']['value']:.1f} N on branch "
+      f"{weakest['branch']}")
 
 # %% A resonance curve: the largest peak and the smallest contact force against speed.
 speeds = list(np.arange(300.0, 1201.0, 50.0))
@@ -45,7 +53,7 @@ else:
     OUT.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(8, 4))
     last = perturbations[perturbations["angle_deg"] >= perturbations["angle_deg"].max() - 360.0]
-    for name in [c for c in perturbations.columns if c.startswith("y")][:4]:
+    for name in [c for c in perturbations.columns if c.startswith("d_y")][:4]:
         ax.plot(last["angle_deg"] - last["angle_deg"].iloc[0], last[name] * 1e6, label=name)
     ax.set(xlabel="cam angle over the last revolution (°)", ylabel="perturbation (µm)")
     ax.legend()
