@@ -9,9 +9,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use nbm_runtime::simulate::{coordinates_of, Duration, NamedCoordinate};
-use nbm_runtime::sweep::{PoincareSection, Sweep, SweepRow, VariantError};
+use nbm_runtime::sweep::{PoincareSection, Sweep, SweepRow};
 use nbm_runtime::{ContactLaw, DynamicModel};
-use nbm_study::{grid, Database, DbError, Record, RunOptions, Study, StudyOptions, Variant};
+use nbm_study::{
+    as_sweep, grid, Database, DbError, Record, RunOptions, Study, StudyOptions, Variant,
+};
 
 use crate::{figures, model, values, Failure};
 
@@ -176,7 +178,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             .run_all(&indexed(&variants), &how, &AtomicBool::new(false), |_| {})
             .map_err(|e| Failure::Runtime(e.to_string()))?,
     };
-    let sweep = as_sweep(parameter, records);
+    let sweep = as_sweep(&parameter, &records);
 
     let csv = Path::new(&out).join("sweep.csv");
     let svg = Path::new(&out).join("resonance.svg");
@@ -267,23 +269,6 @@ fn run_into(
                 .map(|record| Record { index, ..record })
         })
         .collect())
-}
-
-/// The records as the rows of a sweep over `parameter` (`rpm` for a sweep over speed).
-fn as_sweep(parameter: String, records: Vec<Record>) -> Sweep<String> {
-    let rows = records
-        .into_iter()
-        .map(|record| SweepRow {
-            rpm: record.variant.rpm,
-            value: record
-                .variant
-                .overrides
-                .first()
-                .map_or(record.variant.rpm, |&(_, value)| value),
-            result: record.outcome.map_err(VariantError::Build),
-        })
-        .collect();
-    Sweep { parameter, rows }
 }
 
 /// The Poincaré section asked for, with its coordinate.

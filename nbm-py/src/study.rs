@@ -182,52 +182,54 @@ impl Study {
             None => None,
         };
         let stop = AtomicBool::new(false);
-        let finished = AtomicBool::new(false);
         let write_error = Mutex::new(None);
         let how = RunOptions {
             threads,
             progress: false,
         };
-        let ran = py.detach(|| {
-            std::thread::scope(|scope| {
-                // The interpreter's signals are checked here while the workers run.
-                scope.spawn(|| {
-                    while !finished.load(Ordering::SeqCst) {
-                        if Python::attach(|py| py.check_signals()).is_err() {
-                            stop.store(true, Ordering::SeqCst);
-                            return;
+        let mut interrupt = None;
+        let ran = py
+            .detach(|| {
+                std::thread::scope(|scope| {
+                    let sweep = scope.spawn(|| {
+                        guarded(|| {
+                            self.study.run_all(&variants, &how, &stop, |record| {
+                                let Some((database, run)) = &database else {
+                                    return;
+                                };
+                                let mut database =
+                                    database.lock().unwrap_or_else(|e| e.into_inner());
+                                if let Err(e) = database.insert(*run, record) {
+                                    let mut first =
+                                        write_error.lock().unwrap_or_else(|e| e.into_inner());
+                                    first.get_or_insert(e.to_string());
+                                    stop.store(true, Ordering::SeqCst);
+                                }
+                            })
+                        })
+                    });
+                    // Signal handlers run on the main thread only: the calling thread watches for
+                    // them while the sweep's threads work.
+                    while !sweep.is_finished() {
+                        if interrupt.is_none() {
+                            if let Err(e) = Python::attach(|py| py.check_signals()) {
+                                interrupt = Some(e);
+                                stop.store(true, Ordering::SeqCst);
+                            }
                         }
-                        std::thread::sleep(std::time::Duration::from_millis(50));
+                        std::thread::sleep(std::time::Duration::from_millis(20));
                     }
-                });
-                let ran = guarded(|| {
-                    self.study.run_all(&variants, &how, &stop, |record| {
-                        let Some((database, run)) = &database else {
-                            return;
-                        };
-                        let mut database = database.lock().unwrap_or_else(|e| e.into_inner());
-                        if let Err(e) = database.insert(*run, record) {
-                            let mut first = write_error.lock().unwrap_or_else(|e| e.into_inner());
-                            first.get_or_insert(e.to_string());
-                            stop.store(true, Ordering::SeqCst);
-                        }
+                    sweep.join().unwrap_or_else(|_| {
+                        Err(PyRuntimeError::new_err("the sweep's thread failed"))
                     })
-                });
-                finished.store(true, Ordering::SeqCst);
-                ran
-            })
-        })?
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+                })
+            })?
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
             return Err(database_error(db.as_deref().unwrap_or_default(), e));
         }
-        if ran.len() < variants.len() {
-            py.check_signals()?;
-            return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(format!(
-                "stopped with {} of {} variants done",
-                ran.len(),
-                variants.len()
-            )));
+        if let Some(interrupt) = interrupt {
+            return Err(interrupt);
         }
         Ok(encoded(py, &ran))
     }
@@ -236,7 +238,9 @@ impl Study {
     /// (as bytes): what a rerun skips.
     fn kept<'py>(&self, py: Python<'py>, db: &str) -> PyResult<Bound<'py, PyDict>> {
         let mut database = Database::open(db).map_err(|e| database_error(db, e))?;
-        let run = database.run(&self.study).map_err(|e| database_error(db, e))?;
+        let run = database
+            .run(&self.study)
+            .map_err(|e| database_error(db, e))?;
         let done = database.done(run).map_err(|e| database_error(db, e))?;
         let dict = PyDict::new(py);
         for (key, record) in done {

@@ -196,3 +196,42 @@ def test_bad_grids_are_value_errors(weak_spring):
             nbm.sweep(weak_spring, rpm, params)
     with pytest.raises(ValueError, match="revs"):
         nbm.sweep(weak_spring, [600.0], revs=-1)
+
+
+def test_ctrl_c_keeps_the_finished_variants_and_a_rerun_completes_them(tmp_path):
+    camshaft = nbm.Model.load(str(CAMSHAFT16))
+    speeds = [400.0 + 25.0 * k for k in range(16)]
+    db = str(tmp_path / "study.sqlite")
+
+    def interrupt_after_two():
+        deadline = time.time() + 120
+        while kept(db) < 2 and time.time() < deadline:
+            time.sleep(0.05)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    interrupter = threading.Thread(target=interrupt_after_two)
+    interrupter.start()
+    with pytest.raises(KeyboardInterrupt):
+        nbm.sweep(camshaft, speeds, revs=2, threads=1, db=db)
+    interrupter.join()
+    done = kept(db)
+    assert 2 <= done < 16
+    resumed = nbm.sweep(camshaft, speeds, revs=2, threads=1, db=db)
+    assert kept(db) == 16
+    same_to_the_bit(resumed, nbm.sweep(camshaft, speeds, revs=2))
+
+
+def test_each_design_has_the_separation_speed_nbm_sweep_prints(tmp_path, nbm_bin, local_table):
+    printed = run_cli(
+        nbm_bin, "sweep", str(WEAK_SPRING), "--rpm", "400:1030:70", "--revs", "2",
+        "--out", str(tmp_path),
+    )
+    line = next(l for l in printed.splitlines() if l.startswith("branch 1:"))
+    assert "leaves its cam from" in line, printed
+    expected = float(line.split("from ")[1].split(" rpm")[0])
+    design = local_table[local_table["branch.main.mass"] == 0.3]
+    assert design["separation1_rpm"].nunique() == 1
+    assert round(design["separation1_rpm"].iloc[0], 2) == expected
+    # A lighter follower separates later, or not at all within the grid.
+    light = local_table[local_table["branch.main.mass"] == 0.2]["separation1_rpm"].iloc[0]
+    assert np.isnan(light) or light > expected

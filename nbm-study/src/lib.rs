@@ -38,7 +38,7 @@ mod table;
 
 pub use db::{Database, DbError, Query, QueryRow, RunId, METRICS};
 pub use grid::{grid, GridError, Variant, MAX_VARIANTS};
-pub use study::{DecodeError, Outcome, Record, RunOptions, Study, StudyOptions};
+pub use study::{as_sweep, DecodeError, Outcome, Record, RunOptions, Study, StudyOptions};
 pub use table::{table, Cells, Column};
 
 /// The version of nbm that ran a study, recorded with its results.

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use nbm_core::yaml::with_param;
 use nbm_runtime::simulate::Duration;
 use nbm_runtime::sweep::{parallel, run_variant, PoincareSection, SweepError, SweepOptions};
-use nbm_runtime::sweep::{VariantMetrics, VariantResult};
+use nbm_runtime::sweep::{Sweep, SweepRow, VariantError, VariantMetrics, VariantResult};
 use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -87,6 +87,31 @@ impl Record {
     /// The figures of merit of a variant that ran.
     pub fn metrics(&self) -> Option<VariantMetrics> {
         self.outcome.as_ref().ok().map(VariantResult::metrics)
+    }
+}
+
+/// `records` as the rows of a sweep over `parameter` (`rpm` for a sweep over speed, else the
+/// path of the records' first override, whose value each row takes), for what a sweep gives:
+/// its CSV, figures and separation speeds.
+pub fn as_sweep(parameter: &str, records: &[Record]) -> Sweep<String> {
+    let rows = records
+        .iter()
+        .map(|record| SweepRow {
+            rpm: record.variant.rpm,
+            value: match parameter {
+                "rpm" => record.variant.rpm,
+                _ => record
+                    .variant
+                    .overrides
+                    .first()
+                    .map_or(f64::NAN, |&(_, value)| value),
+            },
+            result: record.outcome.clone().map_err(VariantError::Build),
+        })
+        .collect();
+    Sweep {
+        parameter: parameter.to_string(),
+        rows,
     }
 }
 

@@ -1,9 +1,9 @@
 //! A study's records as a table, one row per variant: what the Python package turns into a
 //! DataFrame, the same for every way the records were made.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 
-use crate::study::Record;
+use crate::study::{as_sweep, Record};
 
 /// One column of the table.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,7 +27,10 @@ pub enum Cells {
 /// `speed_fluctuation`, `lost_contact`, `held_on_cam`, `largest_peak` and `largest_peak_branch`,
 /// `min_contact` and `min_contact_branch`, `steps`, then for each branch `j` that any record
 /// reports: `peak<j>` (normalized by the lift where there is one), `peak<j>_m`, `min_contact<j>`
-/// (N), `min_contact<j>_deg` and `leaves<j>_deg` (the cam angle where the follower first leaves).
+/// (N), `min_contact<j>_deg`, `leaves<j>_deg` (the cam angle where the follower first leaves) and
+/// `separation<j>_rpm`: the speed at which the follower of the row's design (its overrides)
+/// leaves its cam over the speeds the records hold for that design, as `Sweep::separation_speeds`
+/// finds it (NaN where it keeps contact throughout).
 pub fn table(records: &[Record]) -> Vec<Column> {
     let metrics: Vec<_> = records.iter().map(Record::metrics).collect();
     let number = |name: &str, value: &dyn Fn(usize) -> Option<f64>| Column {
@@ -136,6 +139,7 @@ pub fn table(records: &[Record]) -> Vec<Column> {
         .flatten()
         .flat_map(|m| m.branches.iter().map(|b| b.branch))
         .collect();
+    let separation = separation_speeds(records);
     for j in branches {
         let of = |row: usize| {
             metrics[row]
@@ -154,7 +158,33 @@ pub fn table(records: &[Record]) -> Vec<Column> {
             number(&format!("leaves{j}_deg"), &|row| {
                 of(row).and_then(|b| b.leaves_deg)
             }),
+            number(&format!("separation{j}_rpm"), &|row| {
+                separation[row]
+                    .iter()
+                    .find(|(branch, _)| *branch == j)
+                    .and_then(|&(_, rpm)| rpm)
+            }),
         ]);
     }
     columns
+}
+
+/// For each record, the separation speed of each branch over the speeds of its design.
+fn separation_speeds(records: &[Record]) -> Vec<Vec<(usize, Option<f64>)>> {
+    let mut designs: HashMap<String, Vec<usize>> = HashMap::new();
+    for (row, record) in records.iter().enumerate() {
+        designs
+            .entry(record.variant.overrides_json())
+            .or_default()
+            .push(row);
+    }
+    let mut speeds = vec![Vec::new(); records.len()];
+    for rows in designs.values() {
+        let design: Vec<Record> = rows.iter().map(|&row| records[row].clone()).collect();
+        let separation = as_sweep("rpm", &design).separation_speeds();
+        for &row in rows {
+            speeds[row] = separation.clone();
+        }
+    }
+    speeds
 }

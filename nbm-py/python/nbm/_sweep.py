@@ -58,8 +58,11 @@ def sweep(
     ``finish``, ``revolutions``, ``speed_fluctuation``, ``lost_contact``, ``held_on_cam``,
     ``largest_peak`` and its branch, ``min_contact`` (N) and its branch, ``steps``, per branch
     ``peak<j>``, ``peak<j>_m``, ``min_contact<j>``, ``min_contact<j>_deg`` and
-    ``leaves<j>_deg`` (the cam angle where the follower first leaves, NaN if it does not), then
-    ``model_hash`` and ``version``. A variant that failed is a row with its error.
+    ``leaves<j>_deg`` (the cam angle where the follower first leaves, NaN if it does not) and
+    ``separation<j>_rpm`` (the speed from which the follower of the row's design leaves its cam,
+    over the grid's speeds; NaN if it keeps contact), then the options (``revs``, ``steady``,
+    ``samples_per_rev``, ``rtol``, ``contact``), ``model_hash`` and ``version``. A variant that
+    failed is a row with its error.
     """
     grid_params = [(str(path), [float(v) for v in values]) for path, values in (params or {}).items()]
     study = _nbm.Study(model, float(revs), bool(steady), int(samples_per_rev), float(rtol), contact)
@@ -69,8 +72,15 @@ def sweep(
     else:
         records = _on_dask(study, variants, client, db, chunk_size)
     columns: Dict[str, Any] = _nbm.records_table(records, list(range(len(variants))))
-    columns["model_hash"] = [study.model_hash] * len(variants)
-    columns["version"] = [_nbm.__version__] * len(variants)
+    _, contact_law, _, _, _, _ = study.spec
+    n = len(variants)
+    columns["revs"] = [math.nan if steady else float(revs)] * n
+    columns["steady"] = [bool(steady)] * n
+    columns["samples_per_rev"] = [int(samples_per_rev)] * n
+    columns["rtol"] = [float(rtol)] * n
+    columns["contact"] = [contact_law] * n
+    columns["model_hash"] = [study.model_hash] * n
+    columns["version"] = [_nbm.__version__] * n
     try:
         import pandas  # type: ignore[import-untyped]
     except ImportError:
