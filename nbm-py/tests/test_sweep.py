@@ -235,3 +235,27 @@ def test_each_design_has_the_separation_speed_nbm_sweep_prints(tmp_path, nbm_bin
     # A lighter follower separates later, or not at all within the grid.
     light = local_table[local_table["branch.main.mass"] == 0.2]["separation1_rpm"].iloc[0]
     assert np.isnan(light) or light > expected
+
+
+def test_a_cli_sweep_killed_midway_resumes_with_every_variant_once(tmp_path, nbm_bin):
+    db = str(tmp_path / "study.sqlite")
+    command = [
+        str(nbm_bin), "sweep", str(CAMSHAFT16), "--rpm", "400:775:25", "--revs", "2",
+        "--threads", "1", "--db", db, "--out", str(tmp_path / "out"),
+    ]
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while kept(db) < 2:
+        assert time.time() < deadline, "the sweep keeps no variant"
+        time.sleep(0.05)
+    child.send_signal(signal.SIGTERM)
+    _, stderr = child.communicate(timeout=120)
+    assert child.returncode == 130, stderr
+    done = kept(db)
+    assert 2 <= done < 16 and f"{done} of 16 variants done" in stderr
+    rerun = subprocess.run(command, capture_output=True, text=True, check=False)
+    assert rerun.returncode == 0, rerun.stderr
+    assert f"{done} of 16 variants already there" in rerun.stdout
+    with sqlite3.connect(db) as connection:
+        keys = [k for (k,) in connection.execute("select key from variants")]
+    assert len(keys) == 16 and len(set(keys)) == 16
