@@ -2,7 +2,7 @@
 
 use nbm_codegen::{generated_code, GeneratedCodeError};
 
-use crate::{model, Failure};
+use crate::{model, output, Failure};
 
 pub const USAGE: &str = "nbm codegen MODEL.yaml [--name NAME]";
 
@@ -25,7 +25,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let path = &args.model;
     match generated_code(&args.name, &model::read(path)?) {
         Ok(code) => {
-            print!("{code}");
+            output::stdout(format_args!("{code}"));
             Ok(())
         }
         Err(GeneratedCodeError::Descriptor(errors)) => Err(model::source_errors(path, &errors)),

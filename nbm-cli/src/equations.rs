@@ -3,7 +3,7 @@
 use nbm_core::ir::Ir;
 use nbm_core::symbolic::{self, Format};
 
-use crate::{model, Failure};
+use crate::{model, output, Failure};
 
 pub const USAGE: &str = "nbm equations MODEL.yaml [--format text|latex|mathematica]";
 
@@ -41,9 +41,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     // The equations depend on the structure only: parameters may be missing.
     let loaded = nbm_core::yaml::load(&model::read(path)?)
         .map_err(|errors| model::source_errors(path, &errors))?;
-    print!(
+    output::stdout(format_args!(
         "{}",
         symbolic::render(&Ir::new(loaded.layout, &loaded.contacts), format)
-    );
+    ));
     Ok(())
 }

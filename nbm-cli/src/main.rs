@@ -9,6 +9,7 @@ mod equations;
 mod figures;
 mod model;
 mod modes;
+mod output;
 mod query;
 mod simulate;
 mod stability;
@@ -19,7 +20,9 @@ use std::ffi::OsString;
 use std::process::ExitCode;
 
 use clap::error::ErrorKind;
+
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use output::tell;
 
 #[derive(Parser)]
 #[command(name = "nbm", version, about, after_help = model::AT_RPM)]
@@ -92,18 +95,23 @@ fn main() -> ExitCode {
         Command::Query(args) => query::run(args),
         Command::Simulate(args) => simulate::run(args),
     };
+    // A command whose work succeeded fails if its printed results were lost (a full disk).
+    let outcome = outcome.and_then(|()| match output::stdout_failure() {
+        Some(failure) => Err(Failure::Runtime(failure)),
+        None => Ok(()),
+    });
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Usage(message)) => {
-            eprintln!("nbm: {}", one_line(&message));
+            tell!("nbm: {}", one_line(&message));
             ExitCode::from(2)
         }
         Err(Failure::Runtime(message)) => {
-            eprintln!("nbm: {}", one_line(&message));
+            tell!("nbm: {}", one_line(&message));
             ExitCode::from(1)
         }
         Err(Failure::Interrupted(message)) => {
-            eprintln!("nbm: {}", one_line(&message));
+            tell!("nbm: {}", one_line(&message));
             ExitCode::from(130)
         }
     }
@@ -121,19 +129,22 @@ fn parse(raw: &[OsString]) -> Result<Cli, ExitCode> {
         Err(error) => error,
     };
     match error.kind() {
-        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-            // Nothing to do when stdout is closed (`nbm --help | head`).
-            let _ = error.print();
-            Err(ExitCode::SUCCESS)
-        }
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => match error.print() {
+            // A reader that closes the pipe early (`nbm --help | head`) wants no more.
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                tell!("nbm: cannot write to stdout: {e}");
+                Err(ExitCode::from(1))
+            }
+            _ => Err(ExitCode::SUCCESS),
+        },
         // Alone, `nbm` says so rather than printing the whole help to stderr.
         ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-            eprintln!("nbm: no command given (try 'nbm --help')");
+            tell!("nbm: no command given (try 'nbm --help')");
             Err(ExitCode::from(2))
         }
         _ => {
             let help = help_hint(&command_line, raw);
-            eprintln!("nbm: {} (try '{help}')", clap_one_line(&error));
+            tell!("nbm: {} (try '{help}')", clap_one_line(&error));
             Err(ExitCode::from(2))
         }
     }

@@ -3,6 +3,7 @@
 
 use nbm_runtime::analysis::{frozen_state, modes, modulus, Mode, ModeKind};
 
+use crate::output::say;
 use crate::{model, values, Failure};
 
 pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]";
@@ -43,9 +44,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let found = modes(&model, 0.0, &state.q, &state.qd)
         .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;
     if csv {
-        println!("f_hz,zeta");
+        say!("f_hz,zeta");
         for mode in found.oscillatory() {
-            println!(
+            say!(
                 "{},{}",
                 csv_number(mode.frequency_hz),
                 csv_number(mode.damping_ratio)
@@ -54,14 +55,18 @@ pub fn run(args: Args) -> Result<(), Failure> {
         return Ok(());
     }
     let coordinates = model.coordinates();
-    println!(
+    say!(
         "{path}: {} coordinates, linearized at {angle_deg}° and {rpm} rpm (shaft stations at the \
          angle, every deflection 0)",
         model.dof()
     );
-    println!(
+    say!(
         "{:>4}  {:>14}  {:>8}  {:<20}  {:<8}  eigenvalue [1/s]",
-        "rank", "f [Hz]", "zeta", "kind", "largest"
+        "rank",
+        "f [Hz]",
+        "zeta",
+        "kind",
+        "largest"
     );
     for (rank, mode) in found.modes.iter().enumerate() {
         let largest = largest_entry(mode).map_or("-", |i| coordinates[i].as_str());
@@ -75,15 +80,15 @@ pub fn run(args: Args) -> Result<(), Failure> {
             ModeKind::Overdamped => ("-".to_string(), "-".to_string(), "overdamped"),
             ModeKind::RigidBody => ("-".to_string(), "-".to_string(), "rigid-body rotation"),
         };
-        println!(
+        say!(
             "{:>4}  {f:>14}  {zeta:>8}  {kind:<20}  {largest:<8}  {}",
             rank + 1,
             eigenvalue(mode)
         );
     }
     match found.main_frequency() {
-        Some(f) => println!("main frequency: {f:.6} Hz"),
-        None => println!("main frequency: none (no oscillatory mode)"),
+        Some(f) => say!("main frequency: {f:.6} Hz"),
+        None => say!("main frequency: none (no oscillatory mode)"),
     }
     let rigid = found.rigid_body().count();
     let overdamped = found
@@ -91,7 +96,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         .iter()
         .filter(|m| m.kind == ModeKind::Overdamped)
         .count();
-    println!(
+    say!(
         "{} oscillatory, {overdamped} overdamped, {rigid} rigid-body rotation{}",
         found.oscillatory().count(),
         if rigid == 1 { "" } else { "s" }

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use nbm_study::{Database, DbError, Query};
 
+use crate::output::say;
 use crate::{values, Failure};
 
 pub const USAGE: &str = "\
@@ -62,15 +63,21 @@ pub fn run(args: Args) -> Result<(), Failure> {
         _ => Failure::Usage(format!("{path}: {e}")),
     })?;
     if rows.is_empty() {
-        println!("no variant meets the conditions");
+        say!("no variant meets the conditions");
         return Ok(());
     }
-    println!(
+    say!(
         "{:>4}  {:>7}  {:>10}  {:>14}  {:>14}  {:>14}  {:>14}  overrides",
-        "run", "variant", "rpm", query.by, "largest_peak", "min_contact", "fluctuation"
+        "run",
+        "variant",
+        "rpm",
+        query.by,
+        "largest_peak",
+        "min_contact",
+        "fluctuation"
     );
     for row in rows {
-        println!(
+        say!(
             "{:>4}  {:>7}  {:>10}  {:>14.6e}  {:>14.6e}  {:>14.3}  {:>14.6e}  {}",
             row.run,
             row.index,

@@ -12,6 +12,7 @@ use nbm_runtime::simulate::{
 };
 use nbm_runtime::{ContactLaw, DynamicModel, System};
 
+use crate::output::say;
 use crate::{figures, model, values, Failure};
 
 pub const USAGE: &str = "\
@@ -172,7 +173,7 @@ fn simulate<I: Integrator<Dyn>>(
     // What was computed is written whether or not the run got to its end.
     let written = write_csv(&simulation, &request.out);
 
-    println!(
+    say!(
         "{}: {} coordinates, {} cams; from the rigid rotation at {} rpm; {}",
         request.model_path,
         model.dof(),
@@ -181,32 +182,32 @@ fn simulate<I: Integrator<Dyn>>(
         describe(&request.method)
     );
     let stats = simulation.integrator().stats();
-    println!(
+    say!(
         "integrator: {} steps ({} accepted, {} rejected), {} evaluations, {} Jacobians, {} LU factorizations",
         stats.steps, stats.accepted, stats.rejected, stats.evaluations, stats.jacobians,
         stats.factorizations
     );
     match outcome {
-        Ok(Finish::Completed { revolutions }) => println!("ran {revolutions} revolutions"),
+        Ok(Finish::Completed { revolutions }) => say!("ran {revolutions} revolutions"),
         Ok(Finish::Steady {
             revolutions,
             deviation,
-        }) => println!(
+        }) => say!(
             "steady after {revolutions} revolutions (last two differ by {deviation:.2e} of their range)"
         ),
         Ok(Finish::NotSteady {
             revolutions,
             deviation,
             coordinate,
-        }) => println!(
+        }) => say!(
             "NOT steady after {revolutions} revolutions: {} still differs by {deviation:.2e} of its range",
             model.coordinates()[coordinate]
         ),
-        Ok(Finish::Stopped { t, .. }) => println!("stopped by an event at t = {t} s"),
+        Ok(Finish::Stopped { t, .. }) => say!("stopped by an event at t = {t} s"),
         Err(_) => {}
     }
     let summary = simulation.summary();
-    println!("{summary}");
+    say!("{summary}");
     // The first loss of each branch, and how many there are in all.
     let mut losses: Vec<(usize, &Crossing, usize)> = Vec::new();
     for crossing in simulation.contact_losses() {
@@ -220,7 +221,7 @@ fn simulate<I: Integrator<Dyn>>(
         }
     }
     if losses.is_empty() {
-        println!("every follower stays on its cam");
+        say!("every follower stays on its cam");
     } else {
         let losses: Vec<String> = losses
             .iter()
@@ -237,12 +238,12 @@ fn simulate<I: Integrator<Dyn>>(
                 )
             })
             .collect();
-        println!("followers leave their cams: {}", losses.join(", "));
+        say!("followers leave their cams: {}", losses.join(", "));
     }
     let rows = simulation.samples().len();
     written.map_err(Failure::Runtime)?;
     let out = Path::new(&request.out);
-    println!(
+    say!(
         "wrote {rows} samples to {} and {}",
         out.join("states.csv").display(),
         out.join("perturbations.csv").display()
@@ -251,7 +252,7 @@ fn simulate<I: Integrator<Dyn>>(
     if request.plot {
         let figures = figures::simulation(&simulation, model, speed, out)?;
         for path in figures {
-            println!("wrote {}", path.display());
+            say!("wrote {}", path.display());
         }
     }
     Ok(())

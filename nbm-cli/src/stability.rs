@@ -6,6 +6,7 @@ use nbm_runtime::simulate::degrees_in_revolution;
 
 use nbm_runtime::ContactLaw;
 
+use crate::output::say;
 use crate::{model, values, Failure};
 
 /// How many multipliers are listed.
@@ -79,7 +80,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         };
         Failure::Runtime(format!("no Floquet analysis at {rpm} rpm: {e}{hint}"))
     })?;
-    println!(
+    say!(
         "{path}: {} coordinates, steady motion from {rpm} rpm: one revolution from t = {:.6} s, \
          period {:.6} s (mean speed {:.2} rpm), {} RK4 steps of the variational equations",
         model.dof(),
@@ -88,12 +89,12 @@ pub fn run(args: Args) -> Result<(), Failure> {
         60.0 / result.period,
         result.steps
     );
-    println!(
+    say!(
         "trivial multiplier (free shaft rotation): {} (|μ| = {})",
         complex(result.trivial),
         real(modulus(&result.trivial))
     );
-    println!(
+    say!(
         "spectral radius (every other multiplier): {}",
         real(result.spectral_radius)
     );
@@ -120,20 +121,20 @@ pub fn run(args: Args) -> Result<(), Failure> {
         ),
     };
     if result.switches > 0 {
-        println!(
+        say!(
             "{} switches of unilateral elements in the revolution, each crossed with its \
              saltation matrix",
             result.switches
         );
     }
-    println!("verdict: {verdict}");
-    println!(
+    say!("verdict: {verdict}");
+    say!(
         "largest multipliers ({} of {}):",
         LISTED.min(result.multipliers.len()),
         result.multipliers.len()
     );
     for (k, mu) in result.multipliers.iter().take(LISTED).enumerate() {
-        println!(
+        say!(
             "{:>4}  {:<30}  |μ| = {}",
             k + 1,
             complex(*mu),

@@ -15,6 +15,7 @@ use nbm_study::{
     as_sweep, grid, Database, DbError, Record, RunOptions, Study, StudyOptions, Variant,
 };
 
+use crate::output::say;
 use crate::{figures, model, values, Failure};
 
 /// The most variants one sweep takes.
@@ -155,7 +156,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     match &params[..] {
-        [(key, values)] => println!(
+        [(key, values)] => say!(
             "{path}: {} coordinates; {key} from {} to {} in {} values at {} rpm, {how_long}, on \
              {threads} threads",
             model.dof(),
@@ -164,7 +165,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             values.len(),
             rpms[0],
         ),
-        _ => println!(
+        _ => say!(
             "{path}: {} coordinates; {} speeds from {} to {} rpm, {how_long}, on {threads} threads",
             model.dof(),
             rpms.len(),
@@ -189,9 +190,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
         for (branch, speed) in sweep.separation_speeds() {
             match speed {
                 Some(rpm) => {
-                    println!("branch {branch}: the follower leaves its cam from {rpm:.2} rpm")
+                    say!("branch {branch}: the follower leaves its cam from {rpm:.2} rpm")
                 }
-                None => println!("branch {branch}: keeps contact up to {top} rpm"),
+                None => say!("branch {branch}: keeps contact up to {top} rpm"),
             }
         }
     }
@@ -225,7 +226,7 @@ fn run_into(
         .into_iter()
         .filter(|(_, v)| !kept.contains_key(&v.key()))
         .collect();
-    println!(
+    say!(
         "{db}: run {run}, {} of {} variants already there",
         variants.len() - todo.len(),
         variants.len()
@@ -328,10 +329,10 @@ fn write_section_and_notes<E>(
         written.extend([csv, svg]);
     }
     if let Some(note) = contact_note(sweep) {
-        println!("{note}");
+        say!("{note}");
     }
     let written: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-    println!("wrote {}", written.join(", "));
+    say!("wrote {}", written.join(", "));
     Ok(())
 }
 
@@ -363,12 +364,16 @@ fn write_table<E: std::fmt::Display>(sweep: &Sweep<E>, csv: &Path) -> Result<(),
         .map(BufWriter::new)
         .and_then(|file| sweep.write_csv(file))
         .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", csv.display())))?;
-    println!(
+    say!(
         "{:>10}  {:<10}  {:>12}  {:>22}  {:>22}",
-        sweep.parameter, "finish", "fluctuation", "largest peak [lift]", "min contact force [N]"
+        sweep.parameter,
+        "finish",
+        "fluctuation",
+        "largest peak [lift]",
+        "min contact force [N]"
     );
     for row in &sweep.rows {
-        println!("{}", table_row(row));
+        say!("{}", table_row(row));
     }
     Ok(())
 }

@@ -1166,3 +1166,61 @@ fn unilateral_contact_flies_reports_its_separations_and_gets_a_verdict() {
     assert_eq!(message.lines().count(), 1, "{message}");
     assert!(message.contains("not a contact law (the laws are: bilateral, unilateral)"));
 }
+
+#[test]
+fn a_closed_or_full_stdout_never_panics_and_loses_no_file() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+
+    // A reader that stops after the first line, as `nbm modes … | head -1`.
+    for _ in 0..3 {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_nbm"))
+            .args(["modes", CAMSHAFT16])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut first = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut first)
+            .unwrap();
+        assert!(!first.is_empty());
+        let output = child.wait_with_output().unwrap();
+        assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+        assert!(stderr(&output).is_empty(), "{}", stderr(&output));
+    }
+
+    // A full disk: the work is done and its files written, and the lost summary is an error.
+    if std::fs::File::create("/dev/full").is_err() {
+        eprintln!("no /dev/full on this machine: the full-stdout half of this test is skipped");
+        return;
+    }
+    let out = scratch("full-stdout");
+    for args in [
+        vec!["help".to_string()],
+        vec!["equations".into(), WEAK_SPRING.into()],
+        vec![
+            "simulate".into(),
+            WEAK_SPRING.into(),
+            "--rpm".into(),
+            "600".into(),
+            "--out".into(),
+            out.display().to_string(),
+        ],
+    ] {
+        let output = Command::new(env!("CARGO_BIN_EXE_nbm"))
+            .args(&args)
+            .stdout(std::fs::File::create("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(1), "{args:?}");
+        let message = stderr(&output);
+        assert_eq!(
+            message.trim(),
+            "nbm: cannot write to stdout: No space left on device (os error 28)",
+            "{args:?}"
+        );
+    }
+    assert!(out.join("states.csv").is_file() && out.join("perturbations.csv").is_file());
+    std::fs::remove_dir_all(&out).unwrap();
+}
