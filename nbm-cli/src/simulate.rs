@@ -8,7 +8,7 @@ use nbm_runtime::integrate::{self, Integrator, Method, MethodError, Stepping};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
     degrees_in_revolution, rigid_rotation, Crossing, Duration, EventSource, Finish, Simulation,
-    SimulationOptions,
+    SimulationOptions, MAX_SAMPLES_PER_REVOLUTION,
 };
 use nbm_runtime::{ContactLaw, DynamicModel, System};
 
@@ -59,9 +59,10 @@ pub struct Args {
     #[arg(long, value_name = "P", value_parser = values::finite,
           allow_negative_numbers = true)]
     rho_inf: Option<f64>,
-    /// Samples written per revolution
+    /// Samples written per revolution, at most 100000
     #[arg(long = "samples-per-rev", value_name = "S", default_value_t = 360,
-          value_parser = values::at_least(1), allow_negative_numbers = true)]
+          value_parser = values::count_in(1, MAX_SAMPLES_PER_REVOLUTION),
+          allow_negative_numbers = true)]
     samples_per_revolution: usize,
     /// Also writes the figures: DIR/branch<j>.svg for every branch, DIR/branches.svg (the three
     /// branches with the largest peaks) and DIR/frequencies.svg (the frequencies against the cam
@@ -71,7 +72,7 @@ pub struct Args {
     #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]
     contact: Option<ContactLaw>,
     /// The folder for states.csv, perturbations.csv and the figures, made if missing
-    #[arg(long, value_name = "DIR")]
+    #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
 }
 

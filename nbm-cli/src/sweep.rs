@@ -70,9 +70,8 @@ pub struct Args {
           value_parser = values::at_least(1), allow_negative_numbers = true,
           requires = "poincare")]
     keep_revs: usize,
-    /// Threads [default: one per core]
-    #[arg(long, value_name = "T", value_parser = values::at_least(1),
-          allow_negative_numbers = true)]
+    /// Threads, at most 4 a core [default: one per core]
+    #[arg(long, value_name = "T", value_parser = values::threads, allow_negative_numbers = true)]
     threads: Option<usize>,
     #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]
     contact: Option<ContactLaw>,
@@ -84,7 +83,7 @@ pub struct Args {
     db: Option<String>,
     /// The folder for sweep.csv, resonance.svg and with --poincare poincare.csv and
     /// bifurcation.svg, made if missing
-    #[arg(long, value_name = "DIR")]
+    #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
 }
 
@@ -184,6 +183,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let csv = Path::new(&out).join("sweep.csv");
     let svg = Path::new(&out).join("resonance.svg");
     write_table(&sweep, &csv)?;
+    if sweep.rows.iter().all(|row| row.result.is_err()) {
+        // Nothing to draw: the failures are what to report.
+        return all_rows_ran(&sweep, &csv);
+    }
     figures::resonance(&sweep, &svg)?;
     if params.is_empty() {
         let top = rpms[rpms.len() - 1];

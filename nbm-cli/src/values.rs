@@ -42,6 +42,33 @@ pub fn at_least(min: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + 
     }
 }
 
+/// A count from `min` to `max`.
+pub fn count_in(
+    min: usize,
+    max: usize,
+) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync {
+    move |text| {
+        let count = at_least(min)(text)?;
+        Some(count)
+            .filter(|&count| count <= max)
+            .ok_or_else(|| format!("must be at most {max}"))
+    }
+}
+
+/// Worker threads: from 1 to `sweep::max_threads` (4 a core).
+pub fn threads(text: &str) -> Result<usize, String> {
+    use nbm_runtime::sweep::{max_threads, MAX_THREADS_PER_CORE};
+    count_in(1, max_threads())(text).map_err(|e| format!("{e} ({MAX_THREADS_PER_CORE} a core)"))
+}
+
+/// An output folder: a path, not an empty string (which would write into the current folder).
+pub fn folder(text: &str) -> Result<String, String> {
+    if text.trim().is_empty() {
+        return Err("an output folder cannot be empty".to_string());
+    }
+    Ok(text.to_string())
+}
+
 /// A contact law by its name.
 pub fn contact_law(text: &str) -> Result<ContactLaw, String> {
     ContactLaw::ALL

@@ -280,6 +280,18 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
             "--threads",
         ),
         (
+            "sweep {model} --rpm 100:200:10 --threads 1099511627776 --out {dir}",
+            "a core",
+        ),
+        (
+            "simulate {model} --rpm 600 --samples-per-rev 1000000000 --out {dir}",
+            "must be at most 100000",
+        ),
+        (
+            "simulate {model} --rpm 600 --samples-per-rev 18446744073709551615 --out {dir}",
+            "must be at most 100000",
+        ),
+        (
             "sweep {model} --rpm 100:200:10 --revs 2 --steady --out {dir}",
             "cannot be used with '--steady'",
         ),
@@ -1222,5 +1234,37 @@ fn a_closed_or_full_stdout_never_panics_and_loses_no_file() {
         );
     }
     assert!(out.join("states.csv").is_file() && out.join("perturbations.csv").is_file());
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn an_empty_output_folder_is_refused_and_a_sweep_that_all_failed_says_so() {
+    for command in ["simulate", "sweep"] {
+        let output = nbm(&[command, WEAK_SPRING, "--rpm", "600", "--out", ""]);
+        assert_eq!(output.status.code(), Some(2), "{command}");
+        assert!(
+            stderr(&output).contains("an output folder cannot be empty"),
+            "{command}: {}",
+            stderr(&output)
+        );
+    }
+    let out = scratch("all-failed");
+    let output = nbm(&[
+        "sweep",
+        WEAK_SPRING,
+        "--rpm",
+        "600",
+        "--param",
+        "branch.main.mass=-2:-1:1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let message = stderr(&output);
+    assert!(
+        message.contains("2 of 2 variants failed") && !message.contains("plot"),
+        "{message}"
+    );
+    assert!(out.join("sweep.csv").is_file() && !out.join("resonance.svg").exists());
     std::fs::remove_dir_all(&out).unwrap();
 }

@@ -6,6 +6,7 @@ use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
     degrees_in_revolution, rigid_rotation, Crossing, Direction, Duration, EventSource, Extreme,
     Finish, Impact, SampleTable, Simulation, SimulationOptions, Summary,
+    MAX_SAMPLES_PER_REVOLUTION,
 };
 use nbm_runtime::{drive, DynamicModel, Switch, System};
 use numpy::PyArray1;
@@ -84,9 +85,9 @@ fn check(request: &Request) -> PyResult<Checked> {
             MethodError::Rk4WithoutStep => "method=\"rk4\" needs a step".to_string(),
         })
     })?;
-    if request.samples_per_rev < 1 {
+    if !(1..=MAX_SAMPLES_PER_REVOLUTION as i64).contains(&request.samples_per_rev) {
         return Err(PyValueError::new_err(format!(
-            "invalid value '{}' for samples_per_rev: must be at least 1",
+            "invalid value '{}' for samples_per_rev: must be from 1 to {MAX_SAMPLES_PER_REVOLUTION}",
             request.samples_per_rev
         )));
     }

@@ -5,7 +5,8 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
-use nbm_runtime::simulate::Duration;
+use nbm_runtime::simulate::{Duration, MAX_SAMPLES_PER_REVOLUTION};
+use nbm_runtime::sweep::SweepError;
 use nbm_study::{grid, table, Cells, Database, Record, RunOptions, StudyOptions, Variant};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -63,10 +64,11 @@ impl Study {
         } else {
             Duration::Revolutions(errors::positive("revs", *revs)?)
         };
-        if *samples_per_rev == 0 {
-            return Err(PyValueError::new_err(
-                "invalid value '0' for samples_per_rev: must be at least 1",
-            ));
+        if !(1..=MAX_SAMPLES_PER_REVOLUTION).contains(samples_per_rev) {
+            return Err(PyValueError::new_err(format!(
+                "invalid value '{samples_per_rev}' for samples_per_rev: must be from 1 to \
+                 {MAX_SAMPLES_PER_REVOLUTION}"
+            )));
         }
         let options = StudyOptions {
             duration,
@@ -165,11 +167,6 @@ impl Study {
         threads: Option<usize>,
         db: Option<String>,
     ) -> PyResult<Vec<Bound<'py, PyBytes>>> {
-        if threads == Some(0) {
-            return Err(PyValueError::new_err(
-                "invalid value '0' for threads: must be at least 1",
-            ));
-        }
         let variants: Vec<(usize, Variant)> = variants.into_iter().map(variant).collect();
         let database = match &db {
             Some(path) => {
@@ -224,7 +221,12 @@ impl Study {
                     })
                 })
             })?
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            .map_err(|e| match e {
+                SweepError::NoThreads | SweepError::TooManyThreads { .. } => {
+                    PyValueError::new_err(format!("invalid value for threads: {e}"))
+                }
+                SweepError::Threads(_) => PyRuntimeError::new_err(e.to_string()),
+            })?;
         if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
             return Err(database_error(db.as_deref().unwrap_or_default(), e));
         }

@@ -125,7 +125,8 @@ def test_contact_override_is_checked():
         (dict(rpm=600, rho_inf=0.5), "rho_inf applies to"),
         (dict(rpm=600, method="gen-alpha", rho_inf=2.0), r"rho_inf must lie in \[0, 1\], not 2"),
         (dict(rpm=600, revs=2, steady=True), "exclude each other"),
-        (dict(rpm=600, samples_per_rev=0), "samples_per_rev: must be at least 1"),
+        (dict(rpm=600, samples_per_rev=0), "samples_per_rev: must be from 1 to 100000"),
+        (dict(rpm=600, samples_per_rev=10**9), "samples_per_rev: must be from 1 to 100000"),
         (dict(rpm=600, rtol=0.0), "rtol: must be positive"),
     ],
 )

@@ -196,6 +196,10 @@ def test_bad_grids_are_value_errors(weak_spring):
             nbm.sweep(weak_spring, rpm, params)
     with pytest.raises(ValueError, match="revs"):
         nbm.sweep(weak_spring, [600.0], revs=-1)
+    with pytest.raises(ValueError, match="threads.*a core"):
+        nbm.sweep(weak_spring, [600.0], threads=2**40)
+    with pytest.raises(ValueError, match="samples_per_rev"):
+        nbm.sweep(weak_spring, [600.0], samples_per_rev=10**9)
 
 
 def test_ctrl_c_keeps_the_finished_variants_and_a_rerun_completes_them(tmp_path):

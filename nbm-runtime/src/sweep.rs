@@ -230,6 +230,9 @@ pub enum SweepError {
     /// The options ask for no threads.
     #[error("a sweep needs at least one thread")]
     NoThreads,
+    /// The options ask for more threads than [`max_threads`].
+    #[error("{asked} threads are too many: at most {most} ({MAX_THREADS_PER_CORE} a core)")]
+    TooManyThreads { asked: usize, most: usize },
     /// The worker threads could not be started.
     #[error("cannot start the sweep's threads: {0}")]
     Threads(#[source] rayon::ThreadPoolBuildError),
@@ -312,6 +315,14 @@ where
     })
 }
 
+/// Threads a sweep may run on, for each core: more only share the cores and cost memory.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The most threads a sweep may run on here: [`MAX_THREADS_PER_CORE`] a core.
+pub fn max_threads() -> usize {
+    MAX_THREADS_PER_CORE * std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// `run` over `items` on the options' threads (the rest of the options are for `run`), the
 /// results in the order of the items, advancing a progress bar.
 pub fn parallel<T: Sync, R: Send>(
@@ -323,6 +334,13 @@ pub fn parallel<T: Sync, R: Send>(
     if let Some(threads) = options.threads {
         if threads == 0 {
             return Err(SweepError::NoThreads);
+        }
+        let most = max_threads();
+        if threads > most {
+            return Err(SweepError::TooManyThreads {
+                asked: threads,
+                most,
+            });
         }
         pool = pool.num_threads(threads);
     }

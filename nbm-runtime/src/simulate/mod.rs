@@ -82,11 +82,16 @@ impl Duration {
     }
 }
 
+/// The most samples a revolution: one every 0.0036°. Beyond it a run's samples would not fit in
+/// memory for a model of any size (each holds every coordinate and rate).
+pub const MAX_SAMPLES_PER_REVOLUTION: usize = 100_000;
+
 /// Options of a [`Simulation`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimulationOptions {
     pub duration: Duration,
-    /// Samples per revolution of the motor, at uniform angle (360: one a degree).
+    /// Samples per revolution of the motor, at uniform angle (360: one a degree), at most
+    /// [`MAX_SAMPLES_PER_REVOLUTION`].
     pub samples_per_revolution: usize,
     /// The latest time the run may reach (s); `None` allows 20 times the time the requested
     /// revolutions would take at the starting speed. A motor that stalls ends the run there.
@@ -466,8 +471,8 @@ where
         options: SimulationOptions,
     ) -> Result<Self, SimulationError> {
         let invalid = |why| Err(SimulationError::InvalidOptions(why));
-        if options.samples_per_revolution == 0 {
-            return invalid("samples_per_revolution must be positive");
+        if !(1..=MAX_SAMPLES_PER_REVOLUTION).contains(&options.samples_per_revolution) {
+            return invalid("samples_per_revolution must be from 1 to 100000");
         }
         match options.duration {
             Duration::Revolutions(k) if !(k > 0.0 && k.is_finite()) => {
