@@ -6,13 +6,13 @@ use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use nbm_runtime::simulate::{coordinates_of, Duration, NamedCoordinate};
 use nbm_runtime::sweep::{PoincareSection, Sweep, SweepRow};
 use nbm_runtime::{ContactLaw, DynamicModel};
 use nbm_study::{
-    as_sweep, grid, Database, DbError, Record, RunOptions, Study, StudyOptions, Variant,
+    as_sweep, grid, Database, Record, RunOptions, Study, StudyError, StudyOptions, Variant,
 };
 
 use crate::output::say;
@@ -221,58 +221,33 @@ fn run_into(
     how: &RunOptions,
     db: &str,
 ) -> Result<Vec<Record>, Failure> {
-    let failed = |e: DbError| Failure::Runtime(format!("design database {db}: {e}"));
-    let mut database = Database::open(db).map_err(failed)?;
-    let run = database.run(study).map_err(failed)?;
-    let mut kept = database.done(run).map_err(failed)?;
-    let todo: Vec<(usize, Variant)> = indexed(variants)
-        .into_iter()
-        .filter(|(_, v)| !kept.contains_key(&v.key()))
-        .collect();
+    let failed = |e: &dyn std::fmt::Display| Failure::Runtime(format!("design database {db}: {e}"));
+    let mut database = Database::open(db).map_err(|e| failed(&e))?;
+    let resumption = database.resume(study, variants).map_err(|e| failed(&e))?;
     say!(
-        "{db}: run {run}, {} of {} variants already there",
-        variants.len() - todo.len(),
+        "{db}: run {}, {} of {} variants already there",
+        resumption.run,
+        resumption.kept.len(),
         variants.len()
     );
     let stop = Arc::new(AtomicBool::new(false));
     let on_signal = Arc::clone(&stop);
     ctrlc::set_handler(move || on_signal.store(true, Ordering::SeqCst))
         .map_err(|e| Failure::Runtime(format!("cannot watch for SIGINT and SIGTERM: {e}")))?;
-    let database = Mutex::new(database);
-    let write_error = Mutex::new(None);
-    let ran = study
-        .run_all(&todo, how, &stop, |record| {
-            let mut database = database.lock().unwrap_or_else(|e| e.into_inner());
-            if let Err(e) = database.insert(run, record) {
-                write_error
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .get_or_insert(e);
-                stop.store(true, Ordering::SeqCst);
-            }
-        })
-        .map_err(|e| Failure::Runtime(e.to_string()))?;
-    if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
-        return Err(failed(e));
-    }
-    if ran.len() < todo.len() {
+    let resumed = match study.run_resumed(resumption, how, &stop, database) {
+        Ok(resumed) => resumed,
+        Err(StudyError::Database(e)) => return Err(failed(&e)),
+        Err(e) => return Err(Failure::Runtime(e.to_string())),
+    };
+    if !resumed.complete {
         return Err(Failure::Interrupted(format!(
             "stopped by a signal with {} of {} variants done, each kept in {db}; the same \
              command again runs the rest",
-            variants.len() - todo.len() + ran.len(),
+            resumed.records.len(),
             variants.len()
         )));
     }
-    for record in ran {
-        kept.insert(record.variant.key(), record);
-    }
-    Ok(indexed(variants)
-        .into_iter()
-        .filter_map(|(index, variant)| {
-            kept.remove(&variant.key())
-                .map(|record| Record { index, ..record })
-        })
-        .collect())
+    Ok(resumed.records)
 }
 
 /// The Poincaré section asked for, with its coordinate.

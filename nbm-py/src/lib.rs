@@ -22,6 +22,5 @@ fn _nbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<run::SimulationResult>()?;
     m.add_class::<study::Study>()?;
     m.add_function(wrap_pyfunction!(study::records_table, m)?)?;
-    m.add_function(wrap_pyfunction!(study::variant_key, m)?)?;
     Ok(())
 }

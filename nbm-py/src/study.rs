@@ -3,11 +3,12 @@
 //! the table.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
 
 use nbm_runtime::simulate::{Duration, MAX_SAMPLES_PER_REVOLUTION};
 use nbm_runtime::sweep::SweepError;
-use nbm_study::{grid, table, Cells, Database, Record, RunOptions, StudyOptions, Variant};
+use nbm_study::{
+    grid, table, Cells, Database, Record, Resumed, RunOptions, StudyError, StudyOptions, Variant,
+};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -18,6 +19,9 @@ use crate::model::Model;
 
 /// A variant as Python ships it: its index in the grid, its speed (rpm) and its overrides.
 type PlainVariant = (usize, f64, Vec<(String, f64)>);
+
+/// A record (as bytes) with its index in the grid.
+type IndexedRecord<'py> = (usize, Bound<'py, PyBytes>);
 
 /// Everything a worker needs to rebuild a study: the descriptor's text, the contact override,
 /// and how each variant runs (revolutions, steady, samples per revolution, rtol).
@@ -156,9 +160,11 @@ impl Study {
         Ok(encoded(py, &ran))
     }
 
-    /// Runs `variants` on `threads` threads (every core by default), keeping each record in the
-    /// design database at `db` as it finishes when one is given. Ctrl-C stops the sweep once
-    /// the variants under way are done (and kept), raising KeyboardInterrupt.
+    /// Runs the grid `variants` on `threads` threads (every core by default) and gives every
+    /// variant's record in grid order. With a design database at `db`, the variants it holds
+    /// for this study are taken from it, and each one run is kept in it as it finishes. Ctrl-C
+    /// stops the sweep once the variants under way are done (and kept), raising
+    /// KeyboardInterrupt.
     #[pyo3(signature = (variants, threads = None, db = None))]
     fn run_local<'py>(
         &self,
@@ -168,41 +174,38 @@ impl Study {
         db: Option<String>,
     ) -> PyResult<Vec<Bound<'py, PyBytes>>> {
         let variants: Vec<(usize, Variant)> = variants.into_iter().map(variant).collect();
-        let database = match &db {
+        let resumable = match &db {
             Some(path) => {
+                let grid: Vec<Variant> = variants.iter().map(|(_, v)| v.clone()).collect();
                 let mut database = Database::open(path).map_err(|e| database_error(path, e))?;
-                let run = database
-                    .run(&self.study)
+                let resumption = database
+                    .resume(&self.study, &grid)
                     .map_err(|e| database_error(path, e))?;
-                Some((Mutex::new(database), run))
+                Some((database, resumption))
             }
             None => None,
         };
-        let stop = AtomicBool::new(false);
-        let write_error = Mutex::new(None);
+        let (study, stop) = (&self.study, &AtomicBool::new(false));
         let how = RunOptions {
             threads,
             progress: false,
         };
         let mut interrupt = None;
-        let ran = py
+        let resumed = py
             .detach(|| {
                 std::thread::scope(|scope| {
-                    let sweep = scope.spawn(|| {
-                        guarded(|| {
-                            self.study.run_all(&variants, &how, &stop, |record| {
-                                let Some((database, run)) = &database else {
-                                    return;
-                                };
-                                let mut database =
-                                    database.lock().unwrap_or_else(|e| e.into_inner());
-                                if let Err(e) = database.insert(*run, record) {
-                                    let mut first =
-                                        write_error.lock().unwrap_or_else(|e| e.into_inner());
-                                    first.get_or_insert(e.to_string());
-                                    stop.store(true, Ordering::SeqCst);
-                                }
-                            })
+                    let sweep = scope.spawn(move || {
+                        guarded(|| match resumable {
+                            Some((database, resumption)) => {
+                                study.run_resumed(resumption, &how, stop, database)
+                            }
+                            None => study
+                                .run_all(&variants, &how, stop, |_| {})
+                                .map(|records| Resumed {
+                                    complete: records.len() == variants.len(),
+                                    records,
+                                })
+                                .map_err(StudyError::from),
                         })
                     });
                     // Signal handlers run on the main thread only: the calling thread watches for
@@ -222,33 +225,42 @@ impl Study {
                 })
             })?
             .map_err(|e| match e {
-                SweepError::NoThreads | SweepError::TooManyThreads { .. } => {
+                StudyError::Sweep(SweepError::NoThreads | SweepError::TooManyThreads { .. }) => {
                     PyValueError::new_err(format!("invalid value for threads: {e}"))
                 }
-                SweepError::Threads(_) => PyRuntimeError::new_err(e.to_string()),
+                StudyError::Sweep(SweepError::Threads(_)) => PyRuntimeError::new_err(e.to_string()),
+                StudyError::Database(e) => database_error(db.as_deref().unwrap_or_default(), e),
             })?;
-        if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
-            return Err(database_error(db.as_deref().unwrap_or_default(), e));
-        }
         if let Some(interrupt) = interrupt {
             return Err(interrupt);
         }
-        Ok(encoded(py, &ran))
+        Ok(encoded(py, &resumed.records))
     }
 
-    /// The records the design database at `db` already holds for this study, by variant key
-    /// (as bytes): what a rerun skips.
-    fn kept<'py>(&self, py: Python<'py>, db: &str) -> PyResult<Bound<'py, PyDict>> {
+    /// What the design database at `db` holds of this study for the grid `variants`: the
+    /// records it has, each with its index in the grid (bytes), and the variants left to run.
+    fn pending<'py>(
+        &self,
+        py: Python<'py>,
+        db: &str,
+        variants: Vec<PlainVariant>,
+    ) -> PyResult<(Vec<IndexedRecord<'py>>, Vec<PlainVariant>)> {
+        let grid: Vec<Variant> = variants.into_iter().map(|v| variant(v).1).collect();
         let mut database = Database::open(db).map_err(|e| database_error(db, e))?;
-        let run = database
-            .run(&self.study)
+        let resumption = database
+            .resume(&self.study, &grid)
             .map_err(|e| database_error(db, e))?;
-        let done = database.done(run).map_err(|e| database_error(db, e))?;
-        let dict = PyDict::new(py);
-        for (key, record) in done {
-            dict.set_item(key, PyBytes::new(py, &record.to_bytes()))?;
-        }
-        Ok(dict)
+        let kept = resumption
+            .kept
+            .iter()
+            .map(|record| (record.index, PyBytes::new(py, &record.to_bytes())))
+            .collect();
+        let todo = resumption
+            .todo
+            .iter()
+            .map(|(index, v)| plain(*index, v))
+            .collect();
+        Ok((kept, todo))
     }
 
     /// Keeps `records` (bytes, as `run` gives them) in the design database at `db`.
@@ -265,33 +277,11 @@ impl Study {
     }
 }
 
-/// The key of a variant in a design database (`rpm=600;branch.main.mass=0.35`).
+/// The table of `records` (bytes, as `Study.run` gives them), in their order: a dict of column
+/// name to a NumPy array (numbers, flags) or a list (text, `None` where a row has none).
 #[pyfunction]
-pub fn variant_key(plain: PlainVariant) -> String {
-    variant(plain).1.key()
-}
-
-/// The table of `records` (bytes, as `Study.run` gives them), re-indexed by `indices` (their
-/// places in the caller's grid): a dict of column name to a NumPy array (numbers, flags) or a
-/// list (text, `None` where a row has none).
-#[pyfunction]
-pub fn records_table<'py>(
-    py: Python<'py>,
-    records: Vec<Vec<u8>>,
-    indices: Vec<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
-    if indices.len() != records.len() {
-        return Err(PyValueError::new_err(format!(
-            "{} records for {} indices",
-            records.len(),
-            indices.len()
-        )));
-    }
-    let records: Vec<Record> = self::records(&records)?
-        .into_iter()
-        .zip(indices)
-        .map(|(record, index)| Record { index, ..record })
-        .collect();
+pub fn records_table<'py>(py: Python<'py>, records: Vec<Vec<u8>>) -> PyResult<Bound<'py, PyDict>> {
+    let records = self::records(&records)?;
     let dict = PyDict::new(py);
     for column in table(&records) {
         match column.cells {

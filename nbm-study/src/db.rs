@@ -12,6 +12,7 @@ use std::path::Path;
 
 use rusqlite::{params, Connection, OptionalExtension};
 
+use crate::grid::Variant;
 use crate::study::{DecodeError, Record, Study};
 use crate::VERSION;
 
@@ -105,6 +106,17 @@ pub const METRICS: [&str; 8] = [
     "held_on_cam",
 ];
 
+/// A study's variants against what a design database holds of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resumption {
+    /// The study's run.
+    pub run: RunId,
+    /// The records of the variants the run holds, each with its index in the grid asked about.
+    pub kept: Vec<Record>,
+    /// The variants left to run, each with its index in the grid.
+    pub todo: Vec<(usize, Variant)>,
+}
+
 /// An open design database.
 pub struct Database {
     connection: Connection,
@@ -180,6 +192,20 @@ impl Database {
             }
         }
         Ok(done)
+    }
+
+    /// What the database holds of `study` for `variants` (its grid), and what is left to run.
+    pub fn resume(&mut self, study: &Study, variants: &[Variant]) -> Result<Resumption, DbError> {
+        let run = self.run(study)?;
+        let mut done = self.done(run)?;
+        let (mut kept, mut todo) = (Vec::new(), Vec::new());
+        for (index, variant) in variants.iter().enumerate() {
+            match done.remove(&variant.key()) {
+                Some(record) => kept.push(Record { index, ..record }),
+                None => todo.push((index, variant.clone())),
+            }
+        }
+        Ok(Resumption { run, kept, todo })
     }
 
     /// Keeps `record` in `run`, committed before this returns. A variant already there is kept

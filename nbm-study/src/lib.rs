@@ -15,19 +15,11 @@
 //! let text = std::fs::read_to_string("examples/models/camshaft16.yaml")?;
 //! let study = Study::new(&text, None, StudyOptions::default())?;
 //! let variants = grid(&[600.0, 800.0], &[("branch.main.mass".into(), vec![0.3, 0.35])])?;
+//! // Run the variants the database does not hold yet, keeping each as it finishes.
 //! let mut db = Database::open("study.sqlite")?;
-//! let run = db.run(&study)?;
-//! let done = db.done(run)?;
-//! let todo: Vec<_> = variants
-//!     .iter()
-//!     .enumerate()
-//!     .filter(|(_, v)| !done.contains_key(&v.key()))
-//!     .map(|(i, v)| (i, v.clone()))
-//!     .collect();
-//! let db = std::sync::Mutex::new(db);
-//! study.run_all(&todo, &Default::default(), &AtomicBool::new(false), |record| {
-//!     db.lock().unwrap().insert(run, record).expect("kept");
-//! })?;
+//! let resumption = db.resume(&study, &variants)?;
+//! let resumed = study.run_resumed(resumption, &Default::default(), &AtomicBool::new(false), db)?;
+//! assert!(resumed.complete && resumed.records.len() == variants.len());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -36,9 +28,11 @@ mod grid;
 mod study;
 mod table;
 
-pub use db::{Database, DbError, Query, QueryRow, RunId, METRICS};
+pub use db::{Database, DbError, Query, QueryRow, Resumption, RunId, METRICS};
 pub use grid::{grid, GridError, Variant, MAX_VARIANTS};
-pub use study::{as_sweep, DecodeError, Outcome, Record, RunOptions, Study, StudyOptions};
+pub use study::{
+    as_sweep, DecodeError, Outcome, Record, Resumed, RunOptions, Study, StudyError, StudyOptions,
+};
 pub use table::{table, Cells, Column};
 
 /// The version of nbm that ran a study, recorded with its results.

@@ -1,6 +1,7 @@
 //! A study: one descriptor, how each variant runs, and the records its variants give.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
 
 use nbm_core::yaml::with_param;
 use nbm_runtime::simulate::Duration;
@@ -10,6 +11,7 @@ use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use crate::db::{Database, DbError, Resumption};
 use crate::grid::Variant;
 
 /// How every variant of a study runs: what makes its results, so part of a run's identity in a
@@ -88,6 +90,24 @@ impl Record {
     pub fn metrics(&self) -> Option<VariantMetrics> {
         self.outcome.as_ref().ok().map(VariantResult::metrics)
     }
+}
+
+/// Why a study run into a design database stopped short of its variants.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    #[error(transparent)]
+    Sweep(#[from] SweepError),
+    /// A record could not be kept; the study stopped there.
+    #[error("{0}")]
+    Database(#[from] DbError),
+}
+
+/// What a resumed study gave: every variant's record that exists, in grid order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resumed {
+    pub records: Vec<Record>,
+    /// Whether every variant has its record: false when the study was stopped.
+    pub complete: bool,
 }
 
 /// `records` as the rows of a sweep over `parameter` (`rpm` for a sweep over speed, else the
@@ -222,6 +242,37 @@ impl Study {
             Some(record)
         })?;
         Ok(records.into_iter().flatten().collect())
+    }
+
+    /// Runs what `resumption` left to run, keeping each record in `database` as it finishes
+    /// (a record that cannot be kept stops the study with that error), and gives the records
+    /// kept before and made now in grid order. Once `stop` is set no more variants start.
+    pub fn run_resumed(
+        &self,
+        resumption: Resumption,
+        how: &RunOptions,
+        stop: &AtomicBool,
+        database: Database,
+    ) -> Result<Resumed, StudyError> {
+        let Resumption { run, kept, todo } = resumption;
+        let database = Mutex::new(database);
+        let write_error = Mutex::new(None);
+        let ran = self.run_all(&todo, how, stop, |record| {
+            let mut database = database.lock().unwrap_or_else(|e| e.into_inner());
+            if let Err(e) = database.insert(run, record) {
+                let mut first = write_error.lock().unwrap_or_else(|e| e.into_inner());
+                first.get_or_insert(e);
+                stop.store(true, Ordering::SeqCst);
+            }
+        })?;
+        if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            return Err(e.into());
+        }
+        let complete = ran.len() == todo.len();
+        let mut records = kept;
+        records.extend(ran);
+        records.sort_by_key(|record| record.index);
+        Ok(Resumed { records, complete })
     }
 
     fn sweep_options(&self, how: RunOptions) -> SweepOptions {

@@ -144,34 +144,27 @@ fn a_study_stopped_midway_resumes_with_every_variant_once() {
     assert_eq!(first.len(), 2);
     drop(db);
 
-    // Reopened, the database has those two; the rerun runs the other four only.
+    // Reopened, the database has those two; the rerun runs the other four only and gives
+    // every record in grid order, as a run never stopped does.
     let mut db = Database::open(&path).unwrap();
-    assert_eq!(db.run(&study).unwrap(), run);
-    let done = db.done(run).unwrap();
-    assert_eq!(done.len(), 2);
-    let todo: Vec<_> = all
-        .iter()
-        .filter(|(_, v)| !done.contains_key(&v.key()))
-        .cloned()
-        .collect();
-    assert_eq!(todo.len(), 4);
-    let db = Mutex::new(db);
-    let second = study
-        .run_all(&todo, &one, &AtomicBool::new(false), |record| {
-            db.lock().unwrap().insert(run, record).unwrap();
-        })
+    let grid_variants: Vec<_> = all.iter().map(|(_, v)| v.clone()).collect();
+    let resumption = db.resume(&study, &grid_variants).unwrap();
+    assert_eq!(resumption.run, run);
+    assert_eq!(resumption.kept.len(), 2);
+    assert_eq!(resumption.todo.len(), 4);
+    let resumed = study
+        .run_resumed(resumption, &one, &AtomicBool::new(false), db)
         .unwrap();
-    // A record inserted twice stays once.
-    db.lock().unwrap().insert(run, &second[0]).unwrap();
-    let db = db.into_inner().unwrap();
-    let done = db.done(run).unwrap();
-    assert_eq!(done.len(), 6);
-    let mut resumed: Vec<Record> = all.iter().map(|(_, v)| done[&v.key()].clone()).collect();
-    resumed.sort_by_key(|r| r.index);
+    assert!(resumed.complete);
     let whole = study
         .run_all(&all, &one, &AtomicBool::new(false), |_| {})
         .unwrap();
-    assert_eq!(bytes(&resumed), bytes(&whole));
+    assert_eq!(bytes(&resumed.records), bytes(&whole));
+    // A record inserted twice stays once.
+    let mut db = Database::open(&path).unwrap();
+    db.insert(run, &whole[5]).unwrap();
+    assert_eq!(db.done(run).unwrap().len(), 6);
+    assert!(db.resume(&study, &grid_variants).unwrap().todo.is_empty());
 
     // Another study (other options) is another run.
     let other = Study::new(
@@ -183,7 +176,6 @@ fn a_study_stopped_midway_resumes_with_every_variant_once() {
         },
     )
     .unwrap();
-    let mut db = db;
     assert_ne!(db.run(&other).unwrap(), run);
 
     // The best variants: the smallest peak with a contact force of at least 50 N.

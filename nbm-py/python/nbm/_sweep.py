@@ -68,10 +68,10 @@ def sweep(
     study = _nbm.Study(model, float(revs), bool(steady), int(samples_per_rev), float(rtol), contact)
     variants: List[Variant] = study.grid([float(r) for r in rpm], grid_params)
     if client is None:
-        records = _local(study, variants, threads, db)
+        records = study.run_local(variants, threads, db)
     else:
         records = _on_dask(study, variants, client, db, chunk_size)
-    columns: Dict[str, Any] = _nbm.records_table(records, list(range(len(variants))))
+    columns: Dict[str, Any] = _nbm.records_table(records)
     _, contact_law, _, _, _, _ = study.spec
     n = len(variants)
     columns["revs"] = [math.nan if steady else float(revs)] * n
@@ -88,18 +88,10 @@ def sweep(
     return pandas.DataFrame(columns)
 
 
-def _local(study, variants: List[Variant], threads, db) -> List[bytes]:
-    kept = study.kept(db) if db is not None else {}
-    todo = [v for v in variants if _nbm.variant_key(v) not in kept]
-    ran = study.run_local(todo, threads, db)
-    return _in_grid_order(variants, kept, todo, ran)
-
-
 def _on_dask(study, variants: List[Variant], client, db, chunk_size) -> List[bytes]:
     from dask.distributed import as_completed
 
-    kept = study.kept(db) if db is not None else {}
-    todo = [v for v in variants if _nbm.variant_key(v) not in kept]
+    kept, todo = study.pending(db, variants) if db is not None else ([], variants)
     if chunk_size is None:
         workers = max(1, len(client.scheduler_info().get("workers", {})))
         chunk_size = max(1, math.ceil(len(todo) / (4 * workers)))
@@ -110,21 +102,16 @@ def _on_dask(study, variants: List[Variant], client, db, chunk_size) -> List[byt
     # pure=False: a chunk is always run, never taken from another sweep's results.
     futures = [client.submit(_run_chunk, spec, chunk, pure=False) for chunk in chunks]
     chunk_of = {future.key: chunk for future, chunk in zip(futures, chunks)}
-    ran: Dict[int, bytes] = {}
+    by_index: Dict[int, bytes] = dict(kept)
     for future in as_completed(futures):
         records = future.result()
         if db is not None:
             study.keep(db, records)
         for (index, _, _), record in zip(chunk_of[future.key], records):
-            ran[index] = record
-    return _in_grid_order(variants, kept, todo, [ran[v[0]] for v in todo])
+            by_index[index] = record
+    return [by_index[index] for index, _, _ in variants]
 
 
 def _run_chunk(spec, chunk: List[Variant]) -> List[bytes]:
     """A worker's task: rebuild the study from plain data and run its chunk."""
     return _nbm.Study.from_spec(spec).run(chunk)
-
-
-def _in_grid_order(variants, kept, todo, ran) -> List[bytes]:
-    by_index = {v[0]: record for v, record in zip(todo, ran)}
-    return [by_index[v[0]] if v[0] in by_index else kept[_nbm.variant_key(v)] for v in variants]
