@@ -1,0 +1,4 @@
+//! faults cases (being written)
+
+#[allow(unused_imports)]
+use crate::harness::*;

@@ -1,0 +1,4 @@
+//! load cases (being written)
+
+#[allow(unused_imports)]
+use crate::harness::*;

@@ -1,0 +1,4 @@
+//! runs cases (being written)
+
+#[allow(unused_imports)]
+use crate::harness::*;
