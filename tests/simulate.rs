@@ -531,6 +531,48 @@ fn a_steady_state_repeats_when_run_on() {
     assert!(summary.branches.iter().all(|b| b.contact_loss.is_none()));
 }
 
+/// A run written out as it goes: a revolution at a time, its new rows taken and the rest
+/// forgotten. It ends as the run that keeps everything, with the same rows, summary and
+/// finish, while it never holds more than three revolutions of samples.
+#[test]
+fn a_run_that_forgets_what_it_wrote_gives_the_same_rows_and_summary() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let options = SimulationOptions {
+        duration: Duration::SteadyState {
+            tolerance: 1e-4,
+            max_revolutions: 40,
+        },
+        samples_per_revolution: 72,
+        ..Default::default()
+    };
+    let start = rigid_rotation(&model, 300.0 * TAU / 60.0);
+    let dopri5 = || Dopri5::new(Dyn(model.dof()), dopri(1e-7)).unwrap();
+    let mut whole = Simulation::new(&model, dopri5(), start.clone(), options).unwrap();
+    let finish = whole.run().unwrap();
+
+    let mut streamed = Simulation::new(&model, dopri5(), start, options).unwrap();
+    let mut rows = Vec::new();
+    let mut most_kept = 0;
+    let streamed_finish = loop {
+        let finish = streamed.run_revolutions(1).unwrap();
+        rows.extend(streamed.states_table_from(rows.len()).rows);
+        streamed.forget_samples_before(rows.len());
+        most_kept = most_kept.max(streamed.samples().len());
+        if let Some(finish) = finish {
+            break finish;
+        }
+    };
+    assert!(
+        matches!(finish, Finish::Steady { revolutions, .. } if revolutions > 4),
+        "{finish:?}"
+    );
+    assert_eq!(streamed_finish, finish);
+    assert_eq!(rows, whole.states_table().rows);
+    assert_eq!(streamed.sample_count(), whole.samples().len());
+    assert_eq!(streamed.summary(), whole.summary());
+    assert!(most_kept <= 3 * 72, "kept {most_kept} samples");
+}
+
 /// One branch whose follower is held by a weak closing spring: at speed it leaves the cam where
 /// the cam decelerates it more than the spring can hold.
 const WEAK_SPRING: &str = include_str!("../examples/models/weak_spring.yaml");

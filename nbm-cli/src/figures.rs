@@ -8,12 +8,12 @@ use nbm_runtime::integrate::Integrator;
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
     bifurcation_figure, branch_figure, branches_figure, frequencies_figure, resonance_figure,
-    PlotError,
 };
 use nbm_runtime::simulate::{NamedCoordinate, Simulation};
 use nbm_runtime::sweep::Sweep;
 use nbm_runtime::DynamicModel;
 
+use crate::files::{publish, Folder};
 use crate::Failure;
 
 /// Branches compared in `branches.svg`.
@@ -22,12 +22,8 @@ const COMPARED: usize = 3;
 const ANGLES: usize = 72;
 const FREQUENCIES: usize = 6;
 
-fn failed(path: &Path, error: PlotError) -> Failure {
-    Failure::Runtime(format!("cannot write {}: {error}", path.display()))
-}
-
 pub fn resonance<E>(sweep: &Sweep<E>, path: &Path) -> Result<(), Failure> {
-    resonance_figure(sweep, path).map_err(|e| failed(path, e))
+    publish(path, |part| resonance_figure(sweep, part))
 }
 
 pub fn bifurcation<E>(
@@ -35,7 +31,7 @@ pub fn bifurcation<E>(
     coordinate: &NamedCoordinate,
     path: &Path,
 ) -> Result<(), Failure> {
-    bifurcation_figure(sweep, coordinate, path).map_err(|e| failed(path, e))
+    publish(path, |part| bifurcation_figure(sweep, coordinate, part))
 }
 
 /// `branch<j>.svg` for every branch, `branches.svg` comparing the (up to) three branches with
@@ -45,23 +41,26 @@ pub fn simulation<I: Integrator<Dyn>>(
     simulation: &Simulation<'_, Dyn, DynamicModel, I>,
     model: &DynamicModel,
     speed: f64,
-    out: &Path,
+    out: &Folder,
 ) -> Result<Vec<PathBuf>, Failure> {
     let mut written = Vec::new();
     let branches = model.layout().branch_count();
     for branch in 1..=branches {
         let path = out.join(format!("branch{branch}.svg"));
-        branch_figure(simulation, branch, &path).map_err(|e| failed(&path, e))?;
+        publish(&path, |part| branch_figure(simulation, branch, part))?;
         written.push(path);
     }
     let path = out.join("branches.svg");
-    branches_figure(simulation, &compared(simulation, branches), &path)
-        .map_err(|e| failed(&path, e))?;
+    publish(&path, |part| {
+        branches_figure(simulation, &compared(simulation, branches), part)
+    })?;
     written.push(path);
     let path = out.join("frequencies.svg");
     let frequencies = modes_over_revolution(model, speed, ANGLES)
         .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", path.display())))?;
-    frequencies_figure(&frequencies, FREQUENCIES, &path).map_err(|e| failed(&path, e))?;
+    publish(&path, |part| {
+        frequencies_figure(&frequencies, FREQUENCIES, part)
+    })?;
     written.push(path);
     Ok(written)
 }

@@ -1,17 +1,16 @@
 //! `nbm simulate`: a run from the rigid rotation, written as CSV, summarized on stdout.
 
-use std::fs::{self, File};
-use std::io::BufWriter;
-use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use nbm_runtime::integrate::{self, Integrator, Method, MethodError, Stepping};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
     degrees_in_revolution, rigid_rotation, Crossing, Duration, EventSource, Finish, Simulation,
-    SimulationOptions, MAX_SAMPLES_PER_REVOLUTION,
+    SimulationError, SimulationOptions, MAX_SAMPLES_PER_REVOLUTION,
 };
 use nbm_runtime::{ContactLaw, DynamicModel, System};
 
+use crate::files::{stop_flag, Folder, PartFile};
 use crate::output::say;
 use crate::{figures, model, values, Failure};
 
@@ -35,7 +34,7 @@ pub struct Args {
     #[arg(long, value_name = "R", value_parser = values::positive, allow_negative_numbers = true)]
     rpm: f64,
     /// Revolutions, fractions allowed
-    #[arg(long, value_name = "K", default_value_t = 1.0, value_parser = values::positive,
+    #[arg(long, value_name = "K", default_value_t = 1.0, value_parser = values::revolutions,
           allow_negative_numbers = true, conflicts_with = "steady")]
     revs: f64,
     /// Runs to a steady state instead
@@ -118,13 +117,12 @@ fn describe(method: &Method) -> String {
 pub fn run(args: Args) -> Result<(), Failure> {
     let request = request(args)?;
     let model = model::load(&request.model_path, request.contact)?.at_rpm(request.rpm);
-    fs::create_dir_all(&request.out)
-        .map_err(|e| format!("cannot create the output folder {}: {e}", request.out))?;
     let integrator = request
         .method
         .integrator(model.dim())
         .map_err(|e| e.to_string())?;
-    simulate(&model, integrator, &request)
+    let folder = Folder::lock(&request.out)?;
+    simulate(&model, integrator, &request, &folder)
 }
 
 /// The checks that span several options.
@@ -160,6 +158,7 @@ fn simulate<I: Integrator<Dyn>>(
     model: &DynamicModel,
     integrator: I,
     request: &Request,
+    folder: &Folder,
 ) -> Result<(), Failure> {
     let speed = model::rad_per_s(request.rpm);
     let options = SimulationOptions {
@@ -170,9 +169,9 @@ fn simulate<I: Integrator<Dyn>>(
     let start = rigid_rotation(model, speed);
     let mut simulation =
         Simulation::new(model, integrator, start, options).map_err(|e| e.to_string())?;
-    let outcome = simulation.run();
-    // What was computed is written whether or not the run got to its end.
-    let written = write_csv(&simulation, &request.out);
+    let mut csv = Csv::create(folder)?;
+    // What was computed is written whether or not the run gets to its end.
+    let outcome = run_written(&mut simulation, &mut csv, stop_flag()?)?;
 
     say!(
         "{}: {} coordinates, {} cams; from the rigid rotation at {} rpm; {}",
@@ -189,23 +188,23 @@ fn simulate<I: Integrator<Dyn>>(
         stats.factorizations
     );
     match outcome {
-        Ok(Finish::Completed { revolutions }) => say!("ran {revolutions} revolutions"),
-        Ok(Finish::Steady {
+        Ok(Some(Finish::Completed { revolutions })) => say!("ran {revolutions} revolutions"),
+        Ok(Some(Finish::Steady {
             revolutions,
             deviation,
-        }) => say!(
+        })) => say!(
             "steady after {revolutions} revolutions (last two differ by {deviation:.2e} of their range)"
         ),
-        Ok(Finish::NotSteady {
+        Ok(Some(Finish::NotSteady {
             revolutions,
             deviation,
             coordinate,
-        }) => say!(
+        })) => say!(
             "NOT steady after {revolutions} revolutions: {} still differs by {deviation:.2e} of its range",
             model.coordinates()[coordinate]
         ),
-        Ok(Finish::Stopped { t, .. }) => say!("stopped by an event at t = {t} s"),
-        Err(_) => {}
+        Ok(Some(Finish::Stopped { t, .. })) => say!("stopped by an event at t = {t} s"),
+        Ok(None) | Err(_) => {}
     }
     let summary = simulation.summary();
     say!("{summary}");
@@ -241,17 +240,25 @@ fn simulate<I: Integrator<Dyn>>(
             .collect();
         say!("followers leave their cams: {}", losses.join(", "));
     }
-    let rows = simulation.samples().len();
-    written.map_err(Failure::Runtime)?;
-    let out = Path::new(&request.out);
+    let rows = simulation.sample_count();
+    let (states, perturbations) = csv.finish()?;
     say!(
         "wrote {rows} samples to {} and {}",
-        out.join("states.csv").display(),
-        out.join("perturbations.csv").display()
+        states.display(),
+        perturbations.display()
     );
-    outcome.map_err(|e| Failure::Runtime(format!("the simulation failed: {e}")))?;
+    let outcome = outcome.map_err(|e| Failure::Runtime(format!("the simulation failed: {e}")))?;
+    if outcome.is_none() {
+        let state = simulation.state();
+        return Err(Failure::Interrupted(format!(
+            "stopped by a signal at t = {} s, {:.3} revolutions in: the files hold every sample \
+             up to there",
+            state.t,
+            (state.q[0] - simulation.start_angle()) / std::f64::consts::TAU
+        )));
+    }
     if request.plot {
-        let figures = figures::simulation(&simulation, model, speed, out)?;
+        let figures = figures::simulation(&simulation, model, speed, folder)?;
         for path in figures {
             say!("wrote {}", path.display());
         }
@@ -259,20 +266,69 @@ fn simulate<I: Integrator<Dyn>>(
     Ok(())
 }
 
-fn write_csv<I: Integrator<Dyn>>(
-    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
-    out: &str,
-) -> Result<(), String> {
-    let create = |name: &str| {
-        let path = Path::new(out).join(name);
-        File::create(&path)
-            .map(BufWriter::new)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
-    };
-    simulation
-        .write_states_csv(create("states.csv")?)
-        .map_err(|e| format!("cannot write states.csv: {e}"))?;
-    simulation
-        .write_perturbations_csv(create("perturbations.csv")?)
-        .map_err(|e| format!("cannot write perturbations.csv: {e}"))
+/// Runs `simulation` a revolution at a time, appending each revolution's samples to the CSVs
+/// and then letting them go, so that memory stays flat and a killed run leaves every whole
+/// revolution on disk. `Ok(None)`: SIGINT or SIGTERM stopped the run at a revolution's end.
+fn run_written<I: Integrator<Dyn>>(
+    simulation: &mut Simulation<'_, Dyn, DynamicModel, I>,
+    csv: &mut Csv,
+    stop: &AtomicBool,
+) -> Result<Result<Option<Finish>, SimulationError>, Failure> {
+    loop {
+        let outcome = simulation.run_revolutions(1);
+        csv.append(simulation)?;
+        simulation.forget_samples_before(csv.rows);
+        match outcome {
+            Ok(None) if !stop.load(Ordering::SeqCst) => {}
+            Ok(None) => return Ok(Ok(None)),
+            Ok(Some(finish)) => return Ok(Ok(Some(finish))),
+            Err(error) => return Ok(Err(error)),
+        }
+    }
+}
+
+/// states.csv and perturbations.csv, written as the run goes.
+struct Csv {
+    states: PartFile,
+    perturbations: PartFile,
+    /// The samples written so far.
+    rows: usize,
+}
+
+impl Csv {
+    fn create(folder: &Folder) -> Result<Self, Failure> {
+        Ok(Csv {
+            states: PartFile::create(folder.join("states.csv"))?,
+            perturbations: PartFile::create(folder.join("perturbations.csv"))?,
+            rows: 0,
+        })
+    }
+
+    /// The samples taken since the last call (the header first).
+    fn append<I: Integrator<Dyn>>(
+        &mut self,
+        simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    ) -> Result<(), Failure> {
+        let first = self.rows == 0;
+        for (file, table) in [
+            (&mut self.states, simulation.states_table_from(self.rows)),
+            (
+                &mut self.perturbations,
+                simulation.perturbations_table_from(self.rows),
+            ),
+        ] {
+            file.append(|out| {
+                if first {
+                    table.write_header(&mut *out)?;
+                }
+                table.write_rows(out)
+            })?;
+        }
+        self.rows = simulation.sample_count();
+        Ok(())
+    }
+
+    fn finish(self) -> Result<(std::path::PathBuf, std::path::PathBuf), Failure> {
+        Ok((self.states.finish()?, self.perturbations.finish()?))
+    }
 }

@@ -2,7 +2,7 @@
 
 use nbm_runtime::analysis::{floquet, modulus, AnalysisError, FloquetOptions, Stability};
 use nbm_runtime::nalgebra::Complex;
-use nbm_runtime::simulate::degrees_in_revolution;
+use nbm_runtime::simulate::{degrees_in_revolution, MAX_REVOLUTIONS};
 
 use nbm_runtime::ContactLaw;
 
@@ -41,7 +41,7 @@ pub struct Args {
           default_value = exponent(FloquetOptions::default().steady_tolerance))]
     steady_tolerance: f64,
     /// Revolutions at most on the way to the steady motion
-    #[arg(long = "max-revs", value_name = "K", value_parser = values::at_least(2),
+    #[arg(long = "max-revs", value_name = "K", value_parser = values::count_in(2, MAX_REVOLUTIONS),
           allow_negative_numbers = true,
           default_value_t = FloquetOptions::default().max_revolutions)]
     max_revolutions: usize,

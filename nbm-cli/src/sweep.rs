@@ -2,19 +2,19 @@
 //! CSV, the resonance curve as SVG, over speeds where each follower leaves its cam, and with
 //! `--poincare` a Poincaré section of every variant and its bifurcation diagram.
 
-use std::fs::{self, File};
-use std::io::BufWriter;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::Mutex;
 
-use nbm_runtime::simulate::{coordinates_of, Duration, NamedCoordinate};
+use nbm_runtime::simulate::{coordinates_of, Duration, NamedCoordinate, MAX_REVOLUTIONS};
 use nbm_runtime::sweep::{PoincareSection, Sweep, SweepRow};
 use nbm_runtime::{ContactLaw, DynamicModel};
 use nbm_study::{
     as_sweep, grid, Database, Record, RunOptions, Study, StudyError, StudyOptions, Variant,
 };
 
+use crate::files::{publish_with, stop_flag, Folder, PartFile};
 use crate::output::say;
 use crate::{figures, model, values, Failure};
 
@@ -53,7 +53,7 @@ pub struct Args {
           allow_hyphen_values = true)]
     param: Option<Parameter>,
     /// Revolutions at each speed, fractions allowed
-    #[arg(long, value_name = "K", default_value_t = 5.0, value_parser = values::positive,
+    #[arg(long, value_name = "K", default_value_t = 5.0, value_parser = values::revolutions,
           allow_negative_numbers = true, conflicts_with = "steady")]
     revs: f64,
     /// Runs each speed to a steady state instead
@@ -67,7 +67,7 @@ pub struct Args {
     poincare: Option<String>,
     /// Revolutions kept for --poincare, one point each
     #[arg(long, value_name = "K", default_value_t = PoincareSection::DEFAULT_REVOLUTIONS,
-          value_parser = values::at_least(1), allow_negative_numbers = true,
+          value_parser = values::count_in(1, MAX_REVOLUTIONS), allow_negative_numbers = true,
           requires = "poincare")]
     keep_revs: usize,
     /// Threads, at most 4 a core [default: one per core]
@@ -136,7 +136,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         (None, _) => ("rpm".to_string(), Vec::new()),
     };
     let variants = grid(&rpms, &params).map_err(|e| Failure::Usage(e.to_string()))?;
-    fs::create_dir_all(&out).map_err(|e| format!("cannot create the output folder {out}: {e}"))?;
+    let folder = Folder::lock(&out)?;
     let mut how_long = match duration {
         Duration::Revolutions(1.0) => "1 revolution each".to_string(),
         Duration::Revolutions(k) => format!("{k} revolutions each"),
@@ -172,17 +172,33 @@ pub fn run(args: Args) -> Result<(), Failure> {
             rpms[rpms.len() - 1],
         ),
     }
+    let stop = stop_flag()?;
+    let finished = Finished::create(&folder, &parameter, model.layout().branch_count())?;
     let records = match &db {
-        Some(db) => run_into(&study, &variants, &how, db)?,
+        Some(db) => run_into(&study, &variants, &how, db, stop, &finished)?,
         None => study
-            .run_all(&indexed(&variants), &how, &AtomicBool::new(false), |_| {})
+            .run_all(&indexed(&variants), &how, stop, |record| {
+                finished.add(record, stop)
+            })
             .map_err(|e| Failure::Runtime(e.to_string()))?,
     };
+    finished.check()?;
     let sweep = as_sweep(&parameter, &records);
 
-    let csv = Path::new(&out).join("sweep.csv");
-    let svg = Path::new(&out).join("resonance.svg");
+    let csv = folder.join("sweep.csv");
+    let svg = folder.join("resonance.svg");
     write_table(&sweep, &csv)?;
+    if records.len() < variants.len() {
+        let kept = db.map_or_else(String::new, |db| {
+            format!(", each also kept in {db}: the same command again runs the rest")
+        });
+        return Err(Failure::Interrupted(format!(
+            "stopped by a signal with {} of {} variants done: {} holds them{kept}",
+            records.len(),
+            variants.len(),
+            csv.display()
+        )));
+    }
     if sweep.rows.iter().all(|row| row.result.is_err()) {
         // Nothing to draw: the failures are what to report.
         return all_rows_ran(&sweep, &csv);
@@ -203,7 +219,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     if let Some(db) = db {
         written.push(PathBuf::from(db));
     }
-    write_section_and_notes(&sweep, section.as_ref(), &out, written)?;
+    write_section_and_notes(&sweep, section.as_ref(), &folder, written)?;
     all_rows_ran(&sweep, &csv)
 }
 
@@ -212,14 +228,67 @@ fn indexed(variants: &[Variant]) -> Vec<(usize, Variant)> {
     variants.iter().cloned().enumerate().collect()
 }
 
+/// The rows of the variants as they finish, in DIR/sweep.csv.part: what a sweep killed outright
+/// leaves (one stopped by a signal writes sweep.csv of what it did).
+struct Finished {
+    file: Mutex<PartFile>,
+    /// The sweep's shape (no rows), which formats each row.
+    table: Sweep<String>,
+    branches: Vec<usize>,
+    /// The first failed write, which stops the sweep.
+    failure: Mutex<Option<Failure>>,
+}
+
+impl Finished {
+    fn create(folder: &Folder, parameter: &str, branches: usize) -> Result<Self, Failure> {
+        let table = as_sweep(parameter, &[]);
+        let branches: Vec<usize> = (1..=branches).collect();
+        let mut file = PartFile::create(folder.join("sweep.csv"))?;
+        file.append(|out| writeln!(out, "{}", table.csv_header(&branches)))?;
+        Ok(Finished {
+            file: Mutex::new(file),
+            table,
+            branches,
+            failure: Mutex::new(None),
+        })
+    }
+
+    /// Appends the row of `record`; a failure to write stops the sweep (`stop`).
+    fn add(&self, record: &Record, stop: &AtomicBool) {
+        let row = as_sweep(&self.table.parameter, std::slice::from_ref(record));
+        let line = self.table.csv_line(&row.rows[0], &self.branches);
+        let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        if let Err(failure) = file.append(|out| writeln!(out, "{line}")) {
+            let mut first = self.failure.lock().unwrap_or_else(|e| e.into_inner());
+            first.get_or_insert(failure);
+            stop.store(true, Ordering::SeqCst);
+        }
+    }
+
+    /// The first failed write, if any.
+    fn check(&self) -> Result<(), Failure> {
+        match self
+            .failure
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+        {
+            Some(failure) => Err(failure),
+            None => Ok(()),
+        }
+    }
+}
+
 /// Runs the variants the design database at `db` does not hold yet, keeping each as it
 /// finishes, and gives every variant's record from the run and the database. SIGINT or SIGTERM
-/// stops the sweep once the variants under way are done and kept: a rerun finishes it.
+/// (`stop`) stops the sweep once the variants under way are done and kept: a rerun finishes it.
 fn run_into(
     study: &Study,
     variants: &[Variant],
     how: &RunOptions,
     db: &str,
+    stop: &AtomicBool,
+    finished: &Finished,
 ) -> Result<Vec<Record>, Failure> {
     let failed = |e: &dyn std::fmt::Display| Failure::Runtime(format!("design database {db}: {e}"));
     let mut database = Database::open(db).map_err(|e| failed(&e))?;
@@ -230,24 +299,12 @@ fn run_into(
         resumption.kept.len(),
         variants.len()
     );
-    let stop = Arc::new(AtomicBool::new(false));
-    let on_signal = Arc::clone(&stop);
-    ctrlc::set_handler(move || on_signal.store(true, Ordering::SeqCst))
-        .map_err(|e| Failure::Runtime(format!("cannot watch for SIGINT and SIGTERM: {e}")))?;
-    let resumed = match study.run_resumed(resumption, how, &stop, database) {
-        Ok(resumed) => resumed,
-        Err(StudyError::Database(e)) => return Err(failed(&e)),
-        Err(e) => return Err(Failure::Runtime(e.to_string())),
-    };
-    if !resumed.complete {
-        return Err(Failure::Interrupted(format!(
-            "stopped by a signal with {} of {} variants done, each kept in {db}; the same \
-             command again runs the rest",
-            resumed.records.len(),
-            variants.len()
-        )));
+    let done = |record: &Record| finished.add(record, stop);
+    match study.run_resumed(resumption, how, stop, database, done) {
+        Ok(resumed) => Ok(resumed.records),
+        Err(StudyError::Database(e)) => Err(failed(&e)),
+        Err(e) => Err(Failure::Runtime(e.to_string())),
     }
-    Ok(resumed.records)
 }
 
 /// The Poincaré section asked for, with its coordinate.
@@ -293,16 +350,15 @@ fn section(
 fn write_section_and_notes<E>(
     sweep: &Sweep<E>,
     section: Option<&Section>,
-    out: &str,
+    folder: &Folder,
     mut written: Vec<PathBuf>,
 ) -> Result<(), Failure> {
     if let Some(section) = section {
-        let csv = Path::new(out).join("poincare.csv");
-        File::create(&csv)
-            .map(BufWriter::new)
-            .and_then(|file| sweep.write_poincare_csv(&section.coordinate.name, file))
-            .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", csv.display())))?;
-        let svg = Path::new(out).join("bifurcation.svg");
+        let csv = folder.join("poincare.csv");
+        publish_with(&csv, |out| {
+            sweep.write_poincare_csv(&section.coordinate.name, out)
+        })?;
+        let svg = folder.join("bifurcation.svg");
         figures::bifurcation(sweep, &section.coordinate, &svg)?;
         written.extend([csv, svg]);
     }
@@ -338,10 +394,7 @@ fn contact_note<E>(sweep: &Sweep<E>) -> Option<String> {
 
 /// Writes the CSV and prints the short table, a row per variant.
 fn write_table<E: std::fmt::Display>(sweep: &Sweep<E>, csv: &Path) -> Result<(), Failure> {
-    File::create(csv)
-        .map(BufWriter::new)
-        .and_then(|file| sweep.write_csv(file))
-        .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", csv.display())))?;
+    publish_with(csv, |out| sweep.write_csv(out))?;
     say!(
         "{:>10}  {:<10}  {:>12}  {:>22}  {:>22}",
         sweep.parameter,

@@ -25,6 +25,14 @@ pub fn non_negative(text: &str) -> Result<f64, String> {
         .ok_or_else(|| "must be non-negative and finite".to_string())
 }
 
+/// A number of revolutions: positive, fractions allowed, at most the runtime's cap.
+pub fn revolutions(text: &str) -> Result<f64, String> {
+    use nbm_runtime::simulate::MAX_REVOLUTIONS;
+    Some(positive(text)?)
+        .filter(|&k| k <= MAX_REVOLUTIONS as f64)
+        .ok_or_else(|| format!("must be at most {MAX_REVOLUTIONS}"))
+}
+
 /// A tolerance relative to a range: above 0, below 1.
 pub fn fraction(text: &str) -> Result<f64, String> {
     Some(number(text)?)

@@ -197,7 +197,7 @@ impl Study {
                     let sweep = scope.spawn(move || {
                         guarded(|| match resumable {
                             Some((database, resumption)) => {
-                                study.run_resumed(resumption, &how, stop, database)
+                                study.run_resumed(resumption, &how, stop, database, |_| {})
                             }
                             None => study
                                 .run_all(&variants, &how, stop, |_| {})

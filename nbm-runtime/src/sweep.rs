@@ -577,6 +577,16 @@ impl<E> Sweep<E> {
         E: fmt::Display,
     {
         let branches = self.branches();
+        writeln!(out, "{}", self.csv_header(&branches))?;
+        for row in &self.rows {
+            writeln!(out, "{}", self.csv_line(row, &branches))?;
+        }
+        out.flush()
+    }
+
+    /// The header line of [`Sweep::write_csv`] for the branches `branches`: the start of a
+    /// table written a row at a time, as the variants finish.
+    pub fn csv_header(&self, branches: &[usize]) -> String {
         let mut header = vec!["rpm".to_string()];
         if self.parameter != "rpm" {
             header.push(self.parameter.clone());
@@ -592,7 +602,7 @@ impl<E> Sweep<E> {
             .iter()
             .map(|s| s.to_string()),
         );
-        for j in &branches {
+        for j in branches {
             header.extend([
                 format!("peak{j}"),
                 format!("peak{j}_m"),
@@ -601,42 +611,47 @@ impl<E> Sweep<E> {
                 format!("leaves{j}_deg"),
             ]);
         }
-        writeln!(out, "{}", header.join(","))?;
-        for row in &self.rows {
-            let mut cells = vec![row.rpm.to_string()];
-            if self.parameter != "rpm" {
-                cells.push(row.value.to_string());
-            }
-            match &row.result {
-                Err(e) => {
-                    cells.push(csv_text(&e.to_string()));
-                    cells.resize(header.len(), String::new());
-                }
-                Ok(r) => {
-                    let metrics = r.metrics();
-                    cells.extend([
-                        "ok".to_string(),
-                        metrics.finish.to_string(),
-                        metrics.revolutions.to_string(),
-                        metrics.speed_fluctuation.to_string(),
-                        metrics.lost_contact.to_string(),
-                    ]);
-                    let text = |x: Option<f64>| x.map_or_else(String::new, |x| x.to_string());
-                    for j in &branches {
-                        let b = metrics.branches.iter().find(|b| b.branch == *j);
-                        cells.extend([
-                            text(b.and_then(|b| b.peak)),
-                            text(b.and_then(|b| b.peak_m)),
-                            text(b.and_then(|b| b.min_contact)),
-                            text(b.and_then(|b| b.min_contact_deg)),
-                            text(b.and_then(|b| b.leaves_deg)),
-                        ]);
-                    }
-                }
-            }
-            writeln!(out, "{}", cells.join(","))?;
+        header.join(",")
+    }
+
+    /// The line of [`Sweep::write_csv`] for `row`, under [`Sweep::csv_header`] of `branches`.
+    pub fn csv_line(&self, row: &SweepRow<E>, branches: &[usize]) -> String
+    where
+        E: fmt::Display,
+    {
+        let mut cells = vec![row.rpm.to_string()];
+        if self.parameter != "rpm" {
+            cells.push(row.value.to_string());
         }
-        out.flush()
+        match &row.result {
+            Err(e) => {
+                cells.push(csv_text(&e.to_string()));
+                let columns = cells.len() + 4 + 5 * branches.len();
+                cells.resize(columns, String::new());
+            }
+            Ok(r) => {
+                let metrics = r.metrics();
+                cells.extend([
+                    "ok".to_string(),
+                    metrics.finish.to_string(),
+                    metrics.revolutions.to_string(),
+                    metrics.speed_fluctuation.to_string(),
+                    metrics.lost_contact.to_string(),
+                ]);
+                let text = |x: Option<f64>| x.map_or_else(String::new, |x| x.to_string());
+                for j in branches {
+                    let b = metrics.branches.iter().find(|b| b.branch == *j);
+                    cells.extend([
+                        text(b.and_then(|b| b.peak)),
+                        text(b.and_then(|b| b.peak_m)),
+                        text(b.and_then(|b| b.min_contact)),
+                        text(b.and_then(|b| b.min_contact_deg)),
+                        text(b.and_then(|b| b.leaves_deg)),
+                    ]);
+                }
+            }
+        }
+        cells.join(",")
     }
 
     /// One line per point of every variant's Poincaré section ([`SweepOptions::poincare`]):

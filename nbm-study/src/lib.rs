@@ -18,7 +18,7 @@
 //! // Run the variants the database does not hold yet, keeping each as it finishes.
 //! let mut db = Database::open("study.sqlite")?;
 //! let resumption = db.resume(&study, &variants)?;
-//! let resumed = study.run_resumed(resumption, &Default::default(), &AtomicBool::new(false), db)?;
+//! let resumed = study.run_resumed(resumption, &Default::default(), &AtomicBool::new(false), db, |_| {})?;
 //! assert!(resumed.complete && resumed.records.len() == variants.len());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -246,23 +246,28 @@ impl Study {
 
     /// Runs what `resumption` left to run, keeping each record in `database` as it finishes
     /// (a record that cannot be kept stops the study with that error), and gives the records
-    /// kept before and made now in grid order. Once `stop` is set no more variants start.
+    /// kept before and made now in grid order. `done` is called with each record once it is
+    /// kept. Once `stop` is set no more variants start.
     pub fn run_resumed(
         &self,
         resumption: Resumption,
         how: &RunOptions,
         stop: &AtomicBool,
         database: Database,
+        done: impl Fn(&Record) + Sync,
     ) -> Result<Resumed, StudyError> {
         let Resumption { run, kept, todo } = resumption;
         let database = Mutex::new(database);
         let write_error = Mutex::new(None);
         let ran = self.run_all(&todo, how, stop, |record| {
             let mut database = database.lock().unwrap_or_else(|e| e.into_inner());
-            if let Err(e) = database.insert(run, record) {
-                let mut first = write_error.lock().unwrap_or_else(|e| e.into_inner());
-                first.get_or_insert(e);
-                stop.store(true, Ordering::SeqCst);
+            match database.insert(run, record) {
+                Ok(()) => done(record),
+                Err(e) => {
+                    let mut first = write_error.lock().unwrap_or_else(|e| e.into_inner());
+                    first.get_or_insert(e);
+                    stop.store(true, Ordering::SeqCst);
+                }
             }
         })?;
         if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {

@@ -153,7 +153,7 @@ fn a_study_stopped_midway_resumes_with_every_variant_once() {
     assert_eq!(resumption.kept.len(), 2);
     assert_eq!(resumption.todo.len(), 4);
     let resumed = study
-        .run_resumed(resumption, &one, &AtomicBool::new(false), db)
+        .run_resumed(resumption, &one, &AtomicBool::new(false), db, |_| {})
         .unwrap();
     assert!(resumed.complete);
     let whole = study

@@ -17,7 +17,6 @@ pub struct Run {
     pub code: Option<i32>,
     pub stdout: String,
     pub stderr: String,
-    pub elapsed: Duration,
 }
 
 /// The `nbm` binary with `args`, its memory limited, not yet started.
@@ -25,7 +24,9 @@ pub fn command(args: &[&str]) -> Command {
     let mut command = Command::new("sh");
     command
         .arg("-c")
-        .arg(format!("ulimit -v {MEMORY_LIMIT_KIB} && exec \"$0\" \"$@\""))
+        .arg(format!(
+            "ulimit -v {MEMORY_LIMIT_KIB} && exec \"$0\" \"$@\""
+        ))
         .arg(env!("CARGO_BIN_EXE_nbm"))
         .args(args)
         .stdin(Stdio::null())
@@ -71,7 +72,6 @@ pub fn wait(mut child: Child, args: &[&str]) -> Run {
         code: status.code(),
         stdout: out.join().expect("stdout read"),
         stderr: err.join().expect("stderr read"),
-        elapsed: start.elapsed(),
     }
 }
 
@@ -89,14 +89,28 @@ impl Run {
         self.no_panic();
         assert_eq!(self.code, Some(2), "{self:?}");
         assert_eq!(self.stderr.trim_end().lines().count(), 1, "{self:?}");
-        assert!(self.stderr.contains(reason), "{reason:?} not in {:?}", self.stderr);
+        assert!(
+            self.stderr.contains(reason),
+            "{reason:?} not in {:?}",
+            self.stderr
+        );
+    }
+
+    /// A run that did what it was asked: exit 0.
+    pub fn succeeded(&self) {
+        self.no_panic();
+        assert_eq!(self.code, Some(0), "{self:?}");
     }
 
     /// A valid run that failed: exit 1 and a message containing `reason`.
     pub fn failed(&self, reason: &str) {
         self.no_panic();
         assert_eq!(self.code, Some(1), "{self:?}");
-        assert!(self.stderr.contains(reason), "{reason:?} not in {:?}", self.stderr);
+        assert!(
+            self.stderr.contains(reason),
+            "{reason:?} not in {:?}",
+            self.stderr
+        );
     }
 }
 
@@ -117,5 +131,8 @@ pub fn descriptor(name: &str, text: impl AsRef<[u8]>) -> String {
 
 /// An example model, as a path.
 pub fn example(name: &str) -> String {
-    format!("{}/../examples/models/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
+    format!(
+        "{}/../examples/models/{name}.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }

@@ -59,7 +59,7 @@ where
             crossings: simulation.crossings(),
             samples_per_revolution: simulation.options().samples_per_revolution,
             start_angle: simulation.start_angle(),
-            partial: simulation.window().len() < simulation.samples().len(),
+            partial: simulation.window().len() < simulation.sample_count(),
             steady: matches!(simulation.finish(), Some(Finish::Steady { .. })),
         }
     }

@@ -29,6 +29,12 @@ where
     /// the force each branch's cam transmits (N), then `gap<j>` for each unilateral contact and
     /// `seat_gap<j>` for each seat, the separation (m, 0 in contact).
     pub fn states_table(&self) -> SampleTable {
+        self.states_table_from(0)
+    }
+
+    /// [`Simulation::states_table`] of the samples kept from the run's sample `first` on
+    /// ([`Simulation::samples_from`]): a part of the table written as the run goes.
+    pub fn states_table_from(&self, first: usize) -> SampleTable {
         let names: Vec<&str> = self.coordinates().iter().map(|c| c.name.as_str()).collect();
         let mut header = vec!["angle_deg".to_string(), "t".to_string()];
         header.extend(names.iter().map(|n| n.to_string()));
@@ -43,7 +49,7 @@ where
             }
         }));
         let rows = self
-            .samples()
+            .samples_from(first)
             .iter()
             .map(|sample| {
                 let mut row = vec![sample.angle.to_degrees(), sample.t];
@@ -62,6 +68,12 @@ where
     /// the perturbation's rate (`d_<name>_dot`), and for followers of a cam with a lift the
     /// perturbation normalized by the lift (`n_<name>`).
     pub fn perturbations_table(&self) -> SampleTable {
+        self.perturbations_table_from(0)
+    }
+
+    /// [`Simulation::perturbations_table`] of the samples kept from the run's sample `first`
+    /// on ([`Simulation::samples_from`]).
+    pub fn perturbations_table_from(&self, first: usize) -> SampleTable {
         let coordinates = self.coordinates();
         let mut header = vec![
             "angle_deg".to_string(),
@@ -85,7 +97,7 @@ where
         header.extend(lifted.iter().map(|&i| format!("n_{}", coordinates[i].name)));
         let value = |i, x| perturbation(coordinates, i, x).unwrap_or(f64::NAN);
         let rows = self
-            .samples()
+            .samples_from(first)
             .iter()
             .map(|sample| {
                 let mut row = vec![sample.angle.to_degrees(), sample.t, sample.qd[0]];
@@ -113,11 +125,22 @@ pub struct SampleTable {
 impl SampleTable {
     /// The header line, then one line per row.
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
-        writeln!(out, "{}", self.header.join(","))?;
+        self.write_header(&mut out)?;
+        self.write_rows(&mut out)?;
+        out.flush()
+    }
+
+    /// The header line alone: the start of a CSV written in parts.
+    pub fn write_header(&self, mut out: impl Write) -> io::Result<()> {
+        writeln!(out, "{}", self.header.join(","))
+    }
+
+    /// The rows alone, one line each: a part of a CSV written as the run goes.
+    pub fn write_rows(&self, mut out: impl Write) -> io::Result<()> {
         for row in &self.rows {
             write_row(&mut out, row)?;
         }
-        out.flush()
+        Ok(())
     }
 }
 

@@ -230,11 +230,7 @@ where
         let last = self.crossings_of(element).rev().find(|c| c.t <= t);
         match last {
             Some(crossing) => crossing.direction == Direction::Rising,
-            None => self
-                .samples()
-                .first()
-                .and_then(|s| s.gaps.get(switch))
-                .is_some_and(|&gap| gap == 0.0),
+            None => self.start_gaps.get(switch).is_some_and(|&gap| gap == 0.0),
         }
     }
 

@@ -22,7 +22,8 @@
 //!
 //! The driver keeps everything it has recorded: when a run fails (a diverging model, a stalled
 //! motor) the samples and crossings up to the failure stay available, and the error says when
-//! and in which coordinate.
+//! and in which coordinate. A long run written out as it goes lets go of the samples it has
+//! handed out ([`Simulation::forget_samples_before`]) and keeps only what it still needs.
 //!
 //! Where the model's equations switch from one branch to another (a contact law's switching
 //! surface, or a user event marked [`Event::switching`]) the motion is not smooth, and an
@@ -85,6 +86,10 @@ impl Duration {
 /// The most samples a revolution: one every 0.0036°. Beyond it a run's samples would not fit in
 /// memory for a model of any size (each holds every coordinate and rate).
 pub const MAX_SAMPLES_PER_REVOLUTION: usize = 100_000;
+
+/// The most revolutions a run takes: days of computing for the largest models, and far beyond
+/// any transient (a run's samples can be written out as it goes, so memory does not bound it).
+pub const MAX_REVOLUTIONS: usize = 1_000_000;
 
 /// Options of a [`Simulation`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -440,7 +445,12 @@ where
     values: Vec<f64>,
     /// The buffer the next step's event values go into (swapped with `values`).
     next_values: Vec<f64>,
+    /// The samples kept: `samples[i]` is the run's sample `forgotten + i`.
     samples: Vec<Sample<D>>,
+    /// How many of the first samples were let go by [`Simulation::forget_samples_before`].
+    forgotten: usize,
+    /// The gaps of the unilateral elements at the start (whether a seat held its valve then).
+    start_gaps: Vec<f64>,
     crossings: Vec<Crossing>,
     /// Per unilateral element, the time of the last restart at one of its switches.
     last_restart: Vec<f64>,
@@ -475,16 +485,16 @@ where
             return invalid("samples_per_revolution must be from 1 to 100000");
         }
         match options.duration {
-            Duration::Revolutions(k) if !(k > 0.0 && k.is_finite()) => {
-                return invalid("the number of revolutions must be positive and finite")
+            Duration::Revolutions(k) if !(k > 0.0 && k <= MAX_REVOLUTIONS as f64) => {
+                return invalid("the number of revolutions must be positive and at most 1000000")
             }
             Duration::SteadyState { tolerance, .. } if !(tolerance > 0.0 && tolerance < 1.0) => {
                 return invalid("the steady-state tolerance must lie in (0, 1)")
             }
             Duration::SteadyState {
                 max_revolutions, ..
-            } if max_revolutions < 2 => {
-                return invalid("a steady state needs max_revolutions of at least 2")
+            } if !(2..=MAX_REVOLUTIONS).contains(&max_revolutions) => {
+                return invalid("a steady state needs max_revolutions from 2 to 1000000")
             }
             _ => {}
         }
@@ -527,6 +537,8 @@ where
             values: Vec::new(),
             next_values: Vec::new(),
             samples: Vec::new(),
+            forgotten: 0,
+            start_gaps: Vec::new(),
             crossings: Vec::new(),
             last_restart: alloc::vec![f64::NEG_INFINITY; model.switches().len()],
             restart: None,
@@ -538,6 +550,7 @@ where
         };
         simulation.values = simulation.event_values(&simulation.state);
         let first = simulation.sample(simulation.angle0, &simulation.state);
+        simulation.start_gaps = first.gaps.clone();
         simulation.samples.push(first);
         Ok(simulation)
     }
@@ -556,8 +569,36 @@ where
         &self.coordinates
     }
 
+    /// The samples kept: all of them, unless [`Simulation::forget_samples_before`] let the
+    /// first ones go.
     pub fn samples(&self) -> &[Sample<D>] {
         &self.samples
+    }
+
+    /// How many samples the run has taken, those forgotten included: the next one is the run's
+    /// sample `sample_count()`.
+    pub fn sample_count(&self) -> usize {
+        self.forgotten + self.samples.len()
+    }
+
+    /// The samples kept from the run's sample `first` on (all kept ones when `first` was
+    /// forgotten).
+    pub fn samples_from(&self, first: usize) -> &[Sample<D>] {
+        &self.samples[first.saturating_sub(self.forgotten).min(self.samples.len())..]
+    }
+
+    /// Lets go of the samples before the run's sample `index`, except those the summary's
+    /// window and the steady-state check still need (the last complete revolution and the
+    /// one under way), so that a run whose samples are written out as it goes keeps its memory
+    /// flat however many revolutions it runs.
+    pub fn forget_samples_before(&mut self, index: usize) {
+        let s = self.options.samples_per_revolution;
+        let needed_from = (self.sample_count() / s).saturating_sub(1) * s;
+        let until = index.min(needed_from);
+        if until > self.forgotten {
+            self.samples.drain(..until - self.forgotten);
+            self.forgotten = until;
+        }
     }
 
     /// Every located sign change, in time order.
@@ -593,7 +634,7 @@ where
     }
 
     /// The samples of the last complete revolution once two or more are complete, else all of
-    /// them: what the summary describes. A run from the rigid rotation starts with its
+    /// them (none is forgotten before two are complete): what the summary describes. A run from the rigid rotation starts with its
     /// followers unloaded; the last revolution is the one the start disturbs least.
     pub fn window(&self) -> &[Sample<D>] {
         let (from, to) = self.window_range();
@@ -611,9 +652,12 @@ where
 
     fn window_range(&self) -> (usize, usize) {
         let s = self.options.samples_per_revolution;
-        let complete = self.samples.len() / s;
+        let complete = self.sample_count() / s;
         if complete >= 2 {
-            ((complete - 1) * s, complete * s)
+            (
+                (complete - 1) * s - self.forgotten,
+                complete * s - self.forgotten,
+            )
         } else {
             (0, self.samples.len())
         }
@@ -837,7 +881,7 @@ where
         let mut lower = (t0, phi0_start);
         let mut finish = None;
         loop {
-            let sample_tick = self.samples.len() as f64;
+            let sample_tick = self.sample_count() as f64;
             let boundary_tick = ((self.revolutions + 1) * s) as f64;
             let tick = end_tick.map_or(sample_tick, |end| end.min(sample_tick));
             let angle = self.angle0 + TAU * tick / s as f64;
@@ -1021,11 +1065,9 @@ where
             return None;
         }
         let s = self.options.samples_per_revolution;
-        let repetition = self.repetition(
-            &self.samples[(r - 2) * s..(r - 1) * s],
-            &self.samples[(r - 1) * s..r * s],
-            tolerance,
-        );
+        let revolution =
+            |k: usize| &self.samples[k * s - self.forgotten..(k + 1) * s - self.forgotten];
+        let repetition = self.repetition(revolution(r - 2), revolution(r - 1), tolerance);
         self.last_repetition = Some(repetition);
         if repetition.deviation <= tolerance {
             Some(Finish::Steady {
