@@ -344,3 +344,28 @@ fn more_revolutions_than_the_cap_are_refused() {
     run.rejected("must be at most 1000000");
     assert!(!out.exists());
 }
+
+#[test]
+fn a_simulation_killed_outright_leaves_what_it_flushed() {
+    let out = scratch("sigkill-simulate").join("out");
+    let (mut child, args) = long_simulation(&out);
+    let part = out.join("states.csv.part");
+    wait_for(&mut child, &part, 100_000);
+    signal(&child, "KILL");
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    assert_eq!(wait(child, &refs).code, None);
+    // Every revolution flushed is there, whole, under the temporary name only; a row being
+    // written when the process died may be cut short.
+    assert!(!out.join("states.csv").exists());
+    let text = std::fs::read_to_string(&part).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    if !text.ends_with('\n') {
+        lines.pop();
+    }
+    let columns = lines[0].split(',').count();
+    assert!(lines.len() > 36, "{} lines", lines.len());
+    for line in &lines[1..] {
+        let cells: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(cells.len(), columns);
+    }
+}
