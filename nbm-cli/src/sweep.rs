@@ -182,12 +182,13 @@ pub fn run(args: Args) -> Result<(), Failure> {
             })
             .map_err(|e| Failure::Runtime(e.to_string()))?,
     };
-    finished.check()?;
     let sweep = as_sweep(&parameter, &records);
+    print_table(&sweep);
+    finished.check()?;
 
     let csv = folder.join("sweep.csv");
     let svg = folder.join("resonance.svg");
-    write_table(&sweep, &csv)?;
+    publish_with(&csv, |out| sweep.write_csv(out))?;
     if records.len() < variants.len() {
         let kept = db.map_or_else(String::new, |db| {
             format!(", each also kept in {db}: the same command again runs the rest")
@@ -392,9 +393,8 @@ fn contact_note<E>(sweep: &Sweep<E>) -> Option<String> {
     }
 }
 
-/// Writes the CSV and prints the short table, a row per variant.
-fn write_table<E: std::fmt::Display>(sweep: &Sweep<E>, csv: &Path) -> Result<(), Failure> {
-    publish_with(csv, |out| sweep.write_csv(out))?;
+/// Prints the short table, a row per variant.
+fn print_table<E: std::fmt::Display>(sweep: &Sweep<E>) {
     say!(
         "{:>10}  {:<10}  {:>12}  {:>22}  {:>22}",
         sweep.parameter,
@@ -406,7 +406,6 @@ fn write_table<E: std::fmt::Display>(sweep: &Sweep<E>, csv: &Path) -> Result<(),
     for row in &sweep.rows {
         say!("{}", table_row(row));
     }
-    Ok(())
 }
 
 /// The sweep's failure when any variant failed (their errors are in the CSV).

@@ -241,6 +241,33 @@ fn a_full_disk_is_a_clean_error_that_leaves_no_file_under_its_final_name() {
     assert!(!out.join("perturbations.csv").exists());
     no_parts(&out);
 
+    // A disk of one page fills in the middle of the sweep: it stops, prints what it did and
+    // names the file.
+    let Some(disk) = SmallDisk::mount("filling-disk", "4k") else {
+        return;
+    };
+    let out = disk.0.join("sweep");
+    let run = nbm(&[
+        "sweep",
+        &example("bouncing_follower"),
+        "--rpm",
+        "300:1800:25",
+        "--revs",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    run.failed("No space left on device");
+    assert!(run.stderr.contains("sweep.csv"), "{run:?}");
+    let printed = run.stdout.matches(" completed ").count();
+    assert!(
+        (10..61).contains(&printed),
+        "{printed} rows printed: {run:?}"
+    );
+    assert!(!out.join("sweep.csv").exists());
+    no_parts(&out);
+    drop(disk);
+
     // The table fits, the figure does not.
     let Some(disk) = SmallDisk::mount("fuller-disk", "16k") else {
         return;
