@@ -220,6 +220,14 @@ where
     fn stats(&self) -> Stats {
         self.inner.stats()
     }
+
+    fn fixed_step(&self) -> Option<f64> {
+        self.inner.fixed_step()
+    }
+
+    fn limiting_coordinate(&self) -> Option<usize> {
+        self.inner.limiting_coordinate()
+    }
 }
 
 /// Where a run's steps go: `(steps, evaluations)` of the calls that went forward, of those that

@@ -7,6 +7,7 @@
 mod codegen;
 mod equations;
 mod figures;
+mod fixed_step;
 mod model;
 mod modes;
 mod output;

@@ -13,18 +13,20 @@ use nbm_runtime::simulate::{
 use nbm_runtime::{ContactLaw, DynamicModel, System};
 
 use crate::output::say;
-use crate::{figures, model, values, Failure};
+use crate::{figures, fixed_step, model, values, Failure};
 
 pub const USAGE: &str = "\
 nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha|rk4]
-                    [--rtol X] [--atol X] [--step H] [--rho-inf P] [--samples-per-rev S] [--plot]
-                    [--contact bilateral|unilateral] --out DIR";
+                    [--rtol X] [--atol X] [--step H [--force]] [--rho-inf P] [--samples-per-rev S]
+                    [--plot] [--contact bilateral|unilateral] --out DIR";
 
 /// Runs the model from the rigid rotation at R rpm and writes the states and perturbations.
 ///
 /// The run lasts K revolutions or until a steady state; it writes DIR/states.csv and
 /// DIR/perturbations.csv and prints a summary. dopri5 and gen-alpha adapt their step to --rtol
-/// and --atol unless --step fixes it; rk4 needs --step.
+/// and --atol unless --step fixes it; rk4 needs --step. A fixed step above the limit of the
+/// model's fastest mode at the start (rk4, dopri5: its stability; gen-alpha: two steps a period)
+/// is refused unless --force.
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
@@ -55,6 +57,9 @@ pub struct Args {
     #[arg(long, value_name = "H", value_parser = values::positive, allow_negative_numbers = true,
           required_if_eq("method", "rk4"))]
     step: Option<f64>,
+    /// Runs a --step above the limit of the model's fastest mode, with a warning on stderr
+    #[arg(long, requires = "step")]
+    force: bool,
     /// Generalized-α's spectral radius at infinite frequency, in [0, 1] [default: 0.9]
     #[arg(long, value_name = "P", value_parser = values::finite,
           allow_negative_numbers = true)]
@@ -96,6 +101,7 @@ struct Request {
     out: String,
     samples_per_revolution: usize,
     plot: bool,
+    force: bool,
 }
 
 fn describe(method: &Method) -> String {
@@ -118,6 +124,8 @@ fn describe(method: &Method) -> String {
 pub fn run(args: Args) -> Result<(), Failure> {
     let request = request(args)?;
     let model = model::load(&request.model_path, request.contact)?.at_rpm(request.rpm);
+    let start = rigid_rotation(&model, model::rad_per_s(request.rpm));
+    fixed_step::check(&model, &start, &request.method, request.force)?;
     fs::create_dir_all(&request.out)
         .map_err(|e| format!("cannot create the output folder {}: {e}", request.out))?;
     let integrator = request
@@ -153,6 +161,7 @@ fn request(args: Args) -> Result<Request, Failure> {
         out: args.out,
         samples_per_revolution: args.samples_per_revolution,
         plot: args.plot,
+        force: args.force,
     })
 }
 
@@ -221,25 +230,43 @@ fn simulate<I: Integrator<Dyn>>(
             None => losses.push((branch, crossing, 1)),
         }
     }
-    if losses.is_empty() {
-        say!("every follower stays on its cam");
-    } else {
-        let losses: Vec<String> = losses
+    let mut left: Vec<String> = losses
+        .iter()
+        .map(|(branch, first, count)| {
+            let times = if *count == 1 {
+                String::new()
+            } else {
+                format!(", {count} times in all")
+            };
+            format!(
+                "branch {branch} at {:.2}° (t = {:.6} s{times})",
+                degrees_in_revolution(first.angle),
+                first.t
+            )
+        })
+        .collect();
+    // A negative contact force in the window without a located loss: the loss hid inside a step.
+    left.extend(
+        summary
+            .branches
             .iter()
-            .map(|(branch, first, count)| {
-                let times = if *count == 1 {
-                    String::new()
-                } else {
-                    format!(", {count} times in all")
-                };
+            .filter(|b| b.leaves_cam() && !losses.iter().any(|(branch, ..)| *branch == b.branch))
+            .filter_map(|b| b.min_contact_force.map(|f| (b.branch, f)))
+            .map(|(branch, f)| {
                 format!(
-                    "branch {branch} at {:.2}° (t = {:.6} s{times})",
-                    degrees_in_revolution(first.angle),
-                    first.t
+                    "branch {branch} (its contact force falls to {:.1} N at {:.2}°)",
+                    f.value,
+                    degrees_in_revolution(f.angle)
                 )
-            })
-            .collect();
-        say!("followers leave their cams: {}", losses.join(", "));
+            }),
+    );
+    if !left.is_empty() {
+        say!("followers leave their cams: {}", left.join(", "));
+    }
+    match summary.withheld {
+        Some(why) => say!("the summary gives no verdict on contact: {why}"),
+        None if left.is_empty() => say!("every follower stays on its cam"),
+        None => {}
     }
     let rows = simulation.samples().len();
     written.map_err(Failure::Runtime)?;

@@ -23,7 +23,8 @@ use crate::contact::ContactLaw;
 use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, Stats};
 use crate::model::System;
 use crate::simulate::{
-    rigid_rotation, Duration, Finish, Simulation, SimulationError, SimulationOptions, Summary,
+    rigid_rotation, BranchSummary, Duration, Finish, Simulation, SimulationError,
+    SimulationOptions, Summary,
 };
 
 /// How every variant of a sweep is run.
@@ -109,7 +110,7 @@ impl VariantResult {
         self.summary
             .branches
             .iter()
-            .any(|b| b.contact_loss.is_some() || b.min_contact_force.is_some_and(|f| f.value < 0.0))
+            .any(BranchSummary::leaves_cam)
     }
 
     /// Whether the results describe a follower held on its cam where a real one would have

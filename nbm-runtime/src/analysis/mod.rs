@@ -9,10 +9,12 @@
 //!             | −(∂r/∂q̈)⁻¹ ∂r/∂q      −(∂r/∂q̈)⁻¹ ∂r/∂q̇    |
 //! ```
 //!
-//! Its eigenvalues come from nalgebra's real Schur decomposition of the balanced matrix; each
-//! mode shape from two steps of inverse iteration on `A` with a complex shift.
+//! Its eigenvalues come from nalgebra's real Schur decomposition of the matrix scaled and
+//! balanced by powers of two, every iteration bounded ([`eigenvalues`]); each mode shape from
+//! two steps of inverse iteration on `A` with a complex shift.
 
 mod floquet;
+mod step_limit;
 
 use alloc::vec::Vec;
 
@@ -27,6 +29,7 @@ pub use floquet::{
     floquet, floquet_of_steady, monodromy, steady_run, steady_simulation, Floquet, FloquetOptions,
     Monodromy, Stability,
 };
+pub use step_limit::{fixed_step_limit, StepBound, StepLimit, StepTooLarge};
 
 /// Why an analysis could not be done.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -37,9 +40,9 @@ pub enum AnalysisError {
     /// `∂r/∂q̈` is singular (an inertia of zero).
     #[error("the inertia matrix ∂r/∂q̈ is singular")]
     SingularInertia,
-    /// The eigenvalue iteration did not converge.
-    #[error("the eigenvalue iteration (real Schur form) did not converge")]
-    NoConvergence,
+    /// The eigenvalue iteration (the real Schur form) did not converge in `iterations`.
+    #[error("the eigenvalues did not converge in {iterations} iterations")]
+    NoConvergence { iterations: usize },
     /// The simulation the analysis needs failed.
     #[error("the simulation failed: {0}")]
     Simulation(#[from] SimulationError),
@@ -326,16 +329,80 @@ pub fn modulus(c: &Complex<f64>) -> f64 {
     libm::hypot(c.re, c.im)
 }
 
-/// The eigenvalues of a real matrix, by the real Schur form of its balanced version.
+/// The eigenvalues of a real matrix, by the real Schur form of its balanced version, in a
+/// bounded number of iterations: at most [`SCHUR_ITERATIONS_PER_ROW`] a row, else
+/// [`AnalysisError::NoConvergence`].
+///
+/// The matrix is first scaled by a power of two to a largest entry of order one (badly scaled
+/// models, a mass of 1e-300, give entries of 1e300), then balanced ([`balance`]). Both are
+/// exact similarities up to underflow, and the eigenvalues are scaled back.
 pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, AnalysisError> {
     if a.iter().any(|x| !x.is_finite()) {
         return Err(AnalysisError::NonFinite { coordinate: 0 });
     }
-    let mut balanced = a.clone();
-    nalgebra::balancing::balance_parlett_reinsch(&mut balanced);
-    let schur = Schur::try_new(balanced, f64::EPSILON, 100 * a.nrows().max(10))
-        .ok_or(AnalysisError::NoConvergence)?;
-    Ok(schur.complex_eigenvalues().iter().copied().collect())
+    let largest = a.iter().fold(0.0_f64, |m, x| m.max(libm::fabs(*x)));
+    let exponent = if largest > 0.0 {
+        libm::ilogb(largest)
+    } else {
+        0
+    };
+    let mut balanced = a.map(|x| libm::scalbn(x, -exponent));
+    balance(&mut balanced);
+    let iterations = SCHUR_ITERATIONS_PER_ROW * a.nrows().max(10);
+    let schur = Schur::try_new(balanced, f64::EPSILON, iterations)
+        .ok_or(AnalysisError::NoConvergence { iterations })?;
+    Ok(schur
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| Complex::new(libm::scalbn(l.re, exponent), libm::scalbn(l.im, exponent)))
+        .collect())
+}
+
+/// The QR iterations the real Schur form may take, per row of the matrix (it usually needs
+/// two or three).
+pub const SCHUR_ITERATIONS_PER_ROW: usize = 100;
+
+/// Sweeps of [`balance`] at most: each halves the imbalance of most rows, so that a few suffice
+/// for any matrix nbm builds.
+const BALANCING_SWEEPS: usize = 32;
+
+/// Parlett–Reinsch balancing by powers of two (LAPACK's `gebal` without permutations), in at
+/// most [`BALANCING_SWEEPS`] sweeps. nalgebra's `balance_parlett_reinsch` repeats its sweeps
+/// until none changes a row, which with entries near the bottom of the floating-point range
+/// (their squares underflow, so the norms it compares are rounded to nothing) may be never.
+/// Here the norms are sums of magnitudes, each row's factor is bounded by what keeps its
+/// entries finite, and a balance that would make an entry non-finite is not taken.
+fn balance(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    for _ in 0..BALANCING_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let others = || (0..n).filter(move |&j| j != i);
+            let column: f64 = others().map(|j| libm::fabs(m[(j, i)])).sum();
+            let row: f64 = others().map(|j| libm::fabs(m[(i, j)])).sum();
+            if !(column > 0.0 && row > 0.0 && (column + row).is_finite()) {
+                continue;
+            }
+            // The power of two that brings column and row closest: f = 2^k with
+            // column·f ≈ row / f.
+            let k = (libm::ilogb(row) - libm::ilogb(column)) / 2;
+            if k == 0 {
+                continue;
+            }
+            let f = libm::scalbn(1.0, k);
+            if (column * f + row / f) < 0.95 * (column + row)
+                && m.column(i).iter().all(|x| (x * f).is_finite())
+                && m.row(i).iter().all(|x| (x / f).is_finite())
+            {
+                m.column_mut(i).scale_mut(f);
+                m.row_mut(i).unscale_mut(f);
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
 }
 
 /// The eigenvector of `a` for `eigenvalue`, restricted to the first `n` components (the

@@ -450,4 +450,15 @@ where
     fn stats(&self) -> Stats {
         self.stats
     }
+
+    fn fixed_step(&self) -> Option<f64> {
+        match self.options.stepping {
+            Stepping::Fixed(h) => Some(h),
+            Stepping::Adaptive { .. } => None,
+        }
+    }
+
+    fn limiting_coordinate(&self) -> Option<usize> {
+        self.fixed_step().is_none().then_some(self.worst)
+    }
 }

@@ -96,6 +96,28 @@ impl Method {
         })
     }
 
+    /// The integrator's name.
+    pub fn name(&self) -> MethodName {
+        match self {
+            Method::Dopri5(_) => MethodName::Dopri5,
+            Method::GeneralizedAlpha(..) => MethodName::GenAlpha,
+            Method::Rk4(_) => MethodName::Rk4,
+        }
+    }
+
+    /// The fixed step (s), if the integrator takes one.
+    pub fn fixed_step(&self) -> Option<f64> {
+        let fixed = |stepping: Stepping| match stepping {
+            Stepping::Fixed(h) => Some(h),
+            Stepping::Adaptive { .. } => None,
+        };
+        match *self {
+            Method::Dopri5(options) => fixed(options.stepping),
+            Method::GeneralizedAlpha(_, options) => fixed(options.stepping),
+            Method::Rk4(h) => Some(h),
+        }
+    }
+
     /// The integrator for models of dimension `dim`.
     pub fn integrator<D: Dim>(&self, dim: D) -> Result<AnyIntegrator<D>, IntegrationError>
     where
@@ -152,6 +174,22 @@ where
             AnyIntegrator::Dopri5(i) => i.stats(),
             AnyIntegrator::GeneralizedAlpha(i) => i.stats(),
             AnyIntegrator::Rk4(i) => i.stats(),
+        }
+    }
+
+    fn fixed_step(&self) -> Option<f64> {
+        match self {
+            AnyIntegrator::Dopri5(i) => i.fixed_step(),
+            AnyIntegrator::GeneralizedAlpha(i) => i.fixed_step(),
+            AnyIntegrator::Rk4(i) => i.fixed_step(),
+        }
+    }
+
+    fn limiting_coordinate(&self) -> Option<usize> {
+        match self {
+            AnyIntegrator::Dopri5(i) => i.limiting_coordinate(),
+            AnyIntegrator::GeneralizedAlpha(i) => i.limiting_coordinate(),
+            AnyIntegrator::Rk4(i) => i.limiting_coordinate(),
         }
     }
 }

@@ -185,6 +185,17 @@ where
 
     /// Work done so far.
     fn stats(&self) -> Stats;
+
+    /// The step size of an integrator at a fixed step; `None` for an adaptive one.
+    fn fixed_step(&self) -> Option<f64> {
+        None
+    }
+
+    /// The coordinate that limited the last step of an adaptive integrator: the one with the
+    /// largest error estimate. `None` at a fixed step, where no coordinate limits it.
+    fn limiting_coordinate(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// How far beyond its size a fixed step may stretch to land on `t_end`: enough to absorb the

@@ -119,4 +119,8 @@ where
     fn stats(&self) -> Stats {
         self.stats
     }
+
+    fn fixed_step(&self) -> Option<f64> {
+        Some(self.h)
+    }
 }

@@ -54,7 +54,10 @@ pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, Nam
 #[cfg(feature = "std")]
 pub use csv::SampleTable;
 pub use impacts::{ContactSummary, Impact, SeatSummary, Separation};
-pub use summary::{BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation};
+pub use summary::{
+    BranchSummary, Extreme, Requirements, SpeedSummary, Summary, Violation, Withheld,
+    MIN_SAMPLES_PER_REVOLUTION, MIN_STEPS_PER_REVOLUTION,
+};
 
 /// How long to run.
 #[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
@@ -101,6 +104,22 @@ pub struct SimulationOptions {
     /// overflow): deflections of y, z and w (m), and station twists `φ_s − φ0` (rad).
     pub max_deflection: f64,
     pub max_twist: f64,
+    /// The shortest step the integrator may take, as a fraction of a revolution's period at the
+    /// starting speed (1e-12): a step below it cannot carry the run through a revolution.
+    pub min_step: f64,
+    /// The most integrator steps within one revolution (100 000; the 16-BM at 600 rpm takes
+    /// about 1700 with DOPRI5). A fixed step that makes a revolution at the starting speed
+    /// longer is refused by [`Simulation::new`].
+    pub max_steps_per_revolution: usize,
+    /// The motor stalls when its speed stays below this fraction of the starting speed (0.01)
+    /// for a revolution's time at the starting speed, or when it turns backwards.
+    pub stall_fraction: f64,
+    /// The motor runs away when its speed exceeds this multiple of the starting speed (100).
+    pub runaway_factor: f64,
+    /// The most contact events of one cam within a revolution (1000): a bilateral follower
+    /// leaving its cam more often is an error (its contact force chatters about zero); a
+    /// unilateral element's further switches in that revolution are stepped over as chatter.
+    pub max_contact_events_per_revolution: usize,
 }
 
 impl Default for SimulationOptions {
@@ -111,6 +130,11 @@ impl Default for SimulationOptions {
             time_limit: None,
             max_deflection: 1.0,
             max_twist: core::f64::consts::PI,
+            min_step: 1e-12,
+            max_steps_per_revolution: 100_000,
+            stall_fraction: 0.01,
+            runaway_factor: 100.0,
+            max_contact_events_per_revolution: 1000,
         }
     }
 }
@@ -360,14 +384,87 @@ pub enum SimulationError {
         error: IntegrationError,
         coordinate: Option<String>,
     },
-    /// The motor did not reach `target` (rad) by the time limit.
+    /// The run reached its time limit `t` having turned `angle` of the `target` (rad) to run.
     #[error(
-        "the motor stalled: at the time limit t = {t} s it had turned {:.3}° of the {:.3}° to run",
+        "the run reached its time limit t = {t} s having turned {:.3}° of the {:.3}° to run",
         .angle.to_degrees(),
         .target.to_degrees()
     )]
-    Stalled { t: f64, angle: f64, target: f64 },
-    /// A perturbation grew beyond the options' bounds: `coordinate` reached `value` at `t`.
+    TimeLimit { t: f64, angle: f64, target: f64 },
+    /// The motor's speed stayed below `threshold` (the options' `stall_fraction` of the starting
+    /// speed, rad/s) from `since` to `t`, a revolution's time at the starting speed; it was
+    /// `speed` then.
+    #[error(
+        "the motor stalled: its speed stayed below {threshold:.6e} rad/s from t = {since} s to \
+         t = {t} s (a revolution's time at the starting speed), and is {speed:.6e} rad/s"
+    )]
+    Stalled {
+        t: f64,
+        speed: f64,
+        since: f64,
+        threshold: f64,
+    },
+    /// The motor turned backwards: its speed was `speed` (rad/s, not positive) at `t`.
+    #[error("the motor stalled: its speed reversed to {speed:.6e} rad/s at t = {t} s")]
+    Reversed { t: f64, speed: f64 },
+    /// The motor's speed reached `speed` (rad/s) at `t`, beyond the options' `runaway_factor`
+    /// times the starting speed `start`.
+    #[error(
+        "the motor ran away: its speed reached {speed:.6e} rad/s at t = {t} s, more than \
+         {factor} times the starting {start:.6e} rad/s"
+    )]
+    Runaway {
+        t: f64,
+        speed: f64,
+        start: f64,
+        factor: f64,
+    },
+    /// The integrator's step `step` at `t` fell below `floor`, the options' `min_step` of
+    /// `period` (a revolution's at the starting speed), held down by the error of `coordinate`.
+    #[error(
+        "the run cannot progress: the step {step:e} s at t = {t} s is below the floor \
+         {floor:e} s (a revolution at the starting speed takes {period:e} s), held down by the \
+         error of {coordinate}"
+    )]
+    StepTooSmall {
+        t: f64,
+        step: f64,
+        floor: f64,
+        period: f64,
+        coordinate: String,
+    },
+    /// More than `steps` steps within one revolution by `t`. `limit` says what kept them short:
+    /// the coordinate whose error held an adaptive step down, or, at a fixed step, the motor
+    /// whose slowing made the revolution long.
+    #[error(
+        "the run cannot progress: more than {steps} steps within one revolution by t = {t} s \
+         ({limit})"
+    )]
+    TooManySteps {
+        t: f64,
+        steps: usize,
+        limit: String,
+    },
+    /// A fixed step `step` (s) would take `steps` steps over a revolution at the starting speed,
+    /// more than the options' `max_steps_per_revolution` (`allowed`).
+    #[error(
+        "the fixed step {step:e} s would take {steps:.3e} steps a revolution at the starting \
+         speed, more than the {allowed} allowed"
+    )]
+    StepTooFine {
+        step: f64,
+        steps: f64,
+        allowed: usize,
+    },
+    /// The bilateral follower of `branch` left its cam more than `losses` times within one
+    /// revolution by `t`: its contact force chatters about zero.
+    #[error(
+        "the follower of branch {branch} left its cam more than {losses} times within one \
+         revolution by t = {t} s: its contact force chatters about zero"
+    )]
+    EventStorm { t: f64, branch: usize, losses: usize },
+    /// A perturbation grew beyond the options' bounds, or a coordinate or rate (`<name>_dot`)
+    /// turned non-finite: `coordinate` reached `value` at `t`.
     #[error(
         "the motion diverged: the perturbation of {coordinate} reached {value:e} at t = {t} s"
     )]
@@ -456,6 +553,19 @@ where
     revolutions: usize,
     last_repetition: Option<Repetition>,
     finish: Option<Finish>,
+    /// The motor's speed at the start (rad/s) and a revolution's period at it (s): the scales of
+    /// the progress guards.
+    start_speed: f64,
+    period: f64,
+    /// The integrator's accepted steps at the start, then at each revolution boundary.
+    boundary_steps: Vec<usize>,
+    /// Per watched function, its contact events in the current revolution (see
+    /// [`SimulationOptions::max_contact_events_per_revolution`]).
+    events_in_revolution: Vec<usize>,
+    /// Since when the motor has turned slower than the stall threshold.
+    slow_since: Option<f64>,
+    /// The time at which the last run failed.
+    failed_at: Option<f64>,
 }
 
 impl<'a, D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'a, D, M, I>
@@ -491,6 +601,21 @@ where
         if !(options.max_deflection > 0.0 && options.max_twist > 0.0) {
             return invalid("max_deflection and max_twist must be positive");
         }
+        if !(options.min_step >= 0.0 && options.min_step < 1.0) {
+            return invalid("min_step must lie in [0, 1)");
+        }
+        if options.max_steps_per_revolution == 0 || options.max_contact_events_per_revolution == 0
+        {
+            return invalid(
+                "max_steps_per_revolution and max_contact_events_per_revolution must be positive",
+            );
+        }
+        if !(options.stall_fraction >= 0.0 && options.stall_fraction < 1.0) {
+            return invalid("stall_fraction must lie in [0, 1)");
+        }
+        if !(options.runaway_factor > 1.0) {
+            return invalid("runaway_factor must be above 1");
+        }
         if matches!(options.time_limit, Some(limit) if limit.is_nan() || limit <= start.t) {
             return invalid("the time limit must lie after the start");
         }
@@ -509,9 +634,22 @@ where
                 max_revolutions, ..
             } => max_revolutions as f64,
         };
+        let start_speed = start.qd[0];
+        let period = TAU / start_speed;
+        if let Some(step) = integrator.fixed_step() {
+            let steps = period / step;
+            if steps > options.max_steps_per_revolution as f64 {
+                return Err(SimulationError::StepTooFine {
+                    step,
+                    steps,
+                    allowed: options.max_steps_per_revolution,
+                });
+            }
+        }
         let time_limit = options
             .time_limit
-            .unwrap_or(start.t + 20.0 * revolutions * TAU / start.qd[0]);
+            .unwrap_or(start.t + 20.0 * revolutions * period);
+        let boundary_steps = alloc::vec![integrator.stats().accepted];
         let coordinates = coordinates_of(model);
         let watched = built_in_watches(model);
         let mut simulation = Simulation {
@@ -535,7 +673,14 @@ where
             revolutions: 0,
             last_repetition: None,
             finish: None,
+            start_speed,
+            period,
+            boundary_steps,
+            events_in_revolution: Vec::new(),
+            slow_since: None,
+            failed_at: None,
         };
+        simulation.events_in_revolution = alloc::vec![0; simulation.watched.len()];
         simulation.values = simulation.event_values(&simulation.state);
         let first = simulation.sample(simulation.angle0, &simulation.state);
         simulation.samples.push(first);
@@ -548,6 +693,7 @@ where
             index: self.events.len(),
         });
         self.events.push(event);
+        self.events_in_revolution.push(0);
         self.values = self.event_values(&self.state);
         self
     }
@@ -609,6 +755,21 @@ where
         (start, end)
     }
 
+    /// The integrator's accepted steps over [`Simulation::window`]: between the revolution
+    /// boundaries around it, or since the start.
+    fn window_steps(&self) -> usize {
+        let s = self.options.samples_per_revolution;
+        let complete = self.samples.len() / s;
+        let at = |boundary: usize| self.boundary_steps.get(boundary).copied();
+        let now = self.integrator.stats().accepted;
+        let (from, to) = if complete >= 2 {
+            (at(complete - 1), at(complete))
+        } else {
+            (at(0), Some(now))
+        };
+        to.unwrap_or(now).saturating_sub(from.unwrap_or(0))
+    }
+
     fn window_range(&self) -> (usize, usize) {
         let s = self.options.samples_per_revolution;
         let complete = self.samples.len() / s;
@@ -636,6 +797,21 @@ where
         if let Some(finish) = self.finish {
             return Ok(Some(finish));
         }
+        let run = self.advance(count);
+        if run.is_err() {
+            self.failed_at = Some(self.state.t);
+        }
+        run
+    }
+
+    /// The time at which the last run failed, if it did: what the simulation recorded last may
+    /// be the failure's rather than the motion's.
+    pub fn failed_at(&self) -> Option<f64> {
+        self.failed_at
+    }
+
+    /// [`Simulation::run_revolutions`], failing where it fails.
+    fn advance(&mut self, count: usize) -> Result<Option<Finish>, SimulationError> {
         let pause_at = self.revolutions.saturating_add(count);
         let time_limit = self.time_limit;
         let can_switch = self
@@ -651,9 +827,13 @@ where
                 .step(self.model, &mut self.state, time_limit)
                 .map_err(|error| self.integration_error(error))?;
             self.check_bounds()?;
+            self.check_motor(t0)?;
+            self.check_steps(t0, outcome)?;
             let mut values = core::mem::take(&mut self.next_values);
             self.fill_event_values(&self.state, &mut values);
-            if let Some(finish) = self.after_step(t0, phi0_start, values) {
+            let finish = self.after_step(t0, phi0_start, values);
+            self.check_event_storm()?;
+            if let Some(finish) = finish {
                 self.finish = Some(finish);
                 return Ok(Some(finish));
             }
@@ -661,7 +841,7 @@ where
                 self.step_to_switch(start, restart)?;
             }
             if outcome == StepOutcome::ReachedEnd {
-                return Err(SimulationError::Stalled {
+                return Err(SimulationError::TimeLimit {
                     t: self.state.t,
                     angle: self.state.q[0] - self.angle0,
                     target: self.target_angle() - self.angle0,
@@ -683,20 +863,122 @@ where
         }
     }
 
-    /// Whether the state is within the perturbation bounds.
+    /// Whether the state is finite and within the perturbation bounds.
     fn check_bounds(&self) -> Result<(), SimulationError> {
+        let diverged = |coordinate: String, value| SimulationError::Diverged {
+            t: self.state.t,
+            coordinate,
+            value,
+        };
         for (i, coordinate) in self.coordinates.iter().enumerate() {
+            if !self.state.q[i].is_finite() {
+                return Err(diverged(coordinate.name.clone(), self.state.q[i]));
+            }
+            if !self.state.qd[i].is_finite() {
+                return Err(diverged(
+                    alloc::format!("{}_dot", coordinate.name),
+                    self.state.qd[i],
+                ));
+            }
             let bound = match coordinate.layout.kind {
                 Kind::Motor => continue,
                 Kind::Station => self.options.max_twist,
                 Kind::Main | Kind::Additional | Kind::Bending => self.options.max_deflection,
             };
             let value = perturbation(&self.coordinates, i, &self.state.q).unwrap_or(0.0);
-            if libm::fabs(value) > bound {
-                return Err(SimulationError::Diverged {
+            if !(libm::fabs(value) <= bound) {
+                return Err(diverged(coordinate.name.clone(), value));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the motor, after the step from `t0`, still turns forward, faster than the stall
+    /// threshold (or not for longer than a revolution's time at the starting speed), and not
+    /// beyond the runaway bound.
+    fn check_motor(&mut self, t0: f64) -> Result<(), SimulationError> {
+        let (t, speed) = (self.state.t, self.state.qd[0]);
+        if speed <= 0.0 {
+            return Err(SimulationError::Reversed { t, speed });
+        }
+        let factor = self.options.runaway_factor;
+        if speed > factor * self.start_speed {
+            return Err(SimulationError::Runaway {
+                t,
+                speed,
+                start: self.start_speed,
+                factor,
+            });
+        }
+        let threshold = self.options.stall_fraction * self.start_speed;
+        if speed >= threshold {
+            self.slow_since = None;
+            return Ok(());
+        }
+        let since = *self.slow_since.get_or_insert(t0);
+        if t - since >= self.period {
+            return Err(SimulationError::Stalled {
+                t,
+                speed,
+                since,
+                threshold,
+            });
+        }
+        Ok(())
+    }
+
+    /// Whether the step just taken from `t0` keeps the run progressing: not below the step
+    /// floor (unless clamped onto the time limit), and not one too many in its revolution.
+    fn check_steps(&self, t0: f64, outcome: StepOutcome) -> Result<(), SimulationError> {
+        let limiting = self
+            .integrator
+            .limiting_coordinate()
+            .and_then(|i| self.coordinates.get(i));
+        let step = self.state.t - t0;
+        let floor = self.options.min_step * self.period;
+        if outcome == StepOutcome::Advanced && step < floor {
+            return Err(SimulationError::StepTooSmall {
+                t: t0,
+                step,
+                floor,
+                period: self.period,
+                coordinate: limiting.map_or_else(|| String::from("phi0"), |c| c.name.clone()),
+            });
+        }
+        let since_boundary = self.boundary_steps.last().copied().unwrap_or(0);
+        let steps = self.integrator.stats().accepted.saturating_sub(since_boundary);
+        let allowed = self.options.max_steps_per_revolution;
+        if steps <= allowed {
+            return Ok(());
+        }
+        let limit = match limiting {
+            Some(c) => alloc::format!(
+                "the adaptive step, {step:e} s, held down by the error of {}",
+                c.name
+            ),
+            None => alloc::format!(
+                "at a fixed step of {step:e} s, with the motor phi0 slowed to {:.6e} rad/s",
+                self.state.qd[0]
+            ),
+        };
+        Err(SimulationError::TooManySteps {
+            t: self.state.t,
+            steps: allowed,
+            limit,
+        })
+    }
+
+    /// Whether a bilateral follower left its cam more often in this revolution than the options
+    /// allow.
+    fn check_event_storm(&self) -> Result<(), SimulationError> {
+        let allowed = self.options.max_contact_events_per_revolution;
+        for (&watched, &count) in self.watched.iter().zip(&self.events_in_revolution) {
+            if let (Watched::ContactForce { .. }, true) = (watched, count > allowed) {
+                let (source, ..) = self.meaning(watched);
+                return Err(SimulationError::EventStorm {
                     t: self.state.t,
-                    coordinate: coordinate.name.clone(),
-                    value,
+                    branch: source.branch().unwrap_or(0),
+                    losses: allowed,
                 });
             }
         }
@@ -865,6 +1147,8 @@ where
             self.samples.push(sample);
             if tick == boundary_tick {
                 self.revolutions += 1;
+                self.boundary_steps.push(self.integrator.stats().accepted);
+                self.events_in_revolution.fill(0);
                 if let Some(done) = self.check_repetition() {
                     // The boundary's sample opens a revolution that will not run.
                     self.samples.pop();
@@ -990,15 +1274,25 @@ where
         Ok(())
     }
 
-    /// Switches of a unilateral element that come within [`CHATTER_FLOOR`] of its last restart
-    /// are recorded but not restarted at.
+    /// Counts the contact events of the step: each loss of a bilateral contact, each switch of a
+    /// unilateral element. Switches of a unilateral element that come within [`CHATTER_FLOOR`]
+    /// of its last restart, or beyond the options' events of a revolution, are recorded but not
+    /// restarted at.
     fn floor_chatter(&mut self, located: &mut [Located]) {
         let floor = CHATTER_FLOOR * TAU / self.state.qd[0].abs();
+        let allowed = self.options.max_contact_events_per_revolution;
         for l in located.iter_mut() {
-            let Watched::Switch { k } = self.watched[l.watch] else {
-                continue;
+            let count = &mut self.events_in_revolution[l.watch];
+            let k = match self.watched[l.watch] {
+                Watched::ContactForce { .. } if l.crossing.is_contact_loss() => {
+                    *count += 1;
+                    continue;
+                }
+                Watched::Switch { k } => k,
+                Watched::ContactForce { .. } | Watched::User { .. } => continue,
             };
-            if l.crossing.t - self.last_restart[k] < floor {
+            *count += 1;
+            if l.crossing.t - self.last_restart[k] < floor || *count > allowed {
                 l.action = EventAction::Record;
                 l.crossing.chatter = true;
             } else {

@@ -54,6 +54,56 @@ pub struct BranchSummary {
     pub seat: Option<SeatSummary>,
 }
 
+impl BranchSummary {
+    /// Whether the follower leaves its cam in the window: a located loss, or a sample whose
+    /// contact force is negative (a bilateral follower pulled by its cam, where a real one would
+    /// have left it; a loss inside one step may have no sign change at the step's ends).
+    pub fn leaves_cam(&self) -> bool {
+        self.contact_loss.is_some() || self.min_contact_force.is_some_and(|f| f.value < 0.0)
+    }
+}
+
+/// The fewest integrator steps a revolution of the window must hold for the summary to give a
+/// verdict on contact: events are looked for at the ends of the steps, and the samples between
+/// are interpolated, so that a loss can hide inside a step that spans a good part of a cam's
+/// rise.
+pub const MIN_STEPS_PER_REVOLUTION: f64 = 16.0;
+
+/// The fewest samples a revolution of the window must hold for the summary to give a verdict on
+/// contact (one every 22.5°): the smallest contact force is a sampled one.
+pub const MIN_SAMPLES_PER_REVOLUTION: usize = 16;
+
+/// Why a summary gives no verdict on contact ("contact kept"): what it is built from cannot
+/// show it.
+#[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Withheld {
+    /// The run failed at `t`: what it recorded last may be the failure's, not the motion's.
+    RunFailed { t: f64 },
+    /// The window's integrator steps per revolution, fewer than [`MIN_STEPS_PER_REVOLUTION`].
+    TooFewSteps { per_revolution: f64 },
+    /// The samples per revolution, fewer than [`MIN_SAMPLES_PER_REVOLUTION`].
+    TooFewSamples { per_revolution: usize },
+}
+
+impl fmt::Display for Withheld {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Withheld::RunFailed { t } => write!(f, "the run failed at t = {t} s"),
+            Withheld::TooFewSteps { per_revolution } => write!(
+                f,
+                "{per_revolution:.2} integrator steps a revolution, fewer than the \
+                 {MIN_STEPS_PER_REVOLUTION} that resolve a revolution"
+            ),
+            Withheld::TooFewSamples { per_revolution } => write!(
+                f,
+                "{per_revolution} samples a revolution, fewer than the \
+                 {MIN_SAMPLES_PER_REVOLUTION} that resolve a revolution"
+            ),
+        }
+    }
+}
+
 /// The motor speed φ̇0 over the window, rad/s.
 #[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,6 +126,8 @@ pub struct Summary {
     /// The time span of the window.
     pub from: f64,
     pub to: f64,
+    /// Why the summary gives no verdict on contact, if it does not.
+    pub withheld: Option<Withheld>,
 }
 
 impl<D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'_, D, M, I>
@@ -134,6 +186,24 @@ where
             speed: speed(window),
             from,
             to,
+            withheld: self.withheld(),
+        }
+    }
+
+    /// Why the window cannot support a verdict on contact, if it cannot.
+    fn withheld(&self) -> Option<Withheld> {
+        let per_revolution = self.options().samples_per_revolution;
+        let revolutions = self.window().len() as f64 / per_revolution as f64;
+        if let Some(t) = self.failed_at() {
+            Some(Withheld::RunFailed { t })
+        } else if per_revolution < MIN_SAMPLES_PER_REVOLUTION {
+            Some(Withheld::TooFewSamples { per_revolution })
+        } else {
+            let steps = self.window_steps() as f64 / revolutions;
+            (steps < MIN_STEPS_PER_REVOLUTION)
+                .then_some(Withheld::TooFewSteps {
+                    per_revolution: steps,
+                })
         }
     }
 }
@@ -300,15 +370,22 @@ impl fmt::Display for Summary {
                     deg(c.angle)
                 )?;
             }
-            match b.contact_loss {
-                Some(loss) => writeln!(
+            match (b.contact_loss, b.min_contact_force) {
+                (Some(loss), _) => writeln!(
                     f,
                     "; the follower LEAVES the cam at {:.2}° (t = {:.6} s)",
                     deg(loss.angle),
                     loss.t
                 )?,
-                None if b.min_contact_force.is_some() => writeln!(f, "; contact kept")?,
-                None => writeln!(f)?,
+                (None, Some(c)) if c.value < 0.0 => writeln!(
+                    f,
+                    "; the follower would LEAVE the cam (a negative contact force)"
+                )?,
+                (None, Some(_)) => match self.withheld {
+                    Some(why) => writeln!(f, "; no verdict on contact: {why}")?,
+                    None => writeln!(f, "; contact kept")?,
+                },
+                (None, None) => writeln!(f)?,
             }
             if let Some(c) = &b.contact {
                 write_contact(f, c)?;
