@@ -356,6 +356,8 @@ fn bad_options_and_starts_are_errors() {
     assert!(run(nan, good).unwrap().to_string().contains("finite"));
 }
 
+/// A braking motor (a constant negative torque) ends the run when its speed reverses, long
+/// before the time limit, saying when and at what speed.
 #[test]
 fn a_stalled_motor_is_an_error() {
     let model = DynamicModel::from_yaml(&CAMSHAFT16.replace(
@@ -371,13 +373,17 @@ fn a_stalled_motor_is_an_error() {
     };
     let mut simulation = Simulation::new(&model, integrator, start, options).unwrap();
     match simulation.run() {
-        Err(SimulationError::Stalled { t, angle, target }) => {
-            assert_eq!(t, 0.2);
-            assert!(angle < 0.2 && angle < target, "{angle}");
-            assert_eq!(target, TAU);
+        Err(error @ SimulationError::Reversed { t, speed }) => {
+            assert!(t < 0.05, "{t}");
+            assert!(speed <= 0.0, "{speed}");
+            assert!(
+                error.to_string().contains("the motor stalled: its speed reversed"),
+                "{error}"
+            );
         }
         other => panic!("{other:?}"),
     }
+    assert!(simulation.samples().len() > 1);
 }
 
 /// The 16-BM without damping and without drive torque.

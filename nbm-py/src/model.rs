@@ -246,12 +246,17 @@ impl Model {
     /// are recorded per revolution. `contact` overrides the model's contact law for this run.
     /// A linear drive characteristic's nominal speed is moved to `rpm`.
     ///
+    /// A fixed `step` above the limit of the model's fastest mode at the start (rk4, dopri5:
+    /// the method's stability; gen-alpha: two steps a period of the mode) raises ValueError,
+    /// as `nbm simulate` refuses it; with `force=True` the run goes on after a RuntimeWarning.
+    ///
     /// The GIL is released during the run, and Ctrl-C (KeyboardInterrupt) is honoured between
     /// revolutions. Bad options raise ValueError; a run that fails on the way raises
-    /// nbm.SimulationError (its `result` attribute holds what was recorded).
+    /// nbm.SimulationError (its `result` attribute holds what was recorded): among others a
+    /// step that cannot carry the run through a revolution, a stalled or runaway motor.
     #[pyo3(signature = (
         rpm, revs = None, *, steady = false, method = "dopri5", rtol = 1e-6, atol = None,
-        step = None, rho_inf = None, samples_per_rev = 360, contact = None
+        step = None, rho_inf = None, samples_per_rev = 360, contact = None, force = false
     ))]
     #[allow(clippy::too_many_arguments)] // Python keyword arguments, as `nbm simulate` has them
     fn simulate(
@@ -267,6 +272,7 @@ impl Model {
         rho_inf: Option<f64>,
         samples_per_rev: i64,
         contact: Option<&str>,
+        force: bool,
     ) -> PyResult<SimulationResult> {
         let request = Request {
             rpm,
@@ -279,6 +285,7 @@ impl Model {
             rho_inf,
             samples_per_rev,
             contact: contact.map(str::to_string),
+            force,
         };
         run::simulate(py, self, request)
     }

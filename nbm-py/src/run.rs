@@ -1,6 +1,9 @@
 //! `Model.simulate` and its `nbm.Result`: a run from the rigid rotation as `nbm simulate` does
 //! it, with the GIL released and Ctrl-C honoured between revolutions.
 
+use std::ffi::CString;
+
+use nbm_runtime::analysis::fixed_step_limit;
 use nbm_runtime::integrate::{AnyIntegrator, Integrator, Method, MethodError, MethodName, Stats};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
@@ -10,7 +13,7 @@ use nbm_runtime::simulate::{
 };
 use nbm_runtime::{drive, DynamicModel, Switch, System};
 use numpy::PyArray1;
-use pyo3::exceptions::{PyImportError, PyValueError};
+use pyo3::exceptions::{PyImportError, PyRuntimeError, PyRuntimeWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -30,6 +33,8 @@ pub struct Request {
     pub rho_inf: Option<f64>,
     pub samples_per_rev: i64,
     pub contact: Option<String>,
+    /// Runs a fixed step above the model's limit, with a warning.
+    pub force: bool,
 }
 
 struct Checked {
@@ -144,6 +149,7 @@ pub fn simulate(py: Python<'_>, model: &Model, request: Request) -> PyResult<Sim
         .integrator(dynamic.dim())
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
     let start = rigid_rotation(&dynamic, drive::rad_per_s(checked.rpm));
+    check_fixed_step(py, &dynamic, &start, &checked.method, request.force)?;
     let options = checked.options;
     let ran = py.detach(|| guarded(|| run(&dynamic, integrator, start, options)))?;
     let (recorded, finish) = match ran {
@@ -165,6 +171,34 @@ pub fn simulate(py: Python<'_>, model: &Model, request: Request) -> PyResult<Sim
                 .setattr("result", Bound::new(py, result)?)?;
             Err(exception)
         }
+    }
+}
+
+/// A fixed step above the model's limit at the start (`fixed_step_limit`, as `nbm simulate`
+/// checks it): ValueError, or with `force` a RuntimeWarning.
+fn check_fixed_step(
+    py: Python<'_>,
+    model: &DynamicModel,
+    start: &nbm_runtime::integrate::State<Dyn>,
+    method: &Method,
+    force: bool,
+) -> PyResult<()> {
+    let Some(step) = method.fixed_step() else {
+        return Ok(());
+    };
+    let limit = guarded(|| fixed_step_limit(model, start, method.name()))?
+        .map_err(|e| SimulationError::new_err(format!("no step limit at the start: {e}")))?;
+    let Some(Err(too_large)) = limit.map(|limit| limit.check(step)) else {
+        return Ok(());
+    };
+    if force {
+        let message = CString::new(format!("{too_large}; running it as force=True asks"))
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        PyErr::warn(py, py.get_type::<PyRuntimeWarning>().as_any(), &message, 1)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{too_large}; give a smaller step, or force=True to run it anyway"
+        )))
     }
 }
 
@@ -231,8 +265,10 @@ impl SimulationResult {
     /// complete): "window" (from, to: s), "branches" (per branch: peak_follower, peak_twist,
     /// peak_bending, min_contact_force, each with value, normalized, coordinate, t, angle (rad)
     /// and angle_deg (within the revolution); contact_loss, an event; contact and seat for
-    /// unilateral elements), "speed" (min, max, mean: rad/s, mean_rpm, fluctuation) and
-    /// "finish".
+    /// unilateral elements; leaves_cam: a located loss or a negative contact force), "speed"
+    /// (min, max, mean: rad/s, mean_rpm, fluctuation), "withheld" (why the summary gives no
+    /// verdict on contact: too few steps or samples a revolution, or a failed run; None when it
+    /// gives one) and "finish".
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let summary = &self.recorded.summary;
@@ -245,6 +281,7 @@ impl SimulationResult {
         for b in &summary.branches {
             let branch = PyDict::new(py);
             branch.set_item("branch", b.branch)?;
+            branch.set_item("leaves_cam", b.leaves_cam())?;
             branch.set_item("peak_follower", self.extreme(py, b.peak_follower)?)?;
             branch.set_item("peak_twist", self.extreme(py, b.peak_twist)?)?;
             branch.set_item("peak_bending", self.extreme(py, b.peak_bending)?)?;
@@ -297,6 +334,7 @@ impl SimulationResult {
         speed.set_item("mean_rpm", s.mean * 60.0 / std::f64::consts::TAU)?;
         speed.set_item("fluctuation", s.fluctuation)?;
         dict.set_item("speed", speed)?;
+        dict.set_item("withheld", summary.withheld.map(|why| why.to_string()))?;
         dict.set_item("finish", self.finish(py)?)?;
         Ok(dict)
     }

@@ -568,7 +568,7 @@ fn degenerate_input_gives_an_error_or_a_valid_figure() {
         rows: vec![SweepRow {
             rpm: 600.0,
             value: 600.0,
-            result: Err(VariantError::Simulation(SimulationError::Stalled {
+            result: Err(VariantError::Simulation(SimulationError::TimeLimit {
                 t: 1.0,
                 angle: 3.0,
                 target: TAU,

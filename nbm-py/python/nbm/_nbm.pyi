@@ -83,6 +83,7 @@ class Model:
         rho_inf: Optional[float] = None,
         samples_per_rev: int = 360,
         contact: Optional[_ContactLaw] = None,
+        force: bool = False,
     ) -> Result: ...
     def modes(self, rpm: float = 0.0, angle_deg: float = 0.0) -> dict[str, Any]: ...
     def stability(

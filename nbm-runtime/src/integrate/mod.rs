@@ -22,6 +22,8 @@ mod lu;
 mod method;
 mod rk4;
 
+use core::fmt;
+
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, OVector, U1};
 
@@ -32,38 +34,88 @@ pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha, GeneralizedAlph
 pub use method::{AnyIntegrator, Method, MethodError, MethodName, DEFAULT_RHO_INF};
 pub use rk4::Rk4;
 
-/// What went wrong in a step, and when. `coordinate` indexes `Model::coordinates()`.
-#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+/// What went wrong in a step, and when. `coordinate` indexes `Model::coordinates()`; the
+/// message names it by index ([`IntegrationError::describe`] lets a caller that knows the names
+/// write one instead).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum IntegrationError {
     /// A non-finite state component or model output appeared.
-    #[error("non-finite value of coordinate {coordinate} at t = {t} s")]
     NonFinite { t: f64, coordinate: usize },
     /// The adaptive step cannot shrink further; `coordinate` had the largest estimated error.
-    #[error(
-        "step size {step} s too small at t = {t} s (largest error in coordinate {coordinate})"
-    )]
     StepTooSmall {
         t: f64,
         step: f64,
         coordinate: usize,
     },
     /// Newton's iteration did not converge; `coordinate` had the largest scaled residual.
-    #[error(
-        "Newton iteration did not converge in {iterations} iterations at t = {t} s \
-         (largest residual in coordinate {coordinate})"
-    )]
     NewtonDiverged {
         t: f64,
         iterations: usize,
         coordinate: usize,
     },
     /// The step budget (`max_steps` in the options) is spent.
-    #[error("all {steps} allowed steps taken at t = {t} s")]
     TooManySteps { t: f64, steps: usize },
     /// An option or argument is out of range; the text says which and why.
-    #[error("invalid options: {0}")]
     InvalidOptions(&'static str),
 }
+
+impl IntegrationError {
+    /// The message, with the coordinate it refers to written as `coordinate` writes it.
+    pub fn describe(
+        &self,
+        f: &mut fmt::Formatter<'_>,
+        coordinate: &dyn fmt::Display,
+    ) -> fmt::Result {
+        match *self {
+            IntegrationError::NonFinite { t, .. } => {
+                write!(f, "non-finite value of {coordinate} at t = {t} s")
+            }
+            IntegrationError::StepTooSmall { t, step, .. } => write!(
+                f,
+                "step size {step} s too small at t = {t} s (largest error in {coordinate})"
+            ),
+            IntegrationError::NewtonDiverged { t, iterations, .. } => write!(
+                f,
+                "Newton iteration did not converge in {iterations} iterations at t = {t} s \
+                 (largest residual in {coordinate})"
+            ),
+            IntegrationError::TooManySteps { t, steps } => {
+                write!(f, "all {steps} allowed steps taken at t = {t} s")
+            }
+            IntegrationError::InvalidOptions(why) => write!(f, "invalid options: {why}"),
+        }
+    }
+
+    /// The coordinate the error refers to, if any.
+    pub fn coordinate(&self) -> Option<usize> {
+        match *self {
+            IntegrationError::NonFinite { coordinate, .. }
+            | IntegrationError::StepTooSmall { coordinate, .. }
+            | IntegrationError::NewtonDiverged { coordinate, .. } => Some(coordinate),
+            IntegrationError::TooManySteps { .. } | IntegrationError::InvalidOptions(_) => None,
+        }
+    }
+}
+
+/// `coordinate 3`: a coordinate by its index.
+struct Indexed(Option<usize>);
+
+impl fmt::Display for Indexed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(i) => write!(f, "coordinate {i}"),
+            None => Ok(()),
+        }
+    }
+}
+
+impl fmt::Display for IntegrationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.describe(f, &Indexed(self.coordinate()))
+    }
+}
+
+impl core::error::Error for IntegrationError {}
 
 /// Work counters since the integrator was built.
 #[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]

@@ -377,8 +377,9 @@ pub enum Finish {
 /// Why a run could not go on. The simulation keeps what it recorded before.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimulationError {
-    /// The integrator failed; `coordinate` names the coordinate its error refers to.
-    #[error("{error}{}", InParentheses(.coordinate.as_deref()))]
+    /// The integrator failed; `coordinate` names the coordinate its error refers to, and the
+    /// message writes it by that name.
+    #[error("{}", Named { error, coordinate: coordinate.as_deref() })]
     Integration {
         #[source]
         error: IntegrationError,
@@ -488,14 +489,17 @@ impl From<IntegrationError> for SimulationError {
     }
 }
 
-/// ` (text)` when there is a text, nothing otherwise.
-struct InParentheses<'a>(Option<&'a str>);
+/// An integrator's error with its coordinate by name where the simulation knows it.
+struct Named<'a> {
+    error: &'a IntegrationError,
+    coordinate: Option<&'a str>,
+}
 
-impl fmt::Display for InParentheses<'_> {
+impl fmt::Display for Named<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.0 {
-            Some(text) => write!(f, " ({text})"),
-            None => Ok(()),
+        match self.coordinate {
+            Some(name) => self.error.describe(f, &name),
+            None => write!(f, "{}", self.error),
         }
     }
 }
@@ -986,14 +990,10 @@ where
     }
 
     fn integration_error(&self, error: IntegrationError) -> SimulationError {
-        let coordinate = match error {
-            IntegrationError::NonFinite { coordinate, .. }
-            | IntegrationError::StepTooSmall { coordinate, .. }
-            | IntegrationError::NewtonDiverged { coordinate, .. } => {
-                self.coordinates.get(coordinate).map(|c| c.name.clone())
-            }
-            IntegrationError::TooManySteps { .. } | IntegrationError::InvalidOptions(_) => None,
-        };
+        let coordinate = error
+            .coordinate()
+            .and_then(|i| self.coordinates.get(i))
+            .map(|c| c.name.clone());
         SimulationError::Integration { error, coordinate }
     }
 

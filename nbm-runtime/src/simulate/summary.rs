@@ -78,7 +78,8 @@ pub const MIN_SAMPLES_PER_REVOLUTION: usize = 16;
 #[cfg_attr(feature = "std", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Withheld {
-    /// The run failed at `t`: what it recorded last may be the failure's, not the motion's.
+    /// The run failed; its state was at `t` then. What it recorded last may be the failure's,
+    /// not the motion's.
     RunFailed { t: f64 },
     /// The window's integrator steps per revolution, fewer than [`MIN_STEPS_PER_REVOLUTION`].
     TooFewSteps { per_revolution: f64 },
@@ -89,7 +90,9 @@ pub enum Withheld {
 impl fmt::Display for Withheld {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Withheld::RunFailed { t } => write!(f, "the run failed at t = {t} s"),
+            Withheld::RunFailed { t } => {
+                write!(f, "the run failed; its records end at t = {t} s")
+            }
             Withheld::TooFewSteps { per_revolution } => write!(
                 f,
                 "{per_revolution:.2} integrator steps a revolution, fewer than the \
