@@ -105,7 +105,9 @@ pub struct SimulationOptions {
     pub max_deflection: f64,
     pub max_twist: f64,
     /// The shortest step the integrator may take, as a fraction of a revolution's period at the
-    /// starting speed (1e-12): a step below it cannot carry the run through a revolution.
+    /// starting speed (1e-14; the rounding of the time itself after some hundred revolutions): a
+    /// step below it cannot carry the run through a revolution. The first step after each start
+    /// of the integrator, an estimate rather than the step control's answer, is not held to it.
     pub min_step: f64,
     /// The most integrator steps within one revolution (100 000; the 16-BM at 600 rpm takes
     /// about 1700 with DOPRI5). A fixed step that makes a revolution at the starting speed
@@ -130,7 +132,7 @@ impl Default for SimulationOptions {
             time_limit: None,
             max_deflection: 1.0,
             max_twist: core::f64::consts::PI,
-            min_step: 1e-12,
+            min_step: 1e-14,
             max_steps_per_revolution: 100_000,
             stall_fraction: 0.01,
             runaway_factor: 100.0,
@@ -570,6 +572,8 @@ where
     slow_since: Option<f64>,
     /// The time at which the last run failed.
     failed_at: Option<f64>,
+    /// Whether the integrator starts afresh at the next step (at the start, after a switch).
+    fresh_start: bool,
 }
 
 impl<'a, D: Dim, M: System<D> + ?Sized, I: Integrator<D>> Simulation<'a, D, M, I>
@@ -683,6 +687,7 @@ where
             events_in_revolution: Vec::new(),
             slow_since: None,
             failed_at: None,
+            fresh_start: true,
         };
         simulation.events_in_revolution = alloc::vec![0; simulation.watched.len()];
         simulation.values = simulation.event_values(&simulation.state);
@@ -932,15 +937,17 @@ where
     }
 
     /// Whether the step just taken from `t0` keeps the run progressing: not below the step
-    /// floor (unless clamped onto the time limit), and not one too many in its revolution.
-    fn check_steps(&self, t0: f64, outcome: StepOutcome) -> Result<(), SimulationError> {
+    /// floor (unless clamped onto the time limit, or the first of a start), and not one too many
+    /// in its revolution.
+    fn check_steps(&mut self, t0: f64, outcome: StepOutcome) -> Result<(), SimulationError> {
+        let first = core::mem::replace(&mut self.fresh_start, false);
         let limiting = self
             .integrator
             .limiting_coordinate()
             .and_then(|i| self.coordinates.get(i));
         let step = self.state.t - t0;
         let floor = self.options.min_step * self.period;
-        if outcome == StepOutcome::Advanced && step < floor {
+        if outcome == StepOutcome::Advanced && step < floor && !first {
             return Err(SimulationError::StepTooSmall {
                 t: t0,
                 step,
@@ -1189,6 +1196,7 @@ where
                 .map(|l| l.watch)
                 .collect();
             self.restart_on(&crossed);
+            self.fresh_start = true;
             if t_end < t1 {
                 self.restart = Some((t_end, crossed));
             }
