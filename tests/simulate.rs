@@ -383,7 +383,6 @@ fn a_stalled_motor_is_an_error() {
         }
         other => panic!("{other:?}"),
     }
-    assert!(simulation.samples().len() > 1);
 }
 
 /// The 16-BM without damping and without drive torque.

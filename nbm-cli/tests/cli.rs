@@ -338,7 +338,8 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
 #[test]
 fn a_diverging_run_exits_with_1_after_writing_what_it_computed() {
     let out = scratch("diverging");
-    // RK4 at 1 ms is beyond the stability limit of the 16-BM's stiffest modes.
+    // RK4 at 1 ms is beyond the stability limit of the 16-BM's stiffest modes: refused, and
+    // run only with --force.
     let output = nbm(&[
         "simulate",
         CAMSHAFT16,
@@ -348,11 +349,16 @@ fn a_diverging_run_exits_with_1_after_writing_what_it_computed() {
         "rk4",
         "--step",
         "1e-3",
+        "--force",
         "--out",
         out.to_str().unwrap(),
     ]);
     let message = stderr(&output);
     assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(
+        message.starts_with("warning: the fixed step 1e-3 s is above rk4's stability limit"),
+        "{message}"
+    );
     assert!(
         message.contains("diverged") && message.contains("t = "),
         "{message}"
