@@ -377,7 +377,9 @@ fn a_stalled_motor_is_an_error() {
             assert!(t < 0.05, "{t}");
             assert!(speed <= 0.0, "{speed}");
             assert!(
-                error.to_string().contains("the motor stalled: its speed reversed"),
+                error
+                    .to_string()
+                    .contains("the motor stalled: its speed reversed"),
                 "{error}"
             );
         }

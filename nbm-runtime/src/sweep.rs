@@ -107,10 +107,7 @@ impl VariantResult {
     /// Whether a follower left its cam in the summary's window: a located loss, or a smallest
     /// contact force below zero (a follower already off its cam when the window opens).
     pub fn lost_contact(&self) -> bool {
-        self.summary
-            .branches
-            .iter()
-            .any(BranchSummary::leaves_cam)
+        self.summary.branches.iter().any(BranchSummary::leaves_cam)
     }
 
     /// Whether the results describe a follower held on its cam where a real one would have

@@ -106,7 +106,10 @@ fn a_step_below_the_floor_ends_the_run_naming_the_coordinate_that_limits_it() {
             assert!(model.coordinates().contains(coordinate), "{coordinate}");
             let text = error.to_string();
             assert!(text.contains("the run cannot progress"), "{text}");
-            assert!(text.contains(&format!("held down by the error of {coordinate}")), "{text}");
+            assert!(
+                text.contains(&format!("held down by the error of {coordinate}")),
+                "{text}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -131,7 +134,9 @@ fn a_revolution_of_too_many_steps_ends_the_run() {
         other => panic!("{other:?}"),
     }
     assert_eq!(simulation.integrator().stats().accepted, 2001);
-    assert!(error.to_string().contains("more than 2000 steps within one revolution"));
+    assert!(error
+        .to_string()
+        .contains("more than 2000 steps within one revolution"));
 }
 
 #[test]
@@ -149,9 +154,15 @@ fn a_fixed_step_too_fine_for_a_revolution_is_refused_at_once() {
             },
         ) => {
             assert_eq!(step, 1e-12);
-            assert!((steps - TAU / SPEED / 1e-12).abs() < 1e-3 * steps, "{steps}");
+            assert!(
+                (steps - TAU / SPEED / 1e-12).abs() < 1e-3 * steps,
+                "{steps}"
+            );
             assert_eq!(allowed, 100_000);
-            assert!(error.to_string().contains("6.000e10 steps a revolution"), "{error}");
+            assert!(
+                error.to_string().contains("6.000e10 steps a revolution"),
+                "{error}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -168,7 +179,10 @@ fn a_braking_motor_stalls_when_its_speed_reverses() {
             assert!(speed <= 0.0 && speed > -1.0, "{speed}");
             assert!((t - 50.0 * SPEED / 20000.0).abs() < 0.01, "{t}");
             assert_eq!(t, t_end);
-            assert!(error.to_string().contains("its speed reversed to"), "{error}");
+            assert!(
+                error.to_string().contains("its speed reversed to"),
+                "{error}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -195,7 +209,10 @@ fn a_motor_held_slow_stalls_after_a_revolutions_time() {
             assert!((threshold - 0.01 * SPEED).abs() < 1e-12, "{threshold}");
             assert!(speed < threshold && speed > 0.0, "{speed}");
             let period = TAU / SPEED;
-            assert!(t - since >= period && t - since < 1.1 * period, "{since} {t}");
+            assert!(
+                t - since >= period && t - since < 1.1 * period,
+                "{since} {t}"
+            );
             assert!(error.to_string().contains("the motor stalled"), "{error}");
         }
         other => panic!("{other:?}"),
@@ -249,7 +266,10 @@ fn a_bilateral_follower_leaving_its_cam_too_often_is_an_event_storm() {
             let second = simulation.contact_losses().nth(1).expect("two losses").t;
             assert_eq!(t, simulation.state().t);
             assert!(t >= second, "{t} {second}");
-            assert!(error.to_string().contains("left its cam more than 1 times"), "{error}");
+            assert!(
+                error.to_string().contains("left its cam more than 1 times"),
+                "{error}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -272,9 +292,14 @@ fn a_unilateral_contact_beyond_the_events_of_a_revolution_is_chatter() {
     let chatter = simulation.crossings().iter().filter(|c| c.chatter).count();
     assert!(chatter > 0, "{:?}", simulation.crossings());
     let summary = simulation.summary();
-    let contact = summary.branches[0].contact.as_ref().expect("a unilateral contact");
+    let contact = summary.branches[0]
+        .contact
+        .as_ref()
+        .expect("a unilateral contact");
     assert!(contact.chattering > 0);
-    assert!(summary.to_string().contains("switches stepped over (chattering)"));
+    assert!(summary
+        .to_string()
+        .contains("switches stepped over (chattering)"));
 }
 
 #[test]
@@ -319,7 +344,10 @@ fn generalized_alpha_at_a_step_too_large_fails_naming_the_coordinate() {
     let mut simulation = Simulation::new(&model, integrator, start, revolutions(1.0)).unwrap();
     let error = simulation.run().unwrap_err();
     let text = error.to_string();
-    assert!(matches!(error, SimulationError::Integration { .. }), "{error:?}");
+    assert!(
+        matches!(error, SimulationError::Integration { .. }),
+        "{error:?}"
+    );
     assert!(text.contains("Newton iteration did not converge"), "{text}");
     assert!(text.contains("(largest residual in y1)"), "{text}");
     assert!(!text.contains("coordinate 1"), "{text}");
@@ -354,15 +382,27 @@ fn the_fixed_step_limit_of_a_mass_on_a_spring_is_the_closed_form() {
     // RK4 on the imaginary axis: |hλ| ≤ 2√2.
     let rk4 = limit(MethodName::Rk4);
     assert_eq!(rk4.bound, StepBound::Stability);
-    assert!((rk4.limit * omega / 8f64.sqrt() - 1.0).abs() < 1e-6, "{}", rk4.limit * omega);
+    assert!(
+        (rk4.limit * omega / 8f64.sqrt() - 1.0).abs() < 1e-6,
+        "{}",
+        rk4.limit * omega
+    );
     assert!((rk4.frequency_hz() - omega / TAU).abs() < 1e-9 * omega);
     // DOPRI5 barely reaches the imaginary axis: its limit for an undamped mode is near 1/ω.
     let dopri5 = limit(MethodName::Dopri5);
-    assert!((dopri5.limit * omega - 1.0).abs() < 0.01, "{}", dopri5.limit * omega);
+    assert!(
+        (dopri5.limit * omega - 1.0).abs() < 0.01,
+        "{}",
+        dopri5.limit * omega
+    );
     // Generalized-α: two steps a period.
     let alpha = limit(MethodName::GenAlpha);
     assert_eq!(alpha.bound, StepBound::Resolution);
-    assert!((alpha.limit * omega / PI - 1.0).abs() < 1e-9, "{}", alpha.limit);
+    assert!(
+        (alpha.limit * omega / PI - 1.0).abs() < 1e-9,
+        "{}",
+        alpha.limit
+    );
     let too_large = rk4.check(1.01 * rk4.limit).unwrap_err().to_string();
     assert!(too_large.contains("rk4's stability limit"), "{too_large}");
     assert!(
@@ -403,7 +443,8 @@ fn a_summary_of_too_few_steps_or_samples_withholds_its_verdict() {
     let speed = rad_per_s(300.0);
     let start = rigid_rotation(&model, speed);
     // At 300 rpm the follower keeps its cam: the verdict of a resolved run.
-    let mut good = Simulation::new(&model, dopri5(&model), start.clone(), revolutions(1.0)).unwrap();
+    let mut good =
+        Simulation::new(&model, dopri5(&model), start.clone(), revolutions(1.0)).unwrap();
     good.run().unwrap();
     let summary = good.summary();
     assert_eq!(summary.withheld, None);
@@ -521,5 +562,8 @@ fn the_modes_of_a_mass_of_1e300_end() {
         .oscillatory()
         .map(|m| m.frequency_hz)
         .fold(0.0, f64::max);
-    assert!((fastest / expected - 1.0).abs() < 1e-6, "{fastest:e} {expected:e}");
+    assert!(
+        (fastest / expected - 1.0).abs() < 1e-6,
+        "{fastest:e} {expected:e}"
+    );
 }

@@ -24,7 +24,11 @@ fn simulate(model: &str, name: &str, args: &[&str]) -> Run {
 fn a_speed_of_1e_9_rpm_ends_at_the_step_floor() {
     let run = simulate(&example("weak_spring"), "slow", &["--rpm", "1e-9"]);
     run.failed("the run cannot progress: the step");
-    assert!(run.stderr.contains("a revolution at the starting speed takes 6e10 s"), "{run:?}");
+    assert!(
+        run.stderr
+            .contains("a revolution at the starting speed takes 6e10 s"),
+        "{run:?}"
+    );
     assert!(run.stderr.contains("held down by the error of"), "{run:?}");
 }
 
@@ -94,7 +98,10 @@ fn a_runaway_drive_ends_when_its_speed_passes_the_bound() {
     );
     let run = simulate(&model, "runaway", &["--rpm", "1000", "--revs", "1000"]);
     run.failed("the motor ran away: its speed reached");
-    assert!(run.stderr.contains("more than 100 times the starting"), "{run:?}");
+    assert!(
+        run.stderr.contains("more than 100 times the starting"),
+        "{run:?}"
+    );
 }
 
 #[test]
@@ -107,11 +114,19 @@ fn gen_alpha_at_a_step_of_1e3_is_refused_and_forced_claims_no_contact() {
     forced.push("--force");
     let run = simulate(&example("weak_spring"), "alpha-forced", &forced);
     assert_eq!(run.code, Some(0), "{run:?}");
-    assert!(run.stderr.starts_with("warning: the fixed step 1e3 s"), "{run:?}");
-    assert!(!run.stdout.contains("contact kept"), "{}", run.stdout);
-    assert!(!run.stdout.contains("every follower stays on its cam"), "{}", run.stdout);
     assert!(
-        run.stdout.contains("the summary gives no verdict on contact: 1.00 integrator steps"),
+        run.stderr.starts_with("warning: the fixed step 1e3 s"),
+        "{run:?}"
+    );
+    assert!(!run.stdout.contains("contact kept"), "{}", run.stdout);
+    assert!(
+        !run.stdout.contains("every follower stays on its cam"),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stdout
+            .contains("the summary gives no verdict on contact: 1.00 integrator steps"),
         "{}",
         run.stdout
     );
@@ -127,6 +142,9 @@ fn rk4_above_its_stability_limit_is_refused_and_forced_warns() {
     forced.push("--force");
     let run = simulate(&example("weak_spring"), "rk4-forced", &forced);
     run.failed("the motion diverged");
-    assert!(run.stderr.starts_with("warning: the fixed step 1e-4 s"), "{run:?}");
+    assert!(
+        run.stderr.starts_with("warning: the fixed step 1e-4 s"),
+        "{run:?}"
+    );
     assert!(!run.stdout.contains("contact kept"), "{}", run.stdout);
 }

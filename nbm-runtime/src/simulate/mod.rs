@@ -443,11 +443,7 @@ pub enum SimulationError {
         "the run cannot progress: more than {steps} steps within one revolution by t = {t} s \
          ({limit})"
     )]
-    TooManySteps {
-        t: f64,
-        steps: usize,
-        limit: String,
-    },
+    TooManySteps { t: f64, steps: usize, limit: String },
     /// A fixed step `step` (s) would take `steps` steps over a revolution at the starting speed,
     /// more than the options' `max_steps_per_revolution` (`allowed`).
     #[error(
@@ -465,7 +461,11 @@ pub enum SimulationError {
         "the follower of branch {branch} left its cam more than {losses} times within one \
          revolution by t = {t} s: its contact force chatters about zero"
     )]
-    EventStorm { t: f64, branch: usize, losses: usize },
+    EventStorm {
+        t: f64,
+        branch: usize,
+        losses: usize,
+    },
     /// A perturbation grew beyond the options' bounds, or a coordinate or rate (`<name>_dot`)
     /// turned non-finite: `coordinate` reached `value` at `t`.
     #[error(
@@ -612,8 +612,7 @@ where
         if !(options.min_step >= 0.0 && options.min_step < 1.0) {
             return invalid("min_step must lie in [0, 1)");
         }
-        if options.max_steps_per_revolution == 0 || options.max_contact_events_per_revolution == 0
-        {
+        if options.max_steps_per_revolution == 0 || options.max_contact_events_per_revolution == 0 {
             return invalid(
                 "max_steps_per_revolution and max_contact_events_per_revolution must be positive",
             );
@@ -957,7 +956,11 @@ where
             });
         }
         let since_boundary = self.boundary_steps.last().copied().unwrap_or(0);
-        let steps = self.integrator.stats().accepted.saturating_sub(since_boundary);
+        let steps = self
+            .integrator
+            .stats()
+            .accepted
+            .saturating_sub(since_boundary);
         let allowed = self.options.max_steps_per_revolution;
         if steps <= allowed {
             return Ok(());

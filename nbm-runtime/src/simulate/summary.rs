@@ -203,10 +203,9 @@ where
             Some(Withheld::TooFewSamples { per_revolution })
         } else {
             let steps = self.window_steps() as f64 / revolutions;
-            (steps < MIN_STEPS_PER_REVOLUTION)
-                .then_some(Withheld::TooFewSteps {
-                    per_revolution: steps,
-                })
+            (steps < MIN_STEPS_PER_REVOLUTION).then_some(Withheld::TooFewSteps {
+                per_revolution: steps,
+            })
         }
     }
 }
