@@ -620,7 +620,7 @@ where
         if !(options.stall_fraction >= 0.0 && options.stall_fraction < 1.0) {
             return invalid("stall_fraction must lie in [0, 1)");
         }
-        if !(options.runaway_factor > 1.0) {
+        if options.runaway_factor.is_nan() || options.runaway_factor <= 1.0 {
             return invalid("runaway_factor must be above 1");
         }
         if matches!(options.time_limit, Some(limit) if limit.is_nan() || limit <= start.t) {
@@ -894,7 +894,7 @@ where
                 Kind::Main | Kind::Additional | Kind::Bending => self.options.max_deflection,
             };
             let value = perturbation(&self.coordinates, i, &self.state.q).unwrap_or(0.0);
-            if !(libm::fabs(value) <= bound) {
+            if !value.is_finite() || libm::fabs(value) > bound {
                 return Err(diverged(coordinate.name.clone(), value));
             }
         }
