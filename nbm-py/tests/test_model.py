@@ -135,12 +135,33 @@ def test_bad_options_are_value_errors(camshaft, kwargs, message):
         camshaft.simulate(**kwargs)
 
 
-def test_a_failing_run_is_a_simulation_error_with_what_it_recorded(camshaft):
-    with pytest.raises(nbm.SimulationError, match="the simulation failed: ") as error:
+def test_a_fixed_step_above_the_fastest_modes_limit_is_a_value_error(camshaft):
+    with pytest.raises(ValueError, match=r"the fixed step 1e-2 s is above rk4's stability limit .* Hz"):
         camshaft.simulate(600, method="rk4", step=1e-2)
+    with pytest.raises(ValueError, match=r"above gen-alpha's resolution limit \(two steps a period\)"):
+        camshaft.simulate(600, method="gen-alpha", step=1e3)
+
+
+def test_a_failing_run_is_a_simulation_error_with_what_it_recorded(camshaft):
+    # Forced beyond its stability limit, RK4 diverges.
+    with pytest.warns(RuntimeWarning, match="rk4's stability limit"):
+        with pytest.raises(nbm.SimulationError, match="the simulation failed: ") as error:
+            camshaft.simulate(600, method="rk4", step=1e-2, force=True)
     assert isinstance(error.value, RuntimeError)
     assert error.value.result.finish is None
     assert len(error.value.result.states) >= 1
+    assert error.value.result.summary["withheld"].startswith("the run failed")
+
+
+def test_a_summary_of_one_step_a_revolution_gives_no_verdict():
+    model = nbm.Model.load(model_path("weak_spring"))
+    with pytest.warns(RuntimeWarning):
+        result = model.simulate(1000, method="gen-alpha", step=1e3, force=True)
+    summary = result.summary
+    assert summary["withheld"].startswith("1.00 integrator steps a revolution, fewer than the 16")
+    branch = summary["branches"][0]
+    assert branch["contact_loss"] is None
+    assert branch["leaves_cam"] is True
 
 
 def test_result_summary_and_events():
@@ -148,7 +169,9 @@ def test_result_summary_and_events():
     result = model.simulate(1000, revs=2)
     summary = result.summary
     assert summary["finish"] == {"kind": "completed", "revolutions": 2.0}
+    assert summary["withheld"] is None
     branch = summary["branches"][0]
+    assert branch["leaves_cam"] is True
     assert branch["contact_loss"]["contact_loss"] is True
     assert branch["min_contact_force"]["value"] < 0
     assert any(e["contact_loss"] for e in result.events)
