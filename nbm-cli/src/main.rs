@@ -8,6 +8,7 @@ mod codegen;
 mod equations;
 mod figures;
 mod files;
+mod fixed_step;
 mod model;
 mod modes;
 mod output;

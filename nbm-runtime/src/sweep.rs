@@ -23,7 +23,8 @@ use crate::contact::ContactLaw;
 use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, Stats};
 use crate::model::System;
 use crate::simulate::{
-    rigid_rotation, Duration, Finish, Simulation, SimulationError, SimulationOptions, Summary,
+    rigid_rotation, BranchSummary, Duration, Finish, Simulation, SimulationError,
+    SimulationOptions, Summary,
 };
 
 /// How every variant of a sweep is run.
@@ -106,10 +107,7 @@ impl VariantResult {
     /// Whether a follower left its cam in the summary's window: a located loss, or a smallest
     /// contact force below zero (a follower already off its cam when the window opens).
     pub fn lost_contact(&self) -> bool {
-        self.summary
-            .branches
-            .iter()
-            .any(|b| b.contact_loss.is_some() || b.min_contact_force.is_some_and(|f| f.value < 0.0))
+        self.summary.branches.iter().any(BranchSummary::leaves_cam)
     }
 
     /// Whether the results describe a follower held on its cam where a real one would have
