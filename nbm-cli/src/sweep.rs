@@ -159,17 +159,22 @@ pub fn run(args: Args) -> Result<(), Failure> {
             "{path}: {} coordinates; {key} from {} to {} in {} values at {} rpm, {how_long}, on \
              {threads} threads",
             model.dof(),
-            values[0],
-            values[values.len() - 1],
+            shown(values[0]),
+            shown(values[values.len() - 1]),
             values.len(),
-            rpms[0],
+            shown(rpms[0]),
+        ),
+        _ if rpms.len() == 1 => say!(
+            "{path}: {} coordinates; at {} rpm, {how_long}, on {threads} threads",
+            model.dof(),
+            shown(rpms[0]),
         ),
         _ => say!(
             "{path}: {} coordinates; {} speeds from {} to {} rpm, {how_long}, on {threads} threads",
             model.dof(),
             rpms.len(),
-            rpms[0],
-            rpms[rpms.len() - 1],
+            shown(rpms[0]),
+            shown(rpms[rpms.len() - 1]),
         ),
     }
     let stop = stop_flag()?;
@@ -496,7 +501,7 @@ fn values(text: &str) -> Result<Vec<f64>, String> {
 fn table_row<E: std::fmt::Display>(row: &SweepRow<E>) -> String {
     let result = match &row.result {
         Ok(result) => result,
-        Err(e) => return format!("{:>10}  failed: {e}", row.value),
+        Err(e) => return format!("{:>10}  failed: {e}", shown(row.value)),
     };
     let metrics = result.metrics();
     let peak = metrics
@@ -511,8 +516,18 @@ fn table_row<E: std::fmt::Display>(row: &SweepRow<E>) -> String {
     let finish = metrics.finish.replace('_', " ");
     format!(
         "{:>10}  {finish:<10}  {:>12.4e}  {peak:>22}  {contact:>22}",
-        row.value, metrics.speed_fluctuation
+        shown(row.value),
+        metrics.speed_fluctuation
     )
+}
+
+/// A value as written in the grid, or in exponent form where its digits would run on.
+fn shown(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e9).contains(&x.abs()) {
+        x.to_string()
+    } else {
+        format!("{x:e}")
+    }
 }
 
 #[cfg(test)]
