@@ -4,6 +4,10 @@
 //! fails on the way (a diverging simulation, an analysis without a steady state, an unwritable
 //! file) keeps what it computed, says why on stderr and exits with 1.
 
+// The doc comments of the argument structs are clap's --help text, written for a terminal
+// (`DIR/branch<j>.svg`), not for rustdoc's HTML.
+#![allow(rustdoc::invalid_html_tags)]
+
 mod codegen;
 mod equations;
 mod figures;

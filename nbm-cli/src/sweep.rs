@@ -440,7 +440,7 @@ fn parameter(text: &str) -> Result<Parameter, String> {
     })
 }
 
-/// The speeds of `FROM:TO:STEP` (see [`values`]), or the one speed `R`; every one positive.
+/// The speeds of `FROM:TO:STEP` (see [`values()`]), or the one speed `R`; every one positive.
 fn speeds(text: &str) -> Result<Speeds, String> {
     let (speeds, first) = match text.trim().parse::<f64>() {
         Ok(rpm) => (vec![rpm], "R"),

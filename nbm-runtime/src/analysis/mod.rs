@@ -334,7 +334,7 @@ pub fn modulus(c: &Complex<f64>) -> f64 {
 /// [`AnalysisError::NoConvergence`].
 ///
 /// The matrix is first scaled by a power of two to a largest entry of order one (badly scaled
-/// models, a mass of 1e-300, give entries of 1e300), then balanced ([`balance`]). Both are
+/// models, a mass of 1e-300, give entries of 1e300), then balanced (rows and columns scaled by powers of two, a bounded number of sweeps). Both are
 /// exact similarities up to underflow, and the eigenvalues are scaled back.
 pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, AnalysisError> {
     if a.iter().any(|x| !x.is_finite()) {
