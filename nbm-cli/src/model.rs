@@ -1,7 +1,9 @@
 //! Reading a descriptor file: the model for the numeric commands, the structure alone for the
 //! symbolic one; every error with the file in front of its position.
 
-use std::fs;
+use std::path::Path;
+
+use nbm_core::file::read_descriptor;
 
 use nbm_core::yaml::SourceError;
 use nbm_runtime::simulate::Duration;
@@ -9,9 +11,9 @@ use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
 
 use crate::Failure;
 
-/// The text of the descriptor at `path`.
+/// The text of the descriptor at `path` (a regular file of bounded size).
 pub fn read(path: &str) -> Result<String, Failure> {
-    fs::read_to_string(path).map_err(|e| Failure::Usage(format!("cannot read {path}: {e}")))
+    read_descriptor(Path::new(path)).map_err(|e| Failure::Usage(e.to_string()))
 }
 
 /// The whole model (every parameter given) of the descriptor at `path`, every contact under

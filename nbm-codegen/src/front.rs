@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use nbm_core::file::read_descriptor;
 use nbm_core::ir::{ContactStructure, Ir};
 use nbm_core::yaml::{self, ParamsState, SourceError};
 use nbm_core::{DescriptorError, ResolvedParams, Site};
@@ -94,11 +95,11 @@ fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Fai
         ));
     }
     let path = manifest_dir.join(&relative);
-    let source = match std::fs::read_to_string(&path) {
+    let source = match read_descriptor(&path) {
         Ok(source) => source,
         Err(e) => {
             return Err(fail(
-                format!("cannot read the descriptor `{relative}` (paths are relative to the crate's CARGO_MANIFEST_DIR): {e}"),
+                format!("cannot read the descriptor `{relative}` (paths are relative to the crate's CARGO_MANIFEST_DIR): {}", e.problem),
                 None,
             ))
         }

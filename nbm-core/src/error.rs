@@ -3,7 +3,7 @@
 
 /// Where in a descriptor a problem is. Each front end maps a site to its own notion of location:
 /// the macro to a token span, the YAML loader to a line and column.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Site {
     /// The descriptor as a whole (e.g. a missing `de`).
     Descriptor,
@@ -25,7 +25,7 @@ pub enum Site {
 }
 
 /// A broken descriptor rule: where, and what is wrong in words a user can act on.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, thiserror::Error)]
 #[error("{message}")]
 pub struct DescriptorError {
     pub site: Site,

@@ -292,18 +292,17 @@ impl Ir {
             };
         }
         // A branch has a cam exactly when it has main masses, so every cam has a first and a
-        // last one.
-        let mains_of = |cam: usize| {
-            let mains = &layout.mains;
-            let first = mains.iter().position(|main| main.cam == cam)?;
-            let last = mains.iter().rposition(|main| main.cam == cam)?;
-            Some((first, last))
-        };
+        // last one; found in one pass (a search per cam would be quadratic in the branches).
+        let mut mains_of: Vec<Option<(usize, usize)>> = vec![None; cams];
+        for (i, main) in layout.mains.iter().enumerate() {
+            let span = &mut mains_of[main.cam];
+            *span = Some(span.map_or((i, i), |(first, _)| (first, i)));
+        }
         let mut contacts = Vec::new();
         let mut seats = Vec::new();
         let mut switches = Vec::new();
         for (cam, (&law, &seated)) in structure.laws.iter().zip(&structure.seated).enumerate() {
-            let Some((first, last)) = mains_of(cam) else {
+            let Some((first, last)) = mains_of[cam] else {
                 continue;
             };
             let element = Force::Chain(first);
@@ -345,9 +344,10 @@ impl Ir {
 
     /// Every force of the model once, in the order the rows first use it.
     pub fn forces(&self) -> Vec<Force> {
+        let mut seen = std::collections::HashSet::new();
         let mut forces = Vec::new();
         for usage in self.rows.iter().flat_map(|row| &row.forces) {
-            if !forces.contains(&usage.force) {
+            if seen.insert(usage.force) {
                 forces.push(usage.force);
             }
         }

@@ -16,6 +16,7 @@ extern crate alloc;
 pub mod beam;
 pub mod coordinate;
 pub mod law;
+pub mod limits;
 #[cfg(feature = "tokens")]
 pub mod literal;
 pub mod values;
@@ -23,11 +24,15 @@ pub mod values;
 #[cfg(feature = "std")]
 pub mod error;
 #[cfg(feature = "std")]
+pub mod file;
+#[cfg(feature = "std")]
 pub mod ir;
 #[cfg(feature = "std")]
 pub mod layout;
 #[cfg(feature = "std")]
 pub mod params;
+#[cfg(feature = "std")]
+mod prescan;
 #[cfg(feature = "std")]
 pub mod symbolic;
 #[cfg(feature = "std")]

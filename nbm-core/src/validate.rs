@@ -7,6 +7,7 @@
 
 use crate::error::{DescriptorError, Site};
 use crate::layout::{BranchLayout, Layout};
+use crate::limits::{MAX_BRANCHES, MAX_DEGREES_OF_FREEDOM, MAX_ELEMENTS_PER_ENTRY};
 
 /// Checks every DE and MVE rule (docs/model.md, "Descriptor") and builds the layout. Collects ALL
 /// errors, each with the most precise [`Site`]: `DeEntry` for an entry, `DeRow` for a ragged row,
@@ -80,6 +81,16 @@ fn check_de(de: &[Vec<i64>], errors: &mut Vec<DescriptorError>) -> bool {
             ),
         ));
     }
+    if columns > MAX_BRANCHES + 1 {
+        shape_ok = false;
+        errors.push(DescriptorError::new(
+            Site::De,
+            format!(
+                "DE has {} branch columns; a descriptor may have at most {MAX_BRANCHES} branches",
+                columns - 1
+            ),
+        ));
+    }
     for (row, entries) in de.iter().enumerate().skip(1) {
         if entries.len() != columns {
             shape_ok = false;
@@ -105,8 +116,35 @@ fn check_de(de: &[Vec<i64>], errors: &mut Vec<DescriptorError>) -> bool {
                         entry_name("DE", row, col)
                     ),
                 ));
+            } else if value as u64 > MAX_ELEMENTS_PER_ENTRY as u64 {
+                errors.push(DescriptorError::new(
+                    Site::DeEntry { row, col },
+                    format!(
+                        "{} is {value}: one DE entry counts at most {MAX_ELEMENTS_PER_ENTRY} \
+                         elements",
+                        entry_name("DE", row, col)
+                    ),
+                ));
             }
         }
+    }
+    // Each entry is capped, but their sum is the model's size: N = 1 + the sum of the branch
+    // columns (docs/model.md, "Coordinates").
+    let dof = de
+        .iter()
+        .flat_map(|entries| entries.iter().skip(1))
+        .map(|&value| value.clamp(0, MAX_ELEMENTS_PER_ENTRY as i64) as u64)
+        .sum::<u64>()
+        + 1;
+    if dof > MAX_DEGREES_OF_FREEDOM as u64 {
+        shape_ok = false;
+        errors.push(DescriptorError::new(
+            Site::De,
+            format!(
+                "DE gives the model {dof} degrees of freedom; a model may have at most \
+                 {MAX_DEGREES_OF_FREEDOM}"
+            ),
+        ));
     }
     if de.len() == 3 || de.len() == 4 {
         check_de_columns(de, errors);

@@ -11,6 +11,7 @@
 //! This is the only module that names the YAML crate: swapping it for another fork of
 //! serde_yaml is the `use` below.
 
+use std::collections::BTreeSet;
 use std::fmt;
 
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
@@ -20,7 +21,9 @@ use yaml_serde as yaml;
 use crate::error::{DescriptorError, Site};
 use crate::ir::ContactStructure;
 use crate::layout::Layout;
+use crate::limits::{MAX_DESCRIPTOR_BYTES, MAX_REPORTED_ERRORS};
 use crate::params::{contact_structure, resolve, ParamsSpec, ResolveError};
+use crate::prescan::prescan;
 use crate::validate::validate;
 use crate::values::ResolvedParams;
 
@@ -60,28 +63,22 @@ pub struct Loaded {
 /// may supply them at run time); syntax errors, wrong types, unknown keys, DE/MVE rule violations
 /// and invalid params are `Err`, with every error found, sorted by position.
 pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
+    let src = checked_text(src)?;
     // serde stops at the first error, so the top-level keys, the matrices and `params` are read
     // in separate passes: an error in one part does not hide those of another. A syntax error
     // stops every pass alike, so it is reported once, by the first.
     let keys = yaml::from_str::<TopKeys>(src).map_err(|e| vec![source_error(&e)])?;
+    let mut errors = Report::new(src);
     // A repeated key is located at its first occurrence: report it once.
-    let mut unknown: Vec<&String> = Vec::new();
+    let mut unknown: BTreeSet<&String> = BTreeSet::new();
     for key in &keys.0 {
-        if !DESCRIPTOR_KEYS.contains(&key.as_str()) && !unknown.contains(&key) {
-            unknown.push(key);
+        if !DESCRIPTOR_KEYS.contains(&key.as_str()) && unknown.insert(key) {
+            errors.at_path(
+                std::slice::from_ref(key),
+                format!("unknown field `{key}`, expected one of `de`, `mve`, `params`"),
+            );
         }
     }
-    let mut errors: Vec<SourceError> = unknown
-        .into_iter()
-        .map(|key| {
-            let (line, column) = locate(src, std::slice::from_ref(key));
-            SourceError {
-                line,
-                column,
-                message: format!("unknown field `{key}`, expected one of `de`, `mve`, `params`"),
-            }
-        })
-        .collect();
     let matrices = yaml::from_str::<Matrices>(src)
         .map_err(|e| errors.push(source_error(&e)))
         .ok();
@@ -106,16 +103,17 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
     };
     let layout = de.as_ref().and_then(|de| {
         validate(de, mve.as_deref())
-            .map_err(|e| errors.extend(e.iter().map(|e| at_site(src, e, PARAMS_KEY))))
+            .map_err(|e| e.iter().for_each(|e| errors.at_site(e, PARAMS_KEY)))
             .ok()
     });
     let state = match (&params, &layout) {
         (Some(spec), Some(layout)) => match resolve(spec, layout) {
             Ok(resolved) => ParamsState::Complete(Box::new(resolved)),
             Err(ResolveError { missing, invalid }) => {
-                errors.extend(invalid.iter().map(|e| at_site(src, e, PARAMS_KEY)));
-                let missing = missing.iter().map(|e| at_site(src, e, PARAMS_KEY));
-                ParamsState::Incomplete(sorted(missing.collect()))
+                invalid.iter().for_each(|e| errors.at_site(e, PARAMS_KEY));
+                let mut unset = Report::new(src);
+                missing.iter().for_each(|e| unset.at_site(e, PARAMS_KEY));
+                ParamsState::Incomplete(unset.finish())
             }
         },
         _ => ParamsState::Absent,
@@ -130,7 +128,78 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
             contacts,
             params: state,
         }),
-        _ => Err(sorted(errors)),
+        _ => Err(errors.finish()),
+    }
+}
+
+/// Errors as they are found, each located in the text, up to [`MAX_REPORTED_ERRORS`]: locating
+/// one reads the document again, so locating every one of a huge descriptor's errors would make
+/// loading quadratic, and nobody reads more. The rest are counted.
+struct Report<'s> {
+    src: &'s str,
+    errors: Vec<SourceError>,
+    left_out: usize,
+}
+
+impl<'s> Report<'s> {
+    fn new(src: &'s str) -> Report<'s> {
+        Report {
+            src,
+            errors: Vec::new(),
+            left_out: 0,
+        }
+    }
+
+    fn room(&mut self) -> bool {
+        let room = self.errors.len() < MAX_REPORTED_ERRORS;
+        if !room {
+            self.left_out += 1;
+        }
+        room
+    }
+
+    fn push(&mut self, error: SourceError) {
+        if self.room() {
+            self.errors.push(error);
+        }
+    }
+
+    fn at_site(&mut self, error: &DescriptorError, params: &[&str]) {
+        if self.room() {
+            self.errors.push(at_site(self.src, error, params));
+        }
+    }
+
+    fn at_path(&mut self, path: &[String], message: String) {
+        if self.room() {
+            let (line, column) = locate(self.src, path);
+            self.errors.push(SourceError {
+                line,
+                column,
+                message,
+            });
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.errors.is_empty()
+    }
+
+    /// The errors by position, then how many were left out, at the last one's position.
+    fn finish(self) -> Vec<SourceError> {
+        let mut errors = sorted(self.errors);
+        if let (Some(last), true) = (errors.last(), self.left_out > 0) {
+            let more = SourceError {
+                line: last.line,
+                column: last.column,
+                message: format!(
+                    "{} more error(s) not shown: at most {MAX_REPORTED_ERRORS} are reported",
+                    self.left_out
+                ),
+            };
+            errors.push(more);
+        }
+        errors
     }
 }
 
@@ -138,12 +207,17 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
 /// descriptor (recognised by a top-level `de` key; its DE/MVE must then describe the same
 /// layout). Missing values are errors here.
 pub fn load_params(src: &str, layout: &Layout) -> Result<ResolvedParams, Vec<SourceError>> {
+    let src = checked_text(src)?;
     let keys = yaml::from_str::<TopKeys>(src).map_err(|e| vec![source_error(&e)])?;
     if !keys.0.iter().any(|key| key == "de") {
         let spec: ParamsSpec = yaml::from_str(src).map_err(|e| vec![source_error(&e)])?;
         return resolve(&spec, layout).map_err(|ResolveError { missing, invalid }| {
-            let errors = missing.iter().chain(&invalid);
-            sorted(errors.map(|e| at_site(src, e, &[])).collect())
+            let mut errors = Report::new(src);
+            missing
+                .iter()
+                .chain(&invalid)
+                .for_each(|e| errors.at_site(e, &[]));
+            errors.finish()
         });
     }
     let loaded = load(src)?;
@@ -159,6 +233,29 @@ pub fn load_params(src: &str, layout: &Layout) -> Result<ResolvedParams, Vec<Sou
             column: 1,
             message: "the descriptor has no `params`".to_string(),
         }]),
+    }
+}
+
+/// `src` without a leading byte order mark (the parser would take it for a second document),
+/// once it is known to be no larger than [`MAX_DESCRIPTOR_BYTES`] and free of what
+/// [`prescan`] rejects.
+fn checked_text(src: &str) -> Result<&str, Vec<SourceError>> {
+    if src.len() > MAX_DESCRIPTOR_BYTES {
+        return Err(vec![SourceError {
+            line: 1,
+            column: 1,
+            message: format!(
+                "the descriptor has {} bytes; it may have at most {MAX_DESCRIPTOR_BYTES}",
+                src.len()
+            ),
+        }]);
+    }
+    let src = src.strip_prefix('\u{feff}').unwrap_or(src);
+    let errors = prescan(src);
+    if errors.is_empty() {
+        Ok(src)
+    } else {
+        Err(errors)
     }
 }
 
@@ -207,6 +304,7 @@ pub fn with_param(source: &str, path: &str, value: f64) -> Result<String, Overri
         path: path.to_string(),
         reason,
     };
+    let source = checked_text(source).map_err(|mut errors| OverrideError::Source(errors.remove(0)))?;
     let mut document: yaml::Value =
         yaml::from_str(source).map_err(|e| OverrideError::Source(source_error(&e)))?;
     if !document.is_mapping() {
@@ -358,8 +456,21 @@ impl<'de> Deserialize<'de> for Count {
                     .map(Count)
                     .map_err(|_| E::invalid_value(de::Unexpected::Unsigned(v), &self))
             }
+            // serde would say "invalid type: floating point `1000000000`", which hides that the
+            // number was written as 1e9 and that only the notation is wrong.
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Count, E> {
+                let written = if v.fract() == 0.0 && v.abs() >= 1e6 {
+                    format!("{v:e}")
+                } else {
+                    v.to_string()
+                };
+                Err(E::custom(format!(
+                    "a count must be an integer like 2, not {written}"
+                )))
+            }
         }
-        deserializer.deserialize_i64(CountVisitor)
+        // `any` rather than `i64`, so that a float reaches `visit_f64` and its message.
+        deserializer.deserialize_any(CountVisitor)
     }
 }
 
@@ -796,8 +907,7 @@ mve:
     fn type_and_syntax_errors_have_positions() {
         assert_eq!(
             errors("de: [[1, 1.5]]"),
-            ["1:10: de[0][1]: invalid type: floating point `1.5`, expected an integer (a number \
-              of elements)"]
+["1:10: de[0][1]: a count must be an integer like 2, not 1.5"]
         );
         assert_eq!(
             errors("de: [1, 1, 1]"),
@@ -1041,7 +1151,7 @@ params:
         );
         assert_eq!(
             errors(&over),
-            ["14:35: the lash is -0.0001; it must be a finite length ≥ 0 (m)"]
+            ["14:35: the lash is -1e-4; it must be a length from 0 to 1 m"]
         );
         let over = CHAIN.replace("    2: {", "    2: { contact: groove,");
         assert_eq!(

@@ -3,6 +3,7 @@
 use std::borrow::Cow;
 use std::path::PathBuf;
 
+use nbm_core::file::read_descriptor;
 use nbm_core::ir::Ir;
 use nbm_core::symbolic::{self, Format};
 use nbm_runtime::nalgebra::{DVector, Dyn};
@@ -80,8 +81,7 @@ impl Model {
     #[pyo3(signature = (path, contact = None))]
     fn load(path: PathBuf, contact: Option<&str>) -> PyResult<Model> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| PyOSError::new_err(format!("cannot read {shown}: {e}")))?;
+        let text = read_descriptor(&path).map_err(|e| PyOSError::new_err(e.to_string()))?;
         Model::build(text, errors::contact_law(contact)?, Some(&shown))
     }
 

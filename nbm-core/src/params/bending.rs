@@ -3,8 +3,10 @@
 
 use nalgebra::DMatrix;
 
+use super::ranges::shown;
 use super::resolve::{join, Resolver};
 use super::spec::{BeamSpec, OneOrList, SupportSpec};
+use crate::limits::{self, MAX_NATURAL_FREQUENCY};
 use crate::values::{Beam, BendingParams, BendingStation, Shaft, Support, SupportKind};
 
 impl Resolver<'_> {
@@ -93,23 +95,77 @@ impl Resolver<'_> {
             }
             (None, None) => {
                 self.missing(
-                    base,
+                    base.clone(),
                     format!("{ELEMENT}: the shaft is not given (`beam` or `flexibility`)"),
                 );
                 None
             }
         };
 
-        let stations = at?
+        let (at, masses, shaft) = (at?, masses?, shaft?);
+        self.bending_frequencies(&masses, &shaft, &base);
+        let stations = at
             .into_iter()
-            .zip(masses?)
+            .zip(masses)
             .map(|(at, mass)| BendingStation { mass, at })
             .collect();
         Some(Some(BendingParams {
             zeta: spec.zeta.unwrap_or(0.0),
             stations,
-            shaft: shaft?,
+            shaft,
         }))
+    }
+
+    /// The influence coefficient α_ii of each bending station, finite and positive, and its
+    /// natural frequency √(1 / (α_ii mb)) at most [`MAX_NATURAL_FREQUENCY`] (docs/model.md,
+    /// "Limits"). A beam's coefficients are L³/EI times a factor of order one at most; the scale
+    /// L³/EI stands for them, as computing them all is quadratic in the stations (the runtime
+    /// does, when it builds the model). Reports the first station that fails, by its coordinate.
+    fn bending_frequencies(&mut self, masses: &[f64], shaft: &Shaft, base: &[String]) {
+        let (path, coefficient): (Vec<String>, Box<dyn Fn(usize) -> f64>) = match shaft {
+            Shaft::Beam(beam) => {
+                if !(limits::LENGTH.contains(beam.length)
+                    && limits::BENDING_STIFFNESS.contains(beam.ei))
+                {
+                    return;
+                }
+                let scale = beam.length.powi(3) / beam.ei;
+                (join(base, &["beam", "EI"]), Box::new(move |_| scale))
+            }
+            Shaft::Flexibility(alpha) => {
+                if alpha.iter().any(|&a| !limits::FLEXIBILITY.contains(a)) {
+                    return;
+                }
+                let path = join(base, &["flexibility"]);
+                (path, Box::new(move |i| alpha[(i, i)]))
+            }
+        };
+        for (i, &mass) in masses.iter().enumerate() {
+            let alpha = coefficient(i);
+            let frequency = (1.0 / (alpha * mass)).sqrt();
+            let fine = alpha.is_finite() && alpha > 0.0 && frequency <= MAX_NATURAL_FREQUENCY;
+            if fine || !limits::MASS.contains(mass) {
+                continue;
+            }
+            let coord = self.layout.bendings.get(i).map_or(0, |b| b.coord);
+            let station = format!("{} (bending station {})", self.coordinate(coord), i + 1);
+            let path = match shaft {
+                Shaft::Flexibility(_) => join(&path, &[&i.to_string(), &i.to_string()]),
+                Shaft::Beam(_) => path,
+            };
+            self.invalid(
+                path,
+                format!(
+                    "{station}: its influence coefficient is {} m/N and its natural frequency \
+                     √(1 / (α mb)) {} rad/s; the coefficient must be positive and finite and the \
+                     frequency at most {} rad/s (docs/model.md, \"Limits\")",
+                    format!("{alpha:.2e}"),
+                    format!("{frequency:.2e}"),
+                    shown(MAX_NATURAL_FREQUENCY)
+                ),
+            );
+            return;
+        }
     }
 
     fn beam(&mut self, beam: &BeamSpec, path: &[String]) -> Option<Shaft> {

@@ -5,10 +5,12 @@
 //! The law is `contact` of the branch's override, else of `branch`, else the default law. A seat
 //! is `seat` in the entry of `main` that applies to the branch's last main mass.
 
+use super::ranges::shown;
 use super::resolve::{join, named, Layers, Resolver};
 use super::spec::{ContactSpec, OneOrList, ParamsSpec, SeatSpec};
 use crate::ir::ContactStructure;
 use crate::layout::Layout;
+use crate::limits::LASH;
 use crate::values::{ContactLaw, SeatParams};
 
 impl<'a> Resolver<'a> {
@@ -44,13 +46,15 @@ impl<'a> Resolver<'a> {
                 .ok(),
             ContactSpec::Unilateral(unilateral) => match unilateral.lash {
                 None => Some((ContactLaw::Unilateral, 0.0)),
-                Some(lash) if lash.is_finite() && lash >= 0.0 => {
-                    Some((ContactLaw::Unilateral, lash))
-                }
+                Some(lash) if LASH.contains(lash) => Some((ContactLaw::Unilateral, lash)),
                 Some(lash) => {
                     self.invalid(
                         join(&path, &["unilateral", "lash"]),
-                        format!("the lash is {lash}; it must be a finite length ≥ 0 (m)"),
+                        format!(
+                            "the lash is {}; it must be a length from 0 to {} m",
+                            shown(lash),
+                            shown(LASH.max)
+                        ),
                     );
                     None
                 }
@@ -90,11 +94,13 @@ impl<'a> Resolver<'a> {
             return None;
         }
         let last = self.layout.branches[branch - 1].mains;
-        let coord = self
-            .layout
-            .mains
-            .iter()
-            .find(|m| m.branch == branch && m.index == last)
+        // The main masses are in branch order, then chain order: a search, not a scan per
+        // branch (which would make loading quadratic in the number of branches).
+        let mains = &self.layout.mains;
+        let at = mains.partition_point(|m| (m.branch, m.index) < (branch, last));
+        let coord = mains
+            .get(at)
+            .filter(|m| m.branch == branch && m.index == last)
             .map_or(0, |m| m.coord);
         let element = format!(
             "seat of {} (branch {branch}, main mass {last})",
@@ -103,6 +109,13 @@ impl<'a> Resolver<'a> {
         let stiffness = self.required(&layers, &element, "stiffness", |s| s.stiffness);
         let damping = self.damping(&layers, |s| (s.zeta, s.b));
         let position = layers.get(|s| s.position).unwrap_or(0.0);
+        let mass = self
+            .chain(branch, last, "main", |b| b.main.as_ref())
+            .get(|m| m.mass);
+        if let (Some(mass), Some(stiffness), Some(damping)) = (mass, stiffness, damping) {
+            let path = join(&layers.home, &["stiffness"]);
+            self.derived(&element, "seat.", (mass, stiffness, damping), path);
+        }
         Some((|| {
             Some(SeatParams {
                 stiffness: stiffness?,

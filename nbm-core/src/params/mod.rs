@@ -21,6 +21,7 @@
 
 mod bending;
 mod contact;
+mod ranges;
 pub mod resolve;
 pub mod spec;
 

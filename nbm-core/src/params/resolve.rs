@@ -3,13 +3,17 @@
 //! every value left unset or contradictory reported at its key (see the module docs of
 //! [`crate::params`] for the rules).
 
+use std::collections::HashSet;
+
 use crate::error::{DescriptorError, Site};
 use crate::layout::Layout;
+use crate::limits::{self, MAX_NATURAL_FREQUENCY};
 use crate::values::{
     AdditionalParams, CamParams, ClosingParams, Damping, Drive, Law, MainParams, MotorParams,
     PositionLaw, ResolvedParams, Segment, StationParams,
 };
 
+use super::ranges::shown;
 use super::spec::*;
 
 /// Why a `params` mapping does not resolve: values left unset (the user may still supply them,
@@ -27,6 +31,7 @@ pub struct ResolveError {
 /// [`Site::Params`] paths from `params`; a missing key's path is where it would be written.
 pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, ResolveError> {
     let mut r = Resolver::new(spec, layout);
+    r.check_ranges();
     r.check_overrides();
     r.check_seats();
     // The contact laws and seats are the model's structure ([`super::contact_structure`]); their
@@ -76,14 +81,12 @@ pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, Res
     }
 }
 
-fn dedup(errors: Vec<DescriptorError>) -> Vec<DescriptorError> {
-    let mut kept: Vec<DescriptorError> = Vec::with_capacity(errors.len());
-    for error in errors {
-        if !kept.contains(&error) {
-            kept.push(error);
-        }
-    }
-    kept
+/// The errors in the order found, each once (a set remembers them: comparing each with all kept
+/// would be quadratic in the number of branches).
+fn dedup(mut errors: Vec<DescriptorError>) -> Vec<DescriptorError> {
+    let mut seen = HashSet::with_capacity(errors.len());
+    errors.retain(|error| seen.insert(error.clone()));
+    errors
 }
 
 /// A key path from `params`.
@@ -249,6 +252,56 @@ impl<'a> Resolver<'a> {
             }
         }
         Some(Damping::Zeta(0.0))
+    }
+
+    /// What a spring of stiffness `stiffness` on the inertia `inertia` implies (docs/model.md,
+    /// "Limits"): its natural frequency √(k/m) at most [`MAX_NATURAL_FREQUENCY`], and a damping
+    /// b = 2ζ√(mk) from ζ that is finite, and positive where ζ and k are. Checked only for values
+    /// in their ranges (the others are reported as such). `key` names the spring's keys
+    /// (`closing.` for the closing spring), `path` is where its stiffness is written.
+    pub(super) fn derived(
+        &mut self,
+        element: &str,
+        key: &str,
+        (inertia, stiffness, damping): (f64, f64, Damping),
+        path: Path,
+    ) {
+        let zeta = match damping {
+            Damping::Zeta(zeta) => zeta,
+            Damping::Coefficient(_) => 0.0,
+        };
+        if !(limits::MASS.contains(inertia)
+            && limits::STIFFNESS.contains(stiffness)
+            && limits::ZETA.contains(zeta))
+        {
+            return;
+        }
+        let frequency = (stiffness / inertia).sqrt();
+        if !(frequency.is_finite() && frequency <= MAX_NATURAL_FREQUENCY) {
+            self.invalid(
+                path.clone(),
+                format!(
+                    "{element}: its natural frequency √({key}stiffness / mass) is {} rad/s \
+                     ({key}stiffness {}, mass or inertia {}); it must be at most {} rad/s \
+                     (docs/model.md, \"Limits\")",
+                    format!("{frequency:.2e}"),
+                    shown(stiffness),
+                    shown(inertia),
+                    shown(MAX_NATURAL_FREQUENCY)
+                ),
+            );
+        }
+        let b = 2.0 * zeta * (inertia * stiffness).sqrt();
+        if !b.is_finite() || (zeta > 0.0 && stiffness > 0.0 && b <= 0.0) {
+            self.invalid(
+                path,
+                format!(
+                    "{element}: the damping 2 {key}zeta √(mass {key}stiffness) is {}; it must be \
+                     finite and positive",
+                    shown(b)
+                ),
+            );
+        }
     }
 
     /// `key` in radians or `key_deg` in degrees, not both (a conflict names no element, as in
@@ -472,10 +525,13 @@ impl<'a> Resolver<'a> {
         let inertia = self.required(&layers, &element, "inertia", |s| s.inertia);
         let stiffness = self.required(&layers, &element, "stiffness", |s| s.stiffness);
         let damping = self.damping(&layers, |s| (s.zeta, s.b));
+        let (inertia, stiffness, damping) = (inertia?, stiffness?, damping?);
+        let path = join(&layers.home, &["stiffness"]);
+        self.derived(&element, "", (inertia, stiffness, damping), path);
         Some(StationParams {
-            inertia: inertia?,
-            stiffness: stiffness?,
-            damping: damping?,
+            inertia,
+            stiffness,
+            damping,
         })
     }
 
@@ -513,16 +569,23 @@ impl<'a> Resolver<'a> {
             let stiffness = self.required(&closing, &element, "stiffness", |c| c.stiffness);
             let damping = self.damping(&closing, |c| (c.zeta, c.b));
             let force = closing.get(|c| c.force).unwrap_or(0.0);
+            if let (Some(mass), Some(stiffness), Some(damping)) = (mass, stiffness, damping) {
+                let path = join(&closing.home, &["stiffness"]);
+                self.derived(&element, "closing.", (mass, stiffness, damping), path);
+            }
             Some(ClosingParams {
                 stiffness: stiffness?,
                 damping: damping?,
                 force,
             })
         };
+        let (mass, stiffness, damping) = (mass?, stiffness?, damping?);
+        let path = join(&layers.home, &["stiffness"]);
+        self.derived(&element, "", (mass, stiffness, damping), path);
         Some(MainParams {
-            mass: mass?,
-            stiffness: stiffness?,
-            damping: damping?,
+            mass,
+            stiffness,
+            damping,
             closing: closing?,
         })
     }
@@ -541,10 +604,13 @@ impl<'a> Resolver<'a> {
         let mass = self.required(&layers, &element, "mass", |a| a.mass);
         let stiffness = self.required(&layers, &element, "stiffness", |a| a.stiffness);
         let damping = self.damping(&layers, |a| (a.zeta, a.b));
+        let (mass, stiffness, damping) = (mass?, stiffness?, damping?);
+        let path = join(&layers.home, &["stiffness"]);
+        self.derived(&element, "", (mass, stiffness, damping), path);
         Some(AdditionalParams {
-            mass: mass?,
-            stiffness: stiffness?,
-            damping: damping?,
+            mass,
+            stiffness,
+            damping,
         })
     }
 
