@@ -25,9 +25,7 @@ pub enum ReadProblem {
     /// A directory, a device, a FIFO or a socket.
     #[error("it is {0}, not a regular file (a descriptor is a YAML file)")]
     NotAFile(&'static str),
-    #[error(
-        "it has {size} bytes or more; a descriptor has at most {MAX_DESCRIPTOR_BYTES} bytes"
-    )]
+    #[error("it has {size} bytes or more; a descriptor has at most {MAX_DESCRIPTOR_BYTES} bytes")]
     TooLarge { size: u64 },
     #[error("it is not UTF-8 text (a descriptor is a YAML file)")]
     NotUtf8,

@@ -39,7 +39,7 @@ pub const MAX_FOURIER_TERMS: usize = 10_000;
 pub const MAX_BEAM_SUPPORTS: usize = 1_000;
 
 /// The most errors one load reports: each is located in the text, and nobody reads more.
-pub const MAX_REPORTED_ERRORS: usize = 100;
+pub const MAX_REPORTED_ERRORS: usize = 20;
 
 /// A closed range `min..=max` a parameter must lie in, with its unit for messages. `zero` says
 /// whether 0 is allowed besides (an element that is absent: no damping, no closing spring).

@@ -236,5 +236,9 @@ fn plain(chars: &[char], start: usize, flow: bool) -> String {
         }
         end += 1;
     }
-    chars[start..end].iter().collect::<String>().trim_end().to_string()
+    chars[start..end]
+        .iter()
+        .collect::<String>()
+        .trim_end()
+        .to_string()
 }

@@ -85,14 +85,12 @@ impl Notation<'_> {
         };
         match param {
             Param::Inertia(k) => {
-                let base = if k <= l.stations.len() {
-                    "J"
-                } else if l.mains.iter().any(|m| m.coord == k) {
-                    "m"
-                } else if l.additionals.iter().any(|a| a.coord == k) {
-                    "ma"
-                } else {
-                    "mb"
+                // By the coordinate's kind: a search of the masses would be quadratic in N.
+                let base = match l.coordinate_layout.get(k).map(|c| c.kind) {
+                    Some(Kind::Motor | Kind::Station) => "J",
+                    Some(Kind::Main) => "m",
+                    Some(Kind::Additional) => "ma",
+                    _ => "mb",
                 };
                 self.symbol(base, self.suffix(k))
             }

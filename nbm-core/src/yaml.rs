@@ -304,7 +304,8 @@ pub fn with_param(source: &str, path: &str, value: f64) -> Result<String, Overri
         path: path.to_string(),
         reason,
     };
-    let source = checked_text(source).map_err(|mut errors| OverrideError::Source(errors.remove(0)))?;
+    let source =
+        checked_text(source).map_err(|mut errors| OverrideError::Source(errors.remove(0)))?;
     let mut document: yaml::Value =
         yaml::from_str(source).map_err(|e| OverrideError::Source(source_error(&e)))?;
     if !document.is_mapping() {
@@ -907,7 +908,7 @@ mve:
     fn type_and_syntax_errors_have_positions() {
         assert_eq!(
             errors("de: [[1, 1.5]]"),
-["1:10: de[0][1]: a count must be an integer like 2, not 1.5"]
+            ["1:10: de[0][1]: a count must be an integer like 2, not 1.5"]
         );
         assert_eq!(
             errors("de: [1, 1, 1]"),

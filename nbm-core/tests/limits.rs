@@ -66,7 +66,10 @@ fn branches(n: usize) -> String {
 ",
     );
     for j in 1..=n {
-        src.push_str(&format!("    {j}: {{ cam: {{ phase_deg: {} }} }}\n", j % 360));
+        src.push_str(&format!(
+            "    {j}: {{ cam: {{ phase_deg: {} }} }}\n",
+            j % 360
+        ));
     }
     src
 }
@@ -88,10 +91,12 @@ fn a_huge_de_count_is_an_error_at_its_entry_before_anything_is_allocated() {
         )
     );
     // The largest entry allowed still loads.
-    let dof = load(&format!("de: [[1, 1], [0, {MAX_ELEMENTS_PER_ENTRY}], [0, 0]]"))
-        .unwrap()
-        .layout
-        .dof();
+    let dof = load(&format!(
+        "de: [[1, 1], [0, {MAX_ELEMENTS_PER_ENTRY}], [0, 0]]"
+    ))
+    .unwrap()
+    .layout
+    .dof();
     assert_eq!(dof, 2 + MAX_ELEMENTS_PER_ENTRY);
 }
 
@@ -119,7 +124,9 @@ fn too_many_branches_are_an_error_and_ten_thousand_load() {
     let src = format!("de: [[1,{ones}], [0,{zeros}], [0,{zeros}]]");
     assert_eq!(
         one_error(&src),
-        format!("1:1: DE has {n} branch columns; a descriptor may have at most {MAX_BRANCHES} branches")
+        format!(
+            "1:1: DE has {n} branch columns; a descriptor may have at most {MAX_BRANCHES} branches"
+        )
     );
     let loaded = load(&branches(10_000)).unwrap();
     assert_eq!(loaded.layout.dof(), 1 + 3 * 10_000);
@@ -144,7 +151,9 @@ fn deep_nesting_is_an_error_at_the_level_past_the_cap_and_costs_no_time() {
 
     let block = format!("de:\n{}1\n", "- ".repeat(levels));
     assert!(one_error(&block).contains("nest more than"));
-    let mappings: String = (0..200).map(|k| format!("{}k{k}:\n", " ".repeat(k))).collect();
+    let mappings: String = (0..200)
+        .map(|k| format!("{}k{k}:\n", " ".repeat(k)))
+        .collect();
     assert!(one_error(&mappings).starts_with("33:33: lists and mappings nest"));
     // The deepest real descriptors nest 8 levels; one example nests them all.
     let src = ONE_BRANCH.to_string()
@@ -163,13 +172,22 @@ fn tags_are_errors_at_their_position() {
     for (tagged, at) in [
         (ONE_BRANCH.replace("mass: 0.3", "mass: !!float 0.3"), "7:19"),
         (ONE_BRANCH.replace("linear: {", "linear: !foo {"), "6:20"),
-        (ONE_BRANCH.replace("de: [[1, 1]", "de: [!!seq [1, 1]"), "1:6"),
+        (
+            ONE_BRANCH.replace("de: [[1, 1]", "de: [!!seq [1, 1]"),
+            "1:6",
+        ),
         (ONE_BRANCH.replace("  motor:", "  !!str motor:"), "3:3"),
         (format!("--- !descriptor\n{ONE_BRANCH}"), "1:5"),
-        (ONE_BRANCH.replace("mass: 0.1", "mass: &m !!float 0.1"), "8:28"),
+        (
+            ONE_BRANCH.replace("mass: 0.1", "mass: &m !!float 0.1"),
+            "8:28",
+        ),
     ] {
         let error = one_error(&tagged);
-        assert!(error.starts_with(&format!("{at}: the tag `!")), "{at}: {error}");
+        assert!(
+            error.starts_with(&format!("{at}: the tag `!")),
+            "{at}: {error}"
+        );
     }
     // An exclamation mark inside a scalar, a quoted string or a comment is no tag.
     let src = ONE_BRANCH.replace("constant: 10 } }", "constant: 10 } } # not !!binary");
@@ -183,7 +201,10 @@ fn a_leading_byte_order_mark_is_accepted_and_positions_stay_right() {
     complete(&format!("\u{feff}{ONE_BRANCH}"));
     let bad = format!("\u{feff}{}", ONE_BRANCH.replace("mass: 0.3", "mass: heavy"));
     let error = one_error(&bad);
-    assert!(error.starts_with("7:19: params.branch.main.mass"), "{error}");
+    assert!(
+        error.starts_with("7:19: params.branch.main.mass"),
+        "{error}"
+    );
 }
 
 #[test]
@@ -238,7 +259,10 @@ fn values_out_of_range_are_errors_naming_their_path_value_and_range() {
         "cam: { table: [0, 0.01, 2e3] }",
     );
     let error = one_error(&src);
-    assert!(error.starts_with("6:29: `branch.cam.table.2` is 2000: a position"), "{error}");
+    assert!(
+        error.starts_with("6:29: `branch.cam.table.2` is 2000: a position"),
+        "{error}"
+    );
     let table = vec!["0"; MAX_TABLE_POINTS + 1].join(",");
     let src = ONE_BRANCH.replace(
         "cam: { linear: { ratio: 0.01 } }",
@@ -261,7 +285,8 @@ fn derived_quantities_are_checked_and_name_the_coordinate() {
         "mass: 0.3, stiffness: 5.0e6, zeta: 0.05 }",
         "mass: 1e-3, stiffness: 5.0e6, zeta: 0.05, closing: { stiffness: 1e12 } }",
     );
-    assert!(one_error(&closing).contains("y1 (branch 1, main mass 1): its natural frequency √(closing.stiffness"));
+    assert!(one_error(&closing)
+        .contains("y1 (branch 1, main mass 1): its natural frequency √(closing.stiffness"));
     let shaft = ONE_BRANCH.replace("stiffness: 5.0e4", "stiffness: 1e12");
     assert!(one_error(&shaft).starts_with("5:31: phi1 (branch 1, station 1): its natural"));
 
@@ -278,14 +303,24 @@ params:
     beam: { length: 1e-6, EI: 1e15, supports: [{ at: 0, kind: clamped }] }
 ";
     let error = one_error(bending);
-    assert!(error.starts_with("10:27: w1 (bending station 1): its influence"), "{error}");
-    complete(&bending.replace("1e-9 }", "1.0 }").replace("length: 1e-6, EI: 1e15", "length: 1, EI: 8350"));
+    assert!(
+        error.starts_with("10:27: w1 (bending station 1): its influence"),
+        "{error}"
+    );
+    complete(
+        &bending
+            .replace("1e-9 }", "1.0 }")
+            .replace("length: 1e-6, EI: 1e15", "length: 1, EI: 8350"),
+    );
 }
 
 #[test]
 fn only_the_first_errors_are_located_and_the_rest_counted() {
     let n = 1_000;
-    let src = branches(n).replace("    main: { mass: 0.3, stiffness: 5.0e6, zeta: 0.05 }\n", "");
+    let src = branches(n).replace(
+        "    main: { mass: 0.3, stiffness: 5.0e6, zeta: 0.05 }\n",
+        "",
+    );
     let ParamsState::Incomplete(missing) = load(&src).unwrap().params else {
         panic!("incomplete");
     };
@@ -293,12 +328,24 @@ fn only_the_first_errors_are_located_and_the_rest_counted() {
     assert_eq!(missing.len(), MAX_REPORTED_ERRORS + 1);
     assert_eq!(
         missing[MAX_REPORTED_ERRORS].message,
-        format!("{} more error(s) not shown: at most {MAX_REPORTED_ERRORS} are reported", 2 * n - MAX_REPORTED_ERRORS)
+        format!(
+            "{} more error(s) not shown: at most {MAX_REPORTED_ERRORS} are reported",
+            2 * n - MAX_REPORTED_ERRORS
+        )
     );
-    let negative = format!("de: [[1{}], [0{}], [0{}]]", ",-1".repeat(n), ",1".repeat(n), ",0".repeat(n));
+    let negative = format!(
+        "de: [[1{}], [0{}], [0{}]]",
+        ",-1".repeat(n),
+        ",1".repeat(n),
+        ",0".repeat(n)
+    );
     let errors = errors(&negative);
     assert_eq!(errors.len(), MAX_REPORTED_ERRORS + 1);
-    assert!(errors[MAX_REPORTED_ERRORS].contains("more error(s) not shown"), "{}", errors[MAX_REPORTED_ERRORS]);
+    assert!(
+        errors[MAX_REPORTED_ERRORS].contains("more error(s) not shown"),
+        "{}",
+        errors[MAX_REPORTED_ERRORS]
+    );
 }
 
 #[test]
@@ -317,7 +364,10 @@ fn descriptor_files_are_regular_bounded_utf8_files() {
 
     let problem = |path: &Path| read_descriptor(path).unwrap_err();
     let error = problem(&dir);
-    assert!(matches!(error.problem, ReadProblem::NotAFile("a directory")));
+    assert!(matches!(
+        error.problem,
+        ReadProblem::NotAFile("a directory")
+    ));
     assert_eq!(
         error.to_string(),
         format!(
@@ -328,17 +378,28 @@ fn descriptor_files_are_regular_bounded_utf8_files() {
     for device in ["/dev/zero", "/dev/urandom"] {
         if Path::new(device).exists() {
             let error = problem(Path::new(device));
-            assert!(matches!(error.problem, ReadProblem::NotAFile("a character device")));
-            assert!(error.to_string().starts_with(&format!("cannot read {device}: it is")));
+            assert!(matches!(
+                error.problem,
+                ReadProblem::NotAFile("a character device")
+            ));
+            assert!(error
+                .to_string()
+                .starts_with(&format!("cannot read {device}: it is")));
         }
     }
     let huge = dir.join("huge.yaml");
     let file = std::fs::File::create(&huge).unwrap();
     file.set_len(MAX_DESCRIPTOR_BYTES as u64 + 1).unwrap();
-    assert!(matches!(problem(&huge).problem, ReadProblem::TooLarge { .. }));
+    assert!(matches!(
+        problem(&huge).problem,
+        ReadProblem::TooLarge { .. }
+    ));
     let binary = dir.join("binary.yaml");
     std::fs::write(&binary, [0xff, 0xfe, 0x00]).unwrap();
     assert!(matches!(problem(&binary).problem, ReadProblem::NotUtf8));
-    assert!(matches!(problem(&dir.join("absent.yaml")).problem, ReadProblem::Io(_)));
+    assert!(matches!(
+        problem(&dir.join("absent.yaml")).problem,
+        ReadProblem::Io(_)
+    ));
     std::fs::remove_dir_all(&dir).unwrap();
 }

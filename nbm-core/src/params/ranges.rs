@@ -119,7 +119,13 @@ impl Resolver<'_> {
         }
     }
 
-    fn spring(&mut self, base: &[String], stiffness: Option<f64>, zeta: Option<f64>, b: Option<f64>) {
+    fn spring(
+        &mut self,
+        base: &[String],
+        stiffness: Option<f64>,
+        zeta: Option<f64>,
+        b: Option<f64>,
+    ) {
         self.key(base, "stiffness", stiffness, &limits::STIFFNESS);
         self.key(base, "zeta", zeta, &limits::ZETA);
         self.key(base, "b", b, &limits::DAMPING);
@@ -130,7 +136,12 @@ impl Resolver<'_> {
         self.key(base, "phase_deg", cam.phase_deg, &limits::ANGLE);
         if let Some(profile) = &cam.profile {
             let path = join(base, &["profile"]);
-            if self.capped(path.clone(), profile.len(), limits::MAX_PROFILE_SEGMENTS, "profile segments") {
+            if self.capped(
+                path.clone(),
+                profile.len(),
+                limits::MAX_PROFILE_SEGMENTS,
+                "profile segments",
+            ) {
                 for (k, segment) in profile.iter().enumerate() {
                     let path = join(&path, &[&k.to_string()]);
                     if let Some(dwell) = &segment.dwell {
@@ -154,7 +165,12 @@ impl Resolver<'_> {
         }
         if let Some(table) = &cam.table {
             let path = join(base, &["table"]);
-            if self.capped(path.clone(), table.len(), limits::MAX_TABLE_POINTS, "table points") {
+            if self.capped(
+                path.clone(),
+                table.len(),
+                limits::MAX_TABLE_POINTS,
+                "table points",
+            ) {
                 self.entries(&path, table, &limits::POSITION);
             }
         }
@@ -170,7 +186,12 @@ impl Resolver<'_> {
             }
         }
         if let Some(linear) = &cam.linear {
-            self.key(&join(base, &["linear"]), "ratio", linear.ratio, &limits::RATIO);
+            self.key(
+                &join(base, &["linear"]),
+                "ratio",
+                linear.ratio,
+                &limits::RATIO,
+            );
         }
     }
 
@@ -195,7 +216,12 @@ impl Resolver<'_> {
             self.key(&base, "EI", beam.ei, &limits::BENDING_STIFFNESS);
             if let Some(supports) = &beam.supports {
                 let path = join(&base, &["supports"]);
-                if self.capped(path.clone(), supports.len(), limits::MAX_BEAM_SUPPORTS, "supports") {
+                if self.capped(
+                    path.clone(),
+                    supports.len(),
+                    limits::MAX_BEAM_SUPPORTS,
+                    "supports",
+                ) {
                     for (k, support) in supports.iter().enumerate() {
                         let path = join(&path, &[&k.to_string()]);
                         self.key(&path, "at", support.at, &limits::POSITION);
