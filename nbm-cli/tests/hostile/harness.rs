@@ -25,9 +25,7 @@ pub fn command(args: &[&str]) -> Command {
     let mut command = Command::new("sh");
     command
         .arg("-c")
-        .arg(format!(
-            "ulimit -v {MEMORY_LIMIT_KIB} && exec \"$0\" \"$@\""
-        ))
+        .arg(format!("ulimit -v {MEMORY_LIMIT_KIB} && exec \"$0\" \"$@\""))
         .arg(env!("CARGO_BIN_EXE_nbm"))
         .args(args)
         .stdin(Stdio::null())
@@ -91,22 +89,14 @@ impl Run {
         self.no_panic();
         assert_eq!(self.code, Some(2), "{self:?}");
         assert_eq!(self.stderr.trim_end().lines().count(), 1, "{self:?}");
-        assert!(
-            self.stderr.contains(reason),
-            "{reason:?} not in {:?}",
-            self.stderr
-        );
+        assert!(self.stderr.contains(reason), "{reason:?} not in {:?}", self.stderr);
     }
 
     /// A valid run that failed: exit 1 and a message containing `reason`.
     pub fn failed(&self, reason: &str) {
         self.no_panic();
         assert_eq!(self.code, Some(1), "{self:?}");
-        assert!(
-            self.stderr.contains(reason),
-            "{reason:?} not in {:?}",
-            self.stderr
-        );
+        assert!(self.stderr.contains(reason), "{reason:?} not in {:?}", self.stderr);
     }
 }
 
@@ -127,8 +117,5 @@ pub fn descriptor(name: &str, text: impl AsRef<[u8]>) -> String {
 
 /// An example model, as a path.
 pub fn example(name: &str) -> String {
-    format!(
-        "{}/../examples/models/{name}.yaml",
-        env!("CARGO_MANIFEST_DIR")
-    )
+    format!("{}/../examples/models/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
 }

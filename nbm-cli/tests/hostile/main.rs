@@ -6,7 +6,7 @@
 //!   event storms) or whose summary could contradict itself;
 //! - `faults`: signals, a full disk and concurrent runs, against the files they leave.
 
-mod faults;
 mod harness;
 mod load;
 mod runs;
+mod faults;
