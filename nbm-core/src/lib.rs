@@ -6,6 +6,9 @@
 //! `symbolic` (plain text and LaTeX). The macro and the runtime's `DynamicModel` both start from
 //! here, so the rules and the equations exist once.
 //!
+//! [`limits`] holds every cap on a descriptor's size and every range of its values, and
+//! [`file`] the one reader of descriptor files (a regular file of bounded size).
+//!
 //! [`values`] holds the parameter records, the one definition of every element's parameters, and
 //! [`coordinate`] what each coordinate is; without the `std` feature they are all there is (with
 //! the cam laws and the beam the records name), for the no_std runtime.
