@@ -42,11 +42,26 @@ fn descriptor_errors_come_back_with_line_and_column() {
 
 #[test]
 fn parameter_errors_name_the_element() {
+    // A value out of its range is refused at load, at its key and by its path.
     let broken = CAMSHAFT16.replace("mass: 0.12", "mass: 0.0");
-    let Err(LoadError::Param(error)) = DynamicModel::from_yaml(&broken) else {
+    let Err(LoadError::Source(errors)) = DynamicModel::from_yaml(&broken) else {
         panic!("a zero mass must be refused")
     };
-    assert_eq!((error.element.as_str(), error.parameter), ("z1", "mass"));
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!((errors[0].line, errors[0].column), (30, 19));
+    assert!(
+        errors[0]
+            .message
+            .starts_with("`branch.additional.mass` is 0: a mass or inertia must lie from"),
+        "{}",
+        errors[0]
+    );
+    // A value in range that the model cannot use is refused when it is built, by coordinate.
+    let broken = CAMSHAFT16.replace("{ dwell: { angle_deg: 160 } }", "{ dwell: { angle_deg: 150 } }");
+    let Err(LoadError::Param(error)) = DynamicModel::from_yaml(&broken) else {
+        panic!("a profile of 350° must be refused")
+    };
+    assert_eq!((error.element.as_str(), error.parameter), ("cam1", "cam"));
 }
 
 #[test]

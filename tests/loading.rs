@@ -74,10 +74,24 @@ fn a_missing_value_names_the_element_and_its_position() {
 
 #[test]
 fn a_bad_value_is_an_error_naming_the_element() {
+    // Out of its range, a value is refused as it is read, at its key and by its path.
     let source = TABLE_A_PARAMS.replace("mass: 0.25", "mass: -0.25");
-    let Err(LoadError::Param(error)) = TableA::from_yaml(&source) else {
+    let Err(LoadError::Source(errors)) = TableA::from_yaml(&source) else {
         panic!("a negative mass must be refused")
     };
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(
+        errors[0]
+            .to_string()
+            .starts_with("12:41: `branches.2.main.mass` is -0.25: a mass or inertia must lie"),
+        "{}",
+        errors[0]
+    );
+
+    // Built in code, the records are validated by the model, naming the element.
+    let mut params = TableAParams::from_yaml(TABLE_A_PARAMS).unwrap();
+    params.mains[1].mass = -0.25;
+    let error = TableA::new(params).unwrap_err();
     assert_eq!((error.element.as_str(), error.parameter), ("y2", "mass"));
     assert_eq!(error.problem, Problem::NotPositive(-0.25));
 
