@@ -139,12 +139,10 @@ impl Scanner {
                 ':' if ends_token(next) || (self.flow > 0 && next.is_some_and(is_flow)) => {
                     self.node_start = true
                 }
-                '-' | '?' if self.node_start && ends_token(next) => {
-                    if self.flow == 0 {
-                        // What follows is a block node one level in, at a deeper column.
-                        self.indents.push(i + 1);
-                        self.deeper(number, i)?;
-                    }
+                '-' | '?' if self.node_start && self.flow == 0 && ends_token(next) => {
+                    // What follows is a block node one level in, at a deeper column.
+                    self.indents.push(i + 1);
+                    self.deeper(number, i)?;
                 }
                 '!' if self.node_start => {
                     let tag = token(chars, i);

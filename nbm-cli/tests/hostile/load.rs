@@ -41,6 +41,20 @@ fn a_valid_model_runs() {
 }
 
 #[test]
+fn every_example_model_is_within_the_limits() {
+    for name in [
+        "camshaft16",
+        "valve_train",
+        "valve_bounce",
+        "bouncing_follower",
+        "weak_spring",
+    ] {
+        let run = nbm(&["modes", &example(name)]);
+        assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+    }
+}
+
+#[test]
 fn a_huge_de_count_is_refused_before_it_is_allocated() {
     equations("huge-count", "de: [[1, 1], [0, 1000000000], [0, 1]]")
         .rejected("1:18: DE[1][1] (S2, branch 1) is 1000000000: one DE entry counts at most");

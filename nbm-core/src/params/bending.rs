@@ -156,11 +156,10 @@ impl Resolver<'_> {
             self.invalid(
                 path,
                 format!(
-                    "{station}: its influence coefficient is {} m/N and its natural frequency \
-                     √(1 / (α mb)) {} rad/s; the coefficient must be positive and finite and the \
-                     frequency at most {} rad/s (docs/model.md, \"Limits\")",
-                    format!("{alpha:.2e}"),
-                    format!("{frequency:.2e}"),
+                    "{station}: its influence coefficient is {alpha:.2e} m/N and its natural \
+                     frequency √(1 / (α mb)) {frequency:.2e} rad/s; the coefficient must be \
+                     positive and finite and the frequency at most {} rad/s (docs/model.md, \
+                     \"Limits\")",
                     shown(MAX_NATURAL_FREQUENCY)
                 ),
             );

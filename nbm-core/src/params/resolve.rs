@@ -281,10 +281,9 @@ impl<'a> Resolver<'a> {
             self.invalid(
                 path.clone(),
                 format!(
-                    "{element}: its natural frequency √({key}stiffness / mass) is {} rad/s \
-                     ({key}stiffness {}, mass or inertia {}); it must be at most {} rad/s \
-                     (docs/model.md, \"Limits\")",
-                    format!("{frequency:.2e}"),
+                    "{element}: its natural frequency √({key}stiffness / mass) is \
+                     {frequency:.2e} rad/s ({key}stiffness {}, mass or inertia {}); it must be \
+                     at most {} rad/s (docs/model.md, \"Limits\")",
                     shown(stiffness),
                     shown(inertia),
                     shown(MAX_NATURAL_FREQUENCY)
