@@ -126,7 +126,7 @@ pub const LENGTH: Range = Range {
     unit: "m",
 };
 
-/// Bending stiffness EI of a beam (N m²): a 10 mm steel shaft has 10², a 1 m one 10⁹.
+/// Bending stiffness EI of a beam (N m²): a 10 mm steel shaft has 10², a 1 m one 10¹⁰.
 pub const BENDING_STIFFNESS: Range = Range {
     quantity: "a bending stiffness EI",
     min: 1e-3,

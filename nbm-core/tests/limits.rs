@@ -268,7 +268,12 @@ fn values_out_of_range_are_errors_naming_their_path_value_and_range() {
         "cam: { linear: { ratio: 0.01 } }",
         &format!("cam: {{ table: [{table}] }}"),
     );
-    assert!(one_error(&src).contains(&format!("{} table points: at most", MAX_TABLE_POINTS + 1)));
+    let error = one_error(&src);
+    let expected = format!(
+        "`branch.cam.table` has {} table points: at most",
+        MAX_TABLE_POINTS + 1
+    );
+    assert!(error.contains(&expected), "{error}");
 }
 
 #[test]

@@ -49,9 +49,13 @@ impl Resolver<'_> {
     /// A list no longer than `cap`; returns whether it is (its entries are checked only then).
     fn capped(&mut self, path: Path, len: usize, cap: usize, what: &str) -> bool {
         if len > cap {
+            let name = path.join(".");
             self.invalid(
                 path,
-                format!("{len} {what}: at most {cap} are allowed (docs/model.md, \"Limits\")"),
+                format!(
+                    "`{name}` has {len} {what}: at most {cap} are allowed (docs/model.md, \
+                     \"Limits\")"
+                ),
             );
         }
         len <= cap
