@@ -6,6 +6,9 @@
 //! `symbolic` (plain text and LaTeX). The macro and the runtime's `DynamicModel` both start from
 //! here, so the rules and the equations exist once.
 //!
+//! [`limits`] holds every cap on a descriptor's size and every range of its values, and
+//! [`file`] the one reader of descriptor files (a regular file of bounded size).
+//!
 //! [`values`] holds the parameter records, the one definition of every element's parameters, and
 //! [`coordinate`] what each coordinate is; without the `std` feature they are all there is (with
 //! the cam laws and the beam the records name), for the no_std runtime.
@@ -16,6 +19,7 @@ extern crate alloc;
 pub mod beam;
 pub mod coordinate;
 pub mod law;
+pub mod limits;
 #[cfg(feature = "tokens")]
 pub mod literal;
 pub mod values;
@@ -23,11 +27,15 @@ pub mod values;
 #[cfg(feature = "std")]
 pub mod error;
 #[cfg(feature = "std")]
+pub mod file;
+#[cfg(feature = "std")]
 pub mod ir;
 #[cfg(feature = "std")]
 pub mod layout;
 #[cfg(feature = "std")]
 pub mod params;
+#[cfg(feature = "std")]
+mod prescan;
 #[cfg(feature = "std")]
 pub mod symbolic;
 #[cfg(feature = "std")]
