@@ -83,8 +83,9 @@ fn run<I: Integrator<Dyn>>(
 
 #[test]
 fn a_step_below_the_floor_ends_the_run_naming_the_coordinate_that_limits_it() {
-    // A shaft of 1e15 N m/rad: DOPRI5's stability holds its step near 3e-9 s.
-    let model = follower("1.0e15", NOMINAL, "0.3");
+    // A shaft of 1e11 N m/rad on 1e-3 kg m², the stiffest the loader takes (1e7 rad/s):
+    // DOPRI5's stability holds its step near 3e-7 s, below 1e-4 of the 0.06 s revolution.
+    let model = follower("1.0e11", NOMINAL, "0.3");
     let options = SimulationOptions {
         min_step: 1e-4,
         ..revolutions(1.0)
@@ -117,7 +118,8 @@ fn a_step_below_the_floor_ends_the_run_naming_the_coordinate_that_limits_it() {
 
 #[test]
 fn a_revolution_of_too_many_steps_ends_the_run() {
-    let model = follower("1.0e15", NOMINAL, "0.3");
+    // The stiffest shaft the loader takes needs some 2e5 steps a revolution.
+    let model = follower("1.0e11", NOMINAL, "0.3");
     let options = SimulationOptions {
         max_steps_per_revolution: 2000,
         ..revolutions(1.0)
@@ -128,7 +130,8 @@ fn a_revolution_of_too_many_steps_ends_the_run() {
     match &error {
         SimulationError::TooManySteps { steps, limit, t } => {
             assert_eq!(*steps, 2000);
-            assert!(*t < 1e-3 * TAU / SPEED, "{t}");
+            // 2000 steps of some 2.7e-7 s: within a hundredth of the revolution.
+            assert!(*t < 1e-2 * TAU / SPEED, "{t}");
             assert!(limit.contains("held down by the error of"), "{limit}");
         }
         other => panic!("{other:?}"),
@@ -552,8 +555,18 @@ fn the_eigenvalues_of_a_matrix_of_1e300_scales_converge() {
 
 #[test]
 fn the_modes_of_a_mass_of_1e300_end() {
-    // Built through the run-time loader, which takes any positive finite mass.
-    let model = follower("1.0e7", NOMINAL, "1.0e-300");
+    // The loader refuses such a mass (below 1e-9 kg); the model itself takes any positive
+    // finite one, so it is built from parameters changed after loading.
+    let text = FOLLOWER
+        .replace("SHAFT", "1.0e7")
+        .replace("DRIVE", NOMINAL)
+        .replace("MASS", "0.3");
+    let loaded = nbm_core::yaml::load(&text).unwrap();
+    let nbm_core::yaml::ParamsState::Complete(mut values) = loaded.params else {
+        panic!("the follower's parameters are complete")
+    };
+    values.mains[0].mass = 1e-300;
+    let model = DynamicModel::new(loaded.layout, &loaded.contacts, &values).unwrap();
     let start = rigid_rotation(&model, SPEED);
     let found = modes(&model, 0.0, &start.q, &start.qd).unwrap();
     // The follower's own mode: its contact and closing springs on 1e-300 kg.
