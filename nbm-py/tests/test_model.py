@@ -198,7 +198,7 @@ def test_with_params_a_heavier_mass_lowers_the_first_frequency():
     assert "mass" in heavier.text
     with pytest.raises(ValueError, match="^`branch.main.mass.x`: "):
         model.with_params({"branch.main.mass.x": 1.0})
-    with pytest.raises(ValueError, match="mass must be positive"):
+    with pytest.raises(ValueError, match="`branch.main.mass` is -1: a mass or inertia must lie"):
         model.with_params({"branch.main.mass": -1.0})
 
 
