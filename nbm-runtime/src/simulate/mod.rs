@@ -430,9 +430,9 @@ pub enum SimulationError {
     /// The integrator's step `step` at `t` fell below `floor`, the options' `min_step` of
     /// `period` (a revolution's at the starting speed), held down by the error of `coordinate`.
     #[error(
-        "the run cannot progress: the step {step:e} s at t = {t} s is below the floor \
-         {floor:e} s (a revolution at the starting speed takes {period:e} s), held down by the \
-         error of {coordinate}"
+        "the run cannot progress: the step {step:.3e} s at t = {t:.6e} s is below the floor \
+         {floor:.3e} s (a revolution at the starting speed takes {period:.3e} s), held down by \
+         the error of {coordinate}"
     )]
     StepTooSmall {
         t: f64,

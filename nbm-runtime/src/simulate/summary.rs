@@ -91,7 +91,7 @@ impl fmt::Display for Withheld {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Withheld::RunFailed { t } => {
-                write!(f, "the run failed; its records end at t = {t} s")
+                write!(f, "the run failed; its records end at t = {t:.6e} s")
             }
             Withheld::TooFewSteps { per_revolution } => write!(
                 f,
