@@ -26,7 +26,7 @@ fn a_speed_of_1e_9_rpm_ends_at_the_step_floor() {
     run.failed("the run cannot progress: the step");
     assert!(
         run.stderr
-            .contains("a revolution at the starting speed takes 6e10 s"),
+            .contains("a revolution at the starting speed takes 6.000e10 s"),
         "{run:?}"
     );
     assert!(run.stderr.contains("held down by the error of"), "{run:?}");
