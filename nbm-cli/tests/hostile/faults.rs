@@ -219,6 +219,20 @@ impl Drop for SmallDisk {
     }
 }
 
+/// A sweep of the bouncing follower over `rpm`, one revolution a speed, into `out`.
+fn sweep_into(out: &Path, rpm: &str) -> Run {
+    nbm(&[
+        "sweep",
+        &example("bouncing_follower"),
+        "--rpm",
+        rpm,
+        "--revs",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 #[test]
 fn a_full_disk_is_a_clean_error_that_leaves_no_file_under_its_final_name() {
     let Some(disk) = SmallDisk::mount("full-disk", "64k") else {
@@ -247,16 +261,7 @@ fn a_full_disk_is_a_clean_error_that_leaves_no_file_under_its_final_name() {
         return;
     };
     let out = disk.0.join("sweep");
-    let run = nbm(&[
-        "sweep",
-        &example("bouncing_follower"),
-        "--rpm",
-        "300:1800:25",
-        "--revs",
-        "1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let run = sweep_into(&out, "300:1800:25");
     run.failed("No space left on device");
     assert!(run.stderr.contains("sweep.csv"), "{run:?}");
     let printed = run.stdout.matches(" completed ").count();
@@ -273,16 +278,7 @@ fn a_full_disk_is_a_clean_error_that_leaves_no_file_under_its_final_name() {
         return;
     };
     let out = disk.0.join("sweep");
-    let run = nbm(&[
-        "sweep",
-        &example("bouncing_follower"),
-        "--rpm",
-        "600:700:100",
-        "--revs",
-        "1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let run = sweep_into(&out, "600:700:100");
     run.failed("No space left on device");
     assert!(run.stderr.contains("resonance.svg"), "{run:?}");
     assert!(!out.join("resonance.svg").exists());

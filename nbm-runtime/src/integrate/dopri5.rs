@@ -452,10 +452,7 @@ where
     }
 
     fn fixed_step(&self) -> Option<f64> {
-        match self.options.stepping {
-            Stepping::Fixed(h) => Some(h),
-            Stepping::Adaptive { .. } => None,
-        }
+        self.options.stepping.fixed()
     }
 
     fn limiting_coordinate(&self) -> Option<usize> {

@@ -107,13 +107,9 @@ impl Method {
 
     /// The fixed step (s), if the integrator takes one.
     pub fn fixed_step(&self) -> Option<f64> {
-        let fixed = |stepping: Stepping| match stepping {
-            Stepping::Fixed(h) => Some(h),
-            Stepping::Adaptive { .. } => None,
-        };
         match *self {
-            Method::Dopri5(options) => fixed(options.stepping),
-            Method::GeneralizedAlpha(_, options) => fixed(options.stepping),
+            Method::Dopri5(options) => options.stepping.fixed(),
+            Method::GeneralizedAlpha(_, options) => options.stepping.fixed(),
             Method::Rk4(h) => Some(h),
         }
     }

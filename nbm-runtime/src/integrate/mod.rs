@@ -192,6 +192,16 @@ impl Default for Stepping {
 }
 
 impl Stepping {
+    /// The step size, when it is fixed.
+    pub fn fixed(&self) -> Option<f64> {
+        match *self {
+            Stepping::Fixed(h) => Some(h),
+            Stepping::Adaptive { .. } => None,
+        }
+    }
+}
+
+impl Stepping {
     fn validate(self) -> Result<(), IntegrationError> {
         match self {
             Stepping::Adaptive { initial: None } => Ok(()),
