@@ -7,7 +7,7 @@
 //! here, so the rules and the equations exist once.
 //!
 //! [`limits`] holds every cap on a descriptor's size and every range of its values, and
-//! [`file`] the one reader of descriptor files (a regular file of bounded size).
+//! [`file`](mod@file) the one reader of descriptor files (a regular file of bounded size).
 //!
 //! [`values`] holds the parameter records, the one definition of every element's parameters, and
 //! [`coordinate`] what each coordinate is; without the `std` feature they are all there is (with
