@@ -25,7 +25,9 @@ nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha
 /// DIR/perturbations.csv and prints a summary. dopri5 and gen-alpha adapt their step to --rtol
 /// and --atol unless --step fixes it; rk4 needs --step. A fixed step above the limit of the
 /// model's fastest mode at the start (rk4, dopri5: its stability; gen-alpha: two steps a period)
-/// is refused unless --force.
+/// is refused unless --force. The CSVs are written as the run goes, a revolution at a time, as
+/// NAME.part until complete; SIGINT or SIGTERM stops the run at the end of a revolution with
+/// every whole revolution written (exit status 130).
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {

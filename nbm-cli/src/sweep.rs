@@ -35,7 +35,10 @@ nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
 /// contact forces against the speed or the parameter); over speeds it prints the speed at which
 /// each follower leaves its cam. Where the contact is bilateral, results past a loss of contact
 /// hold the follower on its cam, which a real one would leave: the figure draws them grey and
-/// dashed. With --poincare, DIR/poincare.csv and DIR/bifurcation.svg as well.
+/// dashed. With --poincare, DIR/poincare.csv and DIR/bifurcation.svg as well. Each variant's
+/// row is written as it finishes (DIR/sweep.csv.part until the sweep ends); SIGINT or SIGTERM
+/// stops the sweep once the variants under way are done, with sweep.csv of those (exit status
+/// 130).
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
