@@ -219,6 +219,13 @@ fn simulate<I: Integrator<Dyn>>(
     }
     let summary = simulation.summary();
     say!("{summary}");
+    if simulation.window().len() == simulation.sample_count() {
+        say!(
+            "note: the summary covers the whole run, from the rigid rotation, whose followers start \
+             unloaded (a contact force of 0 N at the start is that); with --revs 2 or more it \
+             covers the last revolution, with --steady the steady one"
+        );
+    }
     // The first loss of each branch, and how many there are in all.
     let mut losses: Vec<(usize, &Crossing, usize)> = Vec::new();
     for crossing in simulation.contact_losses() {

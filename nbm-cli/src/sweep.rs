@@ -15,8 +15,11 @@ use nbm_study::{
 };
 
 use crate::files::{publish_with, stop_flag, Folder, PartFile};
-use crate::output::say;
+use crate::output::{say, tell};
 use crate::{figures, model, values, Failure};
+
+/// Revolutions of each variant when neither --revs nor --steady says.
+const DEFAULT_REVOLUTIONS: f64 = 5.0;
 
 /// The most variants one sweep takes.
 const MAX_VARIANTS: usize = 100_000;
@@ -55,10 +58,11 @@ pub struct Args {
     #[arg(long, value_name = "PATH=FROM:TO:STEP", value_parser = parameter,
           allow_hyphen_values = true)]
     param: Option<Parameter>,
-    /// Revolutions at each speed, fractions allowed
-    #[arg(long, value_name = "K", default_value_t = 5.0, value_parser = values::revolutions,
+    /// Revolutions at each speed, fractions allowed; unless given (or --steady), a note says that
+    /// 5 may not have settled the motion [default: 5]
+    #[arg(long, value_name = "K", value_parser = values::revolutions,
           allow_negative_numbers = true, conflicts_with = "steady")]
-    revs: f64,
+    revs: Option<f64>,
     /// Runs each speed to a steady state instead
     #[arg(long)]
     steady: bool,
@@ -115,7 +119,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         db,
         out,
     } = args;
-    let duration = model::duration(revs, steady);
+    let duration = model::duration(revs.unwrap_or(DEFAULT_REVOLUTIONS), steady);
     let text = model::read(&path)?;
     let base = Study::new(&text, contact, StudyOptions::default())
         .map_err(|e| model::load_error(&path, e))?;
@@ -182,6 +186,13 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
     let stop = stop_flag()?;
     let finished = Finished::create(&folder, &parameter, model.layout().branch_count())?;
+    if revs.is_none() && !steady {
+        tell!(
+            "note: each variant runs {DEFAULT_REVOLUTIONS} revolutions from the rigid rotation, \
+             which may not have settled (a transient's peaks can differ from the steady ones by \
+             tens of per cent): --steady runs each to its steady state, --revs K says how long"
+        );
+    }
     let records = match &db {
         Some(db) => run_into(&study, &variants, &how, db, stop, &finished)?,
         None => study

@@ -1274,3 +1274,49 @@ fn an_empty_output_folder_is_refused_and_a_sweep_that_all_failed_says_so() {
     assert!(out.join("sweep.csv").is_file() && !out.join("resonance.svg").exists());
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// A default length that can mislead says so: a sweep's 5 revolutions may not have settled,
+/// and a simulation of under two revolutions summarizes its unloaded start.
+#[test]
+fn default_lengths_say_what_their_results_cover() {
+    let out = scratch("default-lengths");
+    let dir = out.to_str().unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec!["sweep", WEAK_SPRING, "--rpm", "600:700:100", "--out", dir];
+        args.extend(extra);
+        nbm(&args)
+    };
+    let defaulted = sweep(&[]);
+    assert!(defaulted.status.success(), "{}", stderr(&defaulted));
+    assert!(
+        stderr(&defaulted)
+            .contains("note: each variant runs 5 revolutions from the rigid rotation"),
+        "{}",
+        stderr(&defaulted)
+    );
+    let explicit = sweep(&["--revs", "5"]);
+    assert!(explicit.status.success(), "{}", stderr(&explicit));
+    assert_eq!(stderr(&explicit), "");
+    // The same rows either way.
+    assert_eq!(stdout(&defaulted), stdout(&explicit));
+
+    let simulate = |revs: &str| {
+        nbm(&[
+            "simulate",
+            WEAK_SPRING,
+            "--rpm",
+            "600",
+            "--revs",
+            revs,
+            "--out",
+            dir,
+        ])
+    };
+    let note = "note: the summary covers the whole run, from the rigid rotation";
+    let short = simulate("1");
+    assert!(short.status.success(), "{}", stderr(&short));
+    assert!(stdout(&short).contains(note), "{}", stdout(&short));
+    let long = simulate("2");
+    assert!(long.status.success(), "{}", stderr(&long));
+    assert!(!stdout(&long).contains(note), "{}", stdout(&long));
+}
