@@ -134,20 +134,28 @@ fn numbers_beyond_an_f64_and_float_counts_are_refused_for_what_they_are() {
         .rejected("1:18: de[1][1]: a count must be an integer like 2, not 1e9");
 }
 
-#[test]
-fn masses_out_of_range_are_refused_by_their_path() {
-    let heavy = ONE_BRANCH.replace("mass: 0.3", "mass: 1e308");
+/// `nbm simulate` of the descriptor `text` for a revolution at 600 rpm, into a scratch folder.
+fn simulate(name: &str, text: String) -> Run {
+    let model = descriptor(name, text);
+    // Beside the descriptor: a fresh scratch folder would remove it.
+    let out = std::path::Path::new(&model).with_file_name("out");
     nbm(&[
         "simulate",
-        &descriptor("heavy", heavy),
+        &model,
         "--rpm",
         "600",
         "--revs",
         "1",
         "--out",
-        "out",
+        out.to_str().unwrap(),
     ])
-    .rejected("7:13: `branch.main.mass` is 1e308: a mass or inertia must lie from 1e-9 to 1e6");
+}
+
+#[test]
+fn masses_out_of_range_are_refused_by_their_path() {
+    let heavy = ONE_BRANCH.replace("mass: 0.3", "mass: 1e308");
+    simulate("heavy", heavy)
+        .rejected("7:13: `branch.main.mass` is 1e308: a mass or inertia must lie from 1e-9 to 1e6");
     let light = ONE_BRANCH.replace("mass: 0.3", "mass: 1e-300");
     nbm(&["modes", &descriptor("light", light)])
         .rejected("`branch.main.mass` is 1e-300: a mass or inertia must lie from 1e-9");
@@ -156,15 +164,6 @@ fn masses_out_of_range_are_refused_by_their_path() {
 #[test]
 fn a_shaft_stiffness_of_1e15_is_refused() {
     let stiff = ONE_BRANCH.replace("stiffness: 5.0e4", "stiffness: 1e15");
-    nbm(&[
-        "simulate",
-        &descriptor("stiff", stiff),
-        "--rpm",
-        "600",
-        "--revs",
-        "1",
-        "--out",
-        "out",
-    ])
-    .rejected("5:31: `branch.shaft.stiffness` is 1e15: a stiffness must lie from 1e-6 to 1e12");
+    simulate("stiff", stiff)
+        .rejected("5:31: `branch.shaft.stiffness` is 1e15: a stiffness must lie from 1e-6 to 1e12");
 }
