@@ -355,6 +355,8 @@ where
     pub t: f64,
     pub q: OVector<f64, D>,
     pub qd: OVector<f64, D>,
+    /// The accelerations `q̈` at the sample, from the equations of motion.
+    pub qdd: OVector<f64, D>,
     /// The contact force of each cam (N), in the order of `System::cams`.
     pub contact_forces: Vec<f64>,
     /// The gap of each unilateral element (m, 0 while compressed), in the order of
@@ -1118,11 +1120,14 @@ where
 
     fn sample(&self, angle: f64, state: &State<D>) -> Sample<D> {
         let cams = self.model.cams().len();
+        let mut qdd = state.qd.clone();
+        self.model.acceleration(state.t, &state.q, &state.qd, &mut qdd);
         Sample {
             angle,
             t: state.t,
             q: state.q.clone(),
             qd: state.qd.clone(),
+            qdd,
             contact_forces: (0..cams)
                 .map(|cam| self.model.contact_force(cam, &state.q, &state.qd))
                 .collect(),
