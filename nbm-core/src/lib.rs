@@ -6,6 +6,26 @@
 //! `symbolic` (plain text and LaTeX). The macro and the runtime's `DynamicModel` both start from
 //! here, so the rules and the equations exist once.
 //!
+//! ```
+//! use nbm_core::ir::Ir;
+//! use nbm_core::symbolic::{render, Format};
+//! use nbm_core::yaml::{self, ParamsState};
+//!
+//! // The paper's Table 1 (a): two branches, each a shaft station and one follower.
+//! let loaded = yaml::load("de: [[1, 1, 1], [0, 1, 1], [0, 0, 0]]").expect("a valid descriptor");
+//! assert_eq!(loaded.layout.coordinates, ["phi0", "phi1", "phi2", "y1", "y2"]);
+//! assert_eq!(loaded.params, ParamsState::Absent); // values come at run time
+//!
+//! let ir = Ir::new(loaded.layout, &loaded.contacts);
+//! assert_eq!(ir.dof(), 5);
+//! let text = render(&ir, Format::Text);
+//! assert!(text.contains("y1"));
+//!
+//! // A broken rule is reported at its line and column, naming the entry and what is allowed.
+//! let errors = yaml::load("de: [[1, 1], [0, 0], [0, 1]]").unwrap_err();
+//! assert!(errors[0].to_string().starts_with("1:"), "{}", errors[0]);
+//! ```
+//!
 //! [`limits`] holds every cap on a descriptor's size and every range of its values, and
 //! [`file`](mod@file) the one reader of descriptor files (a regular file of bounded size).
 //!

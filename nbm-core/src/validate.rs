@@ -12,6 +12,19 @@ use crate::limits::{MAX_BRANCHES, MAX_DEGREES_OF_FREEDOM, MAX_ELEMENTS_PER_ENTRY
 /// Checks every DE and MVE rule (docs/model.md, "Descriptor") and builds the layout. Collects ALL
 /// errors, each with the most precise [`Site`]: `DeEntry` for an entry, `DeRow` for a ragged row,
 /// `De` for a wrong number of rows or no branch column; `MveEntry`, `MveRow`, `Mve` likewise.
+///
+/// ```
+/// use nbm_core::validate::validate;
+///
+/// // Table 1 (e): branch 1 has two main masses, branch 2 a valve on its follower.
+/// let layout = validate(&[vec![1, 1, 1], vec![0, 2, 1], vec![0, 0, 1]], None).unwrap();
+/// assert_eq!(layout.dof(), 7);
+/// assert_eq!(layout.coordinates, ["phi0", "phi1", "phi2", "y1.1", "y1.2", "y2", "z2"]);
+///
+/// // An additional mass without a main mass to hang on, and a ragged row: both reported.
+/// let errors = validate(&[vec![1, 1], vec![0, 0], vec![0, 1, 0]], None).unwrap_err();
+/// assert_eq!(errors.len(), 2, "{errors:?}");
+/// ```
 pub fn validate(de: &[Vec<i64>], mve: Option<&[Vec<i64>]>) -> Result<Layout, Vec<DescriptorError>> {
     let mut errors = Vec::new();
     let shape_ok = check_de(de, &mut errors);

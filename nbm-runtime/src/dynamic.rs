@@ -252,6 +252,23 @@ impl DynamicModel {
     /// A model from a whole descriptor whose `params` give every value. Errors are those of the
     /// macro, as values: line and column in the YAML and the rule broken, or the element whose
     /// parameter cannot be used.
+    ///
+    /// ```
+    /// use nbm_runtime::{DynamicModel, System};
+    ///
+    /// let text = std::fs::read_to_string(concat!(
+    ///     env!("CARGO_MANIFEST_DIR"),
+    ///     "/../examples/models/camshaft16.yaml"
+    /// ))?;
+    /// let model = DynamicModel::from_yaml(&text)?;
+    /// assert_eq!(model.dof(), 65);
+    ///
+    /// // A misspelt key is an error at its line and column, listing the keys allowed there.
+    /// let typo = text.replace("closing: { stiffness", "closing: { stifness");
+    /// let error = DynamicModel::from_yaml(&typo).unwrap_err().to_string();
+    /// assert!(error.contains("unknown field `stifness`"), "{error}");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn from_yaml(source: &str) -> Result<DynamicModel, LoadError> {
         Self::from_yaml_with_law(source, None)
     }

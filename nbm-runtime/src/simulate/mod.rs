@@ -1121,7 +1121,8 @@ where
     fn sample(&self, angle: f64, state: &State<D>) -> Sample<D> {
         let cams = self.model.cams().len();
         let mut qdd = state.qd.clone();
-        self.model.acceleration(state.t, &state.q, &state.qd, &mut qdd);
+        self.model
+            .acceleration(state.t, &state.q, &state.qd, &mut qdd);
         Sample {
             angle,
             t: state.t,
