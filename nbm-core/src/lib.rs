@@ -39,6 +39,7 @@ extern crate alloc;
 pub mod beam;
 pub mod coordinate;
 pub mod law;
+pub mod lift;
 pub mod limits;
 #[cfg(feature = "tokens")]
 pub mod literal;

@@ -17,6 +17,7 @@ use nalgebra::DMatrix;
 
 pub use crate::beam::{Beam, Support, SupportKind};
 pub use crate::law::Law;
+pub use crate::lift::{LiftPoints, Smoothing};
 #[cfg(feature = "tokens")]
 pub use crate::literal::Literal;
 
@@ -200,6 +201,9 @@ pub enum PositionLaw {
     /// Lift samples at the uniform angles 2πk/n, k = 0..n (n = the table's length, the sample at
     /// 2π being the first one again), over one revolution.
     Table(Vec<f64>),
+    /// Measured lift points at angles of any spacing over one revolution, through which (or,
+    /// with smoothing, near which) a periodic quintic spline passes.
+    Points(LiftPoints),
     /// a0 + Σ_k a[k-1] cos kφ + b[k-1] sin kφ; a shorter list is padded with zeros.
     Fourier {
         a0: f64,
@@ -218,6 +222,7 @@ impl fmt::Debug for PositionLaw {
         match self {
             PositionLaw::Profile(segments) => f.debug_tuple("Profile").field(segments).finish(),
             PositionLaw::Table(samples) => f.debug_tuple("Table").field(samples).finish(),
+            PositionLaw::Points(points) => f.debug_tuple("Points").field(points).finish(),
             PositionLaw::Fourier { a0, a, b } => f
                 .debug_struct("Fourier")
                 .field("a0", a0)
@@ -238,6 +243,7 @@ impl PartialEq for PositionLaw {
         match (self, other) {
             (PositionLaw::Profile(a), PositionLaw::Profile(b)) => a == b,
             (PositionLaw::Table(a), PositionLaw::Table(b)) => a == b,
+            (PositionLaw::Points(a), PositionLaw::Points(b)) => a == b,
             (
                 PositionLaw::Fourier { a0, a, b },
                 PositionLaw::Fourier {
@@ -472,6 +478,10 @@ mod literals {
                     let samples = samples.literal();
                     quote! { #position::Table(#samples) }
                 }
+                PositionLaw::Points(points) => {
+                    let points = points.literal();
+                    quote! { #position::Points(#points) }
+                }
                 PositionLaw::Fourier { a0, a, b } => {
                     let (a0, a, b) = (a0.literal(), a.literal(), b.literal());
                     quote! { #position::Fourier { a0: #a0, a: #a, b: #b } }
@@ -498,6 +508,21 @@ mod literals {
                     quote! { #shaft::Beam(#beam) }
                 }
             }
+        }
+    }
+
+    impl Literal for LiftPoints {
+        fn literal(&self) -> TokenStream {
+            let (angles, lifts) = (self.angles.literal(), self.lifts.literal());
+            let smoothing = match self.smoothing {
+                Some(Smoothing { knots }) => {
+                    let smoothing = path("Smoothing");
+                    quote! { ::core::option::Option::Some(#smoothing { knots: #knots }) }
+                }
+                None => quote! { ::core::option::Option::None },
+            };
+            let points = path("LiftPoints");
+            quote! { #points { angles: #angles, lifts: #lifts, smoothing: #smoothing } }
         }
     }
 

@@ -88,4 +88,7 @@ pub use params::{
     AdditionalParams, Bending, BendingParams, BendingStation, CamParams, ClosingParams, Damping,
     MainParams, MotorParams, Problem, Shaft, StationParams,
 };
-pub use position::{Cam, Law, Lift, PositionFunction, PositionLaw, ProfileError, Segment};
+pub use position::{
+    Cam, FitReport, Law, Lift, LiftPoints, Peak, PositionFunction, PositionLaw, ProfileError,
+    Segment, Smoothing,
+};

@@ -1,5 +1,5 @@
-//! Position functions Π(φ): cam profiles built from standard laws, lift tables, Fourier series,
-//! linear ratios and user code (docs/model.md, "Position functions").
+//! Position functions Π(φ): cam profiles built from standard laws, lift tables, measured lift
+//! points, Fourier series, linear ratios and user code (docs/model.md, "Position functions").
 //!
 //! Everything is validated and precomputed in [`Cam::new`]; [`Cam::eval`] then only reads, so it
 //! never allocates and never panics (a non-finite angle gives a NaN lift); user functions are
@@ -11,8 +11,14 @@ use alloc::vec::Vec;
 use core::f64::consts::TAU;
 use core::fmt;
 
+mod quintic;
+
 pub use nbm_core::law::Law;
+pub use nbm_core::lift::{LiftPoints, PointsError, PointsProblem, Smoothing};
 pub use nbm_core::values::{Lift, PositionFunction, PositionLaw, Segment};
+pub use quintic::{FitReport, Peak};
+
+use quintic::QuinticSpline;
 
 const NAN_LIFT: Lift = Lift {
     value: f64::NAN,
@@ -44,6 +50,24 @@ pub enum ProfileError {
     NonFiniteSample { index: usize },
     #[error("a coefficient of the position function is not finite")]
     NonFiniteCoefficient,
+    /// Measured lift points that break a rule of [`LiftPoints::checked`].
+    #[error("{}", points_message(.0))]
+    LiftPoints(PointsError),
+    /// `angle` in radians: where the smoothing spline's knots have too few points under them.
+    #[error(
+        "smoothing with {knots} knots is not determined by the lift points: too few lie near \
+         {}° (give fewer knots, or more points there)",
+        rounded_degrees(*angle)
+    )]
+    SmoothingUndetermined { knots: usize, angle: f64 },
+}
+
+/// A lift points error, naming its point counted from 1 where it has one.
+fn points_message(error: &PointsError) -> alloc::string::String {
+    match error.point {
+        Some(point) => alloc::format!("lift point {}: {error}", point + 1),
+        None => alloc::format!("lift points: {error}"),
+    }
 }
 
 /// An angle in degrees rounded to 1e-9°, far below the 1e-9 relative tolerance of a closing
@@ -406,6 +430,7 @@ impl Fourier {
 enum Kind {
     Profile(Profile),
     Table(Spline),
+    Points(QuinticSpline, FitReport),
     Fourier(Fourier),
     Linear(f64),
     User(Arc<dyn PositionFunction + Send + Sync>),
@@ -416,6 +441,9 @@ impl fmt::Debug for Kind {
         match self {
             Kind::Profile(profile) => f.debug_tuple("Profile").field(profile).finish(),
             Kind::Table(spline) => f.debug_tuple("Table").field(spline).finish(),
+            Kind::Points(spline, report) => {
+                f.debug_tuple("Points").field(spline).field(report).finish()
+            }
             Kind::Fourier(fourier) => f.debug_tuple("Fourier").field(fourier).finish(),
             Kind::Linear(ratio) => f.debug_tuple("Linear").field(ratio).finish(),
             Kind::User(_) => f.write_str("User(..)"),
@@ -459,6 +487,11 @@ impl Cam {
                 let max = spline.max_lift();
                 (Kind::Table(spline), max)
             }
+            PositionLaw::Points(points) => {
+                let (spline, report) = QuinticSpline::fit(points)?;
+                let max = spline.max_lift();
+                (Kind::Points(spline, report), max)
+            }
             PositionLaw::Fourier { a0, a, b } => {
                 let fourier = Fourier::new(*a0, a, b)?;
                 let max = fourier.max_lift();
@@ -495,6 +528,7 @@ impl Cam {
         match &self.kind {
             Kind::Profile(profile) => reduce(x).map_or(NAN_LIFT, |w| profile.eval(w)),
             Kind::Table(spline) => reduce(x).map_or(NAN_LIFT, |w| spline.eval(w)),
+            Kind::Points(spline, _) => reduce(x).map_or(NAN_LIFT, |w| spline.eval(w)),
             Kind::Fourier(fourier) => reduce(x).map_or(NAN_LIFT, |w| fourier.eval(w)),
             Kind::Linear(ratio) if x.is_finite() => Lift {
                 value: ratio * x,
@@ -508,10 +542,19 @@ impl Cam {
     }
 
     /// The largest |lift| over a revolution (for normalizing perturbations); for Linear,
-    /// |ratio|·2π. Exact for profiles and tables; for Fourier series and user functions, found by
+    /// |ratio|·2π. Exact for profiles, tables and lift points; for Fourier series and user functions, found by
     /// sampling (and Newton polishing for Fourier).
     pub fn max_lift(&self) -> f64 {
         self.max_lift
+    }
+
+    /// For a law fitted to measured lift points, its peaks of |Π′|, |Π″|, |Π‴| and how far it
+    /// passes from the points; None for every other law.
+    pub fn fit_report(&self) -> Option<&FitReport> {
+        match &self.kind {
+            Kind::Points(_, report) => Some(report),
+            _ => None,
+        }
     }
 
     /// Indices of profile segments whose law jumps in acceleration where it meets its neighbours
