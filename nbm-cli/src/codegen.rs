@@ -1,6 +1,6 @@
 //! `nbm codegen`: the Rust code `nbm_model!` generates for a descriptor, formatted.
 
-use nbm_codegen::{generated_code, GeneratedCodeError};
+use nbm_codegen::{generated_code_in, GeneratedCodeError};
 
 use crate::{model, output, Failure};
 
@@ -23,7 +23,11 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let path = &args.model;
-    match generated_code(&args.name, &model::read(path)?) {
+    match generated_code_in(
+        &args.name,
+        &model::read(path)?,
+        std::path::Path::new(path).parent(),
+    ) {
         Ok(code) => {
             output::stdout(format_args!("{code}"));
             Ok(())

@@ -39,7 +39,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     };
     let path = &args.model;
     // The equations depend on the structure only: parameters may be missing.
-    let loaded = nbm_core::yaml::load(&model::read(path)?)
+    let loaded = nbm_core::yaml::load_in(&model::read(path)?, std::path::Path::new(path).parent())
         .map_err(|errors| model::source_errors(path, &errors))?;
     output::stdout(format_args!(
         "{}",

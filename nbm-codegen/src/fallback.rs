@@ -12,7 +12,7 @@ pub fn expand(input: &Input, failure: &Failure) -> TokenStream {
     let vis = &input.vis;
     let name = &input.name;
     let params = format_ident!("{}Params", name);
-    let track = crate::emit::track_file(failure.file.as_deref());
+    let track = crate::emit::track_files(&failure.files);
     quote! {
         #(#errors)*
         #track

@@ -16,21 +16,24 @@ pub struct Lowered {
     pub ir: Ir,
     /// The descriptor's own params, when they give every value.
     pub params: Option<ResolvedParams>,
-    /// The descriptor file, tracked so that editing it rebuilds the user crate.
-    pub file: Option<PathBuf>,
+    /// The descriptor file and the lift table files it names, tracked so that editing one
+    /// rebuilds the user crate.
+    pub files: Vec<PathBuf>,
 }
 
 pub struct Failure {
     pub errors: Vec<Error>,
-    pub file: Option<PathBuf>,
+    /// The descriptor file, when it was found.
+    pub files: Vec<PathBuf>,
 }
 
 /// Lowers `input`; a descriptor file's path is relative to `manifest_dir`.
 pub fn lower(input: &Input, manifest_dir: &Path) -> Result<Lowered, Failure> {
     match &input.source {
-        Source::Inline(inline) => {
-            lower_inline(input, inline).map_err(|errors| Failure { errors, file: None })
-        }
+        Source::Inline(inline) => lower_inline(input, inline).map_err(|errors| Failure {
+            errors,
+            files: Vec::new(),
+        }),
         Source::File(path) => lower_file(path, manifest_dir),
     }
 }
@@ -51,7 +54,7 @@ fn lower_inline(input: &Input, inline: &Inline) -> Result<Lowered, Vec<Error>> {
             Ok(Lowered {
                 ir: Ir::new(layout, &contacts),
                 params: None,
-                file: None,
+                files: Vec::new(),
             })
         }
         Err(errors) => Err(errors
@@ -84,14 +87,13 @@ fn site_span(error: &DescriptorError, de: &SpannedMatrix, inline: &Inline) -> Sp
 
 fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Failure> {
     let relative = literal.value();
-    let fail = |message: String, file: Option<PathBuf>| Failure {
+    let fail = |message: String| Failure {
         errors: vec![Error::new(literal.span(), message)],
-        file,
+        files: Vec::new(),
     };
     if Path::new(&relative).is_absolute() {
         return Err(fail(
             format!("`{relative}` is an absolute path: give the descriptor's path relative to the crate's CARGO_MANIFEST_DIR"),
-            None,
         ));
     }
     let path = manifest_dir.join(&relative);
@@ -100,13 +102,12 @@ fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Fai
         Err(e) => {
             return Err(fail(
                 format!("cannot read the descriptor `{relative}` (paths are relative to the crate's CARGO_MANIFEST_DIR): {}", e.problem),
-                None,
             ))
         }
     };
-    match lower_yaml(&source) {
+    match lower_yaml(&source, path.parent()) {
         Ok(lowered) => Ok(Lowered {
-            file: Some(path),
+            files: [path].into_iter().chain(lowered.files).collect(),
             ..lowered
         }),
         Err(errors) => Err(Failure {
@@ -114,20 +115,21 @@ fn lower_file(literal: &syn::LitStr, manifest_dir: &Path) -> Result<Lowered, Fai
                 .iter()
                 .map(|e| Error::new(literal.span(), format!("{relative}:{e}")))
                 .collect(),
-            file: Some(path),
+            files: vec![path],
         }),
     }
 }
 
-/// Lowers the source of a YAML descriptor (with no file to track).
-pub fn lower_yaml(source: &str) -> Result<Lowered, Vec<SourceError>> {
-    let loaded = yaml::load(source)?;
+/// Lowers the source of a YAML descriptor whose file is in `folder` (None for text); the files
+/// to track are its lift table files.
+pub fn lower_yaml(source: &str, folder: Option<&Path>) -> Result<Lowered, Vec<SourceError>> {
+    let loaded = yaml::load_in(source, folder)?;
     Ok(Lowered {
         ir: Ir::new(loaded.layout, &loaded.contacts),
         params: match loaded.params {
             ParamsState::Complete(params) => Some(*params),
             ParamsState::Absent | ParamsState::Incomplete(_) => None,
         },
-        file: None,
+        files: loaded.lift_tables,
     })
 }

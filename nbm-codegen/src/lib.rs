@@ -51,9 +51,25 @@ pub fn generated_code(
     struct_name: &str,
     descriptor_yaml: &str,
 ) -> Result<String, GeneratedCodeError> {
+    generated_code_in(struct_name, descriptor_yaml, None)
+}
+
+/// [`generated_code`] for a descriptor whose file is in `folder`, from which its lift table files
+/// (`table: { file }`) are read (None: the descriptor is text, and naming one is an error).
+/// Their `include_bytes!` is left out with the descriptor's.
+pub fn generated_code_in(
+    struct_name: &str,
+    descriptor_yaml: &str,
+    folder: Option<&Path>,
+) -> Result<String, GeneratedCodeError> {
     let name: syn::Ident = syn::parse_str(struct_name)
         .map_err(|_| GeneratedCodeError::StructName(struct_name.to_owned()))?;
-    let model = front::lower_yaml(descriptor_yaml).map_err(GeneratedCodeError::Descriptor)?;
+    let model =
+        front::lower_yaml(descriptor_yaml, folder).map_err(GeneratedCodeError::Descriptor)?;
+    let model = front::Lowered {
+        files: Vec::new(),
+        ..model
+    };
     let tokens = emit::expand(&syn::parse_quote!(pub), &name, &model);
     let file = syn::parse2(tokens).expect("nbm-codegen: the generated code is Rust items");
     Ok(prettyplease::unparse(&file))

@@ -1,7 +1,8 @@
 //! Reading a descriptor file: a regular file of UTF-8 text no larger than
 //! [`MAX_DESCRIPTOR_BYTES`], so that `/dev/zero`, a FIFO or a huge file is an error rather than a
 //! read that never ends. Every front end (the CLI, the macro's file form, Python) reads through
-//! [`read_descriptor`].
+//! [`read_descriptor`], and the loader reads a cam's lift table file through
+//! [`read_lift_table`] under the same rules.
 
 use std::fs::{self, File};
 use std::io::{self, Read};
@@ -37,6 +38,11 @@ pub fn read_descriptor(path: &Path) -> Result<String, ReadError> {
         path: path.to_path_buf(),
         problem,
     })
+}
+
+/// The text of the lift table file at `path` (the same rules as a descriptor's).
+pub fn read_lift_table(path: &Path) -> Result<String, ReadError> {
+    read_descriptor(path)
 }
 
 fn read(path: &Path) -> Result<String, ReadProblem> {

@@ -13,6 +13,7 @@
 
 use std::collections::BTreeSet;
 use std::fmt;
+use std::path::{Path, PathBuf};
 
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer};
@@ -22,7 +23,9 @@ use crate::error::{DescriptorError, Site};
 use crate::ir::ContactStructure;
 use crate::layout::Layout;
 use crate::limits::{MAX_DESCRIPTOR_BYTES, MAX_REPORTED_ERRORS};
-use crate::params::{contact_structure, resolve, ParamsSpec, ResolveError};
+use crate::params::{
+    contact_structure, lift_table_files, resolve, resolve_in, ParamsSpec, ResolveError,
+};
 use crate::prescan::prescan;
 use crate::validate::validate;
 use crate::values::ResolvedParams;
@@ -56,13 +59,25 @@ pub struct Loaded {
     /// unseated where `params` says nothing).
     pub contacts: ContactStructure,
     pub params: ParamsState,
+    /// The lift table files `params` names (`table: { file }`), from the descriptor's folder:
+    /// what, besides the descriptor, the model is made of.
+    pub lift_tables: Vec<PathBuf>,
 }
 
 /// Parses a whole descriptor (keys `de` (required), `mve`, `params`), validates DE/MVE and
 /// resolves params. Missing parameter values make `params` [`ParamsState::Incomplete`] (the user
 /// may supply them at run time); syntax errors, wrong types, unknown keys, DE/MVE rule violations
 /// and invalid params are `Err`, with every error found, sorted by position.
+///
+/// A descriptor given as text has no folder to read a lift table file from: naming one is an
+/// error here, and [`load_in`] reads it.
 pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
+    load_in(src, None)
+}
+
+/// [`load`] for a descriptor in `folder` (the folder of its file; None for text), from which its
+/// lift table files are read.
+pub fn load_in(src: &str, folder: Option<&Path>) -> Result<Loaded, Vec<SourceError>> {
     let src = checked_text(src)?;
     // serde stops at the first error, so the top-level keys, the matrices and `params` are read
     // in separate passes: an error in one part does not hide those of another. A syntax error
@@ -107,7 +122,7 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
             .ok()
     });
     let state = match (&params, &layout) {
-        (Some(spec), Some(layout)) => match resolve(spec, layout) {
+        (Some(spec), Some(layout)) => match resolve_in(spec, layout, folder) {
             Ok(resolved) => ParamsState::Complete(Box::new(resolved)),
             Err(ResolveError { missing, invalid }) => {
                 invalid.iter().for_each(|e| errors.at_site(e, PARAMS_KEY));
@@ -127,6 +142,9 @@ pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
             layout,
             contacts,
             params: state,
+            lift_tables: params.as_ref().map_or_else(Vec::new, |spec| {
+                lift_table_files(spec, folder.unwrap_or(Path::new("")))
+            }),
         }),
         _ => Err(errors.finish()),
     }

@@ -6,6 +6,7 @@
 //! sums, in the same order), so the two agree to rounding.
 
 use std::format;
+use std::path::Path;
 use std::string::{String, ToString};
 use std::vec;
 use std::vec::Vec;
@@ -279,7 +280,18 @@ impl DynamicModel {
         source: &str,
         law: Option<ContactLaw>,
     ) -> Result<DynamicModel, LoadError> {
-        let loaded = yaml::load(source).map_err(LoadError::Source)?;
+        Self::from_yaml_in(source, None, law)
+    }
+
+    /// [`DynamicModel::from_yaml_with_law`] for a descriptor whose file is in `folder`, from
+    /// which its lift table files (`table: { file }`) are read; None for a descriptor given as
+    /// text, where naming a lift table file is an error.
+    pub fn from_yaml_in(
+        source: &str,
+        folder: Option<&Path>,
+        law: Option<ContactLaw>,
+    ) -> Result<DynamicModel, LoadError> {
+        let loaded = yaml::load_in(source, folder).map_err(LoadError::Source)?;
         let contacts = law.map_or(loaded.contacts.clone(), |law| loaded.contacts.with_law(law));
         match loaded.params {
             ParamsState::Complete(mut values) => {

@@ -29,7 +29,7 @@ mod terms;
 mod tests;
 mod values;
 
-use std::path::Path;
+use std::path::PathBuf;
 
 use nbm_core::ir::Ir;
 use proc_macro2::{Ident, TokenStream};
@@ -41,19 +41,18 @@ use bending::BendingLoop;
 use split::{Helpers, Plan};
 use terms::index;
 
-/// `include_bytes!` of the descriptor file, so that cargo rebuilds the user crate when it changes.
-pub fn track_file(file: Option<&Path>) -> TokenStream {
-    match file.and_then(Path::to_str) {
-        Some(path) => quote! { const _: &[u8] = ::core::include_bytes!(#path); },
-        None => TokenStream::new(),
-    }
+/// `include_bytes!` of each file the model is made of (the descriptor file, its lift tables), so
+/// that cargo rebuilds the user crate when one changes.
+pub fn track_files(files: &[PathBuf]) -> TokenStream {
+    let paths = files.iter().filter_map(|file| file.to_str());
+    quote! { #(const _: &[u8] = ::core::include_bytes!(#paths);)* }
 }
 
 /// Every item of the model `name` (and of `<name>Params`), declared with `vis`.
 pub fn expand(vis: &Visibility, name: &Ident, model: &Lowered) -> TokenStream {
     let ir = &model.ir;
     let params_name = format_ident!("{}Params", name);
-    let track = track_file(model.file.as_deref());
+    let track = track_files(&model.files);
     let params_struct = structure::params_struct(ir, vis, name, &params_name);
     let model_struct = structure::model_struct(ir, vis, name);
     let constants = structure::constants(ir);

@@ -164,7 +164,7 @@ impl<'a> Resolver<'a> {
 /// `None` when a `contact` names no law: [`super::resolve()`] reports that, with every other
 /// fault of the mapping.
 pub fn contact_structure(spec: &ParamsSpec, layout: &Layout) -> Option<ContactStructure> {
-    let mut resolver = Resolver::new(spec, layout);
+    let mut resolver = Resolver::new(spec, layout, None);
     let laws = layout
         .cams
         .iter()

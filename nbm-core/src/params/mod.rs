@@ -24,7 +24,9 @@ mod contact;
 mod ranges;
 pub mod resolve;
 pub mod spec;
+pub mod table;
 
 pub use contact::contact_structure;
-pub use resolve::{resolve, ResolveError};
+pub use resolve::{resolve, resolve_in, ResolveError};
 pub use spec::*;
+pub use table::lift_table_files;

@@ -167,7 +167,7 @@ impl Resolver<'_> {
                 }
             }
         }
-        if let Some(table) = &cam.table {
+        if let Some(TableSpec::Samples(table)) = &cam.table {
             let path = join(base, &["table"]);
             if self.capped(
                 path.clone(),

@@ -3,7 +3,7 @@
 //! every value left unset or contradictory reported at its key (see the module docs of
 //! [`crate::params`] for the rules).
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use crate::error::{DescriptorError, Site};
 use crate::layout::Layout;
@@ -29,8 +29,21 @@ pub struct ResolveError {
 /// → radians. Every value that remains unset is a `missing` error naming the element by
 /// coordinate name and key; inconsistent values are `invalid`. Sites are
 /// [`Site::Params`] paths from `params`; a missing key's path is where it would be written.
+///
+/// A lift table file (`table: { file }`) cannot be read without the descriptor's folder: it is an
+/// error here, and [`resolve_in`] reads it.
 pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, ResolveError> {
-    let mut r = Resolver::new(spec, layout);
+    resolve_in(spec, layout, None)
+}
+
+/// [`resolve()`] for a descriptor in `folder`, where its lift table files are read from (None:
+/// a descriptor given as text, whose relative lift table files are errors).
+pub fn resolve_in(
+    spec: &ParamsSpec,
+    layout: &Layout,
+    folder: Option<&std::path::Path>,
+) -> Result<ResolvedParams, ResolveError> {
+    let mut r = Resolver::new(spec, layout, folder);
     r.check_ranges();
     r.check_overrides();
     r.check_seats();
@@ -133,15 +146,25 @@ type Section<T> = fn(&BranchSpec) -> Option<&OneOrList<T>>;
 pub(super) struct Resolver<'a> {
     pub(super) spec: &'a ParamsSpec,
     pub(super) layout: &'a Layout,
+    /// Where lift table files are read from: the descriptor's folder, when it has one.
+    pub(super) folder: Option<&'a std::path::Path>,
+    /// Each lift table read, by its path in `params` (a default applies to many branches).
+    pub(super) lift_tables: HashMap<Path, Option<PositionLaw>>,
     missing: Vec<DescriptorError>,
     invalid: Vec<DescriptorError>,
 }
 
 impl<'a> Resolver<'a> {
-    pub(super) fn new(spec: &'a ParamsSpec, layout: &'a Layout) -> Resolver<'a> {
+    pub(super) fn new(
+        spec: &'a ParamsSpec,
+        layout: &'a Layout,
+        folder: Option<&'a std::path::Path>,
+    ) -> Resolver<'a> {
         Resolver {
             spec,
             layout,
+            folder,
+            lift_tables: HashMap::new(),
             missing: Vec::new(),
             invalid: Vec::new(),
         }
@@ -688,8 +711,10 @@ impl<'a> Resolver<'a> {
                 .collect::<Option<_>>()
                 .map(PositionLaw::Profile);
         }
-        if let Some(table) = &cam.table {
-            return Some(PositionLaw::Table(table.clone()));
+        match &cam.table {
+            Some(TableSpec::Samples(samples)) => return Some(PositionLaw::Table(samples.clone())),
+            Some(TableSpec::File(file)) => return self.lift_table(file, &join(path, &["table"])),
+            None => {}
         }
         if let Some(fourier) = &cam.fourier {
             return Some(PositionLaw::Fourier {

@@ -270,12 +270,69 @@ pub struct AdditionalSpec {
 pub struct CamSpec {
     pub profile: Option<Vec<SegmentSpec>>,
     /// Lift samples at uniform angles over one revolution, starting at angle 0, written as a
-    /// plain list: `table: [0.0, 0.001, …]`.
-    pub table: Option<Vec<f64>>,
+    /// plain list (`table: [0.0, 0.001, …]`), or a lift table file.
+    pub table: Option<TableSpec>,
     pub fourier: Option<FourierSpec>,
     pub linear: Option<LinearCamSpec>,
     pub phase: Option<f64>,
     pub phase_deg: Option<f64>,
+}
+
+/// A `table`: lift samples at uniform angles, or a file of measured points.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TableSpec {
+    Samples(Vec<f64>),
+    File(TableFileSpec),
+}
+
+impl<'de> Deserialize<'de> for TableSpec {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct TableVisitor;
+
+        // The node's own kind decides, so that an error inside either form is reported there.
+        impl<'de> Visitor<'de> for TableVisitor {
+            type Value = TableSpec;
+
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a `table`: a list of lift samples, or `{ file, angle, lift, smoothing }`",
+                )
+            }
+
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+                Vec::deserialize(SeqAccessDeserializer::new(seq)).map(TableSpec::Samples)
+            }
+
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+                TableFileSpec::deserialize(MapAccessDeserializer::new(map)).map(TableSpec::File)
+            }
+        }
+
+        deserializer.deserialize_any(TableVisitor)
+    }
+}
+
+/// A lift table file: two columns, angle and lift, in the units `angle` (`deg`, the default, or
+/// `rad`) and `lift` (`m`, the default, or `mm`); the path is relative to the descriptor's
+/// folder. Without `smoothing` the law passes through every point.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a lift table file mapping (keys `file`, `angle`, `lift`, `smoothing`)"
+)]
+pub struct TableFileSpec {
+    pub file: Option<String>,
+    pub angle: Option<String>,
+    pub lift: Option<String>,
+    pub smoothing: Option<SmoothingSpec>,
+}
+
+/// A least-squares fit on `knots` uniformly spaced knots instead of interpolation.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a `smoothing` mapping (key `knots`)")]
+pub struct SmoothingSpec {
+    /// Signed, so that a negative count is reported by the rule rather than as a type error.
+    pub knots: Option<i64>,
 }
 
 /// One segment of a profile: exactly one of `dwell`, `rise`, `return`.
