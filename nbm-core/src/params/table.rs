@@ -318,7 +318,10 @@ impl Resolver<'_> {
             .map_err(|units| {
                 self.invalid(
                     join(path, &[key]),
-                    format!("unknown {key} unit `{given}`; the units are {units}"),
+                    format!(
+                        "`{}`: unknown {key} unit `{given}`; the units are {units}",
+                        path.join(".")
+                    ),
                 )
             })
             .ok()
@@ -345,8 +348,9 @@ impl Resolver<'_> {
                 self.invalid(
                     knots_path,
                     format!(
-                        "smoothing with {knots} knots: the knots are a count from {MIN_KNOTS} to \
-                         {MAX_TABLE_POINTS}"
+                        "`{}`: smoothing with {knots} knots: the knots are a count from \
+                         {MIN_KNOTS} to {MAX_TABLE_POINTS}",
+                        path.join(".")
                     ),
                 );
                 None
