@@ -56,3 +56,60 @@ fn a_descriptor_that_does_not_compile_gives_every_error_at_its_line() {
     };
     assert!(!errors.is_empty());
 }
+
+/// The items of the expansion of `nbm_model! { <input> }`, paths relative to `manifest_dir`.
+fn expansion(input: &str, manifest_dir: &Path) -> Vec<String> {
+    let tokens = input.parse().expect("the macro input is tokens");
+    let expansion = nbm_codegen::expand(tokens, manifest_dir);
+    let file: syn::File = syn::parse2(expansion).expect("the expansion is Rust items");
+    file.items
+        .iter()
+        .map(|item| quote!(#item).to_string())
+        .collect()
+}
+
+#[test]
+fn a_lift_table_file_is_tracked_like_the_descriptor_and_its_errors_are_compile_errors() {
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let items = expansion(
+        r#"pub struct MeasuredLift = "examples/models/measured_lift.yaml";"#,
+        &workspace,
+    );
+    let tracking = |file: &str| {
+        let path = workspace.join("examples/models").join(file);
+        let path = path.to_str().expect("the path is UTF-8");
+        quote! { const _: &[u8] = ::core::include_bytes!(#path); }.to_string()
+    };
+    assert_eq!(
+        items[..2],
+        [
+            tracking("measured_lift.yaml"),
+            tracking("measured_lift.csv")
+        ]
+    );
+    // The points are in the parameters' `Default`: the lift table is not read at run time.
+    assert!(items.iter().any(|item| item.contains("LiftPoints")));
+
+    let folder = std::env::temp_dir().join(format!("nbm-codegen-lift-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let descriptor =
+        "de: [[1, 1], [0, 1], [0, 0]]\nparams:\n  branch:\n    cam: { table: { file: bad.csv } }\n";
+    std::fs::write(folder.join("model.yaml"), descriptor).unwrap();
+    std::fs::write(folder.join("bad.csv"), "0 0\n90 1\n180 x\n").unwrap();
+    let items = expansion(r#"pub struct Bad = "model.yaml";"#, &folder);
+    let error = quote! {
+        ::core::compile_error! {
+            "model.yaml:4:21: `branch.cam.table`: bad.csv:3:5: the lift `x` is not a number"
+        }
+    };
+    assert_eq!(items[0], error.to_string());
+
+    let code = nbm_codegen::generated_code_in("Bad", descriptor, Some(&folder));
+    let Err(GeneratedCodeError::Descriptor(errors)) = code else {
+        panic!("the lift table is wrong");
+    };
+    assert_eq!(
+        errors[0].to_string(),
+        "4:21: `branch.cam.table`: bad.csv:3:5: the lift `x` is not a number"
+    );
+}

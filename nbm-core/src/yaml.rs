@@ -1111,6 +1111,20 @@ params:
             }
         );
         assert_eq!(
+            errors(&cam("{ table: { file: lift.csv, smooth: 1 } }")),
+            [
+                "9:37: params.branch.cam.table: unknown field `smooth`, expected one of `file`, \
+              `angle`, `lift`, `smoothing`"
+            ]
+        );
+        assert_eq!(
+            errors(&cam("{ table: 0.5 }")),
+            [
+                "9:19: params.branch.cam.table: invalid type: floating point `0.5`, expected a \
+              `table`: a list of lift samples, or `{ file, angle, lift, smoothing }`"
+            ]
+        );
+        assert_eq!(
             errors(&cam("{ table: [0, 1], linear: { ratio: 1 } }")),
             [
                 "9:27: cam: `table` and `linear` are both given; a cam has exactly one position \

@@ -358,3 +358,32 @@ impl Resolver<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lift_table_is_two_numbers_a_line_after_an_optional_header() {
+        let text = "angle\tlift\r\n# measured 2026\n\n0\t0.5\n  90  1.5 \n180,2.5\r\n270 , 1e-1\n";
+        let rows = parse_lift_table(text).unwrap();
+        assert_eq!(rows.lines, [4, 5, 6, 7]);
+        assert_eq!(rows.angles, [0.0, 90.0, 180.0, 270.0]);
+        assert_eq!(rows.lifts, [0.5, 1.5, 2.5, 0.1]);
+        // Only the first line may be a header.
+        let error = parse_lift_table("angle lift\n0 0\nangle lift\n").unwrap_err();
+        assert_eq!((error.line, error.column), (3, Some(1)));
+        assert_eq!(error.message, "the angle `angle` is not a number");
+        let error = parse_lift_table("0 0\n1\n").unwrap_err();
+        assert_eq!((error.line, error.column), (2, None));
+        assert!(parse_lift_table("").unwrap().angles.is_empty());
+    }
+
+    #[test]
+    fn a_lift_table_has_at_most_the_cap_of_points() {
+        let text: String = (0..=MAX_TABLE_POINTS).map(|k| format!("{k} 0\n")).collect();
+        let error = parse_lift_table(&text).unwrap_err();
+        assert_eq!(error.line, MAX_TABLE_POINTS + 1);
+        assert!(error.message.starts_with("more than 100000 points"));
+    }
+}
