@@ -29,16 +29,25 @@ pub struct Model {
     /// The descriptor as YAML, which `with_params` edits and a sweep ships to its workers.
     pub(crate) text: String,
     pub(crate) contact: Option<ContactLaw>,
+    /// The folder of the descriptor's file (`Model.load`), from which its lift table files are
+    /// read; None for text.
+    folder: Option<PathBuf>,
 }
 
 impl Model {
-    fn build(text: String, contact: Option<ContactLaw>, origin: Option<&str>) -> PyResult<Model> {
-        let model = guarded(|| DynamicModel::from_yaml_with_law(&text, contact))?
+    fn build(
+        text: String,
+        contact: Option<ContactLaw>,
+        origin: Option<&str>,
+        folder: Option<PathBuf>,
+    ) -> PyResult<Model> {
+        let model = guarded(|| DynamicModel::from_yaml_in(&text, folder.as_deref(), contact))?
             .map_err(|e| load_error(origin, e))?;
         Ok(Model {
             model,
             text,
             contact,
+            folder,
         })
     }
 
@@ -49,7 +58,7 @@ impl Model {
             return Ok(Cow::Borrowed(&self.model));
         }
         Ok(Cow::Owned(
-            Model::build(self.text.clone(), law, None)?.model,
+            Model::build(self.text.clone(), law, None, self.folder.clone())?.model,
         ))
     }
 
@@ -70,7 +79,7 @@ impl Model {
     #[staticmethod]
     #[pyo3(signature = (text, contact = None))]
     fn from_yaml(text: String, contact: Option<&str>) -> PyResult<Model> {
-        Model::build(text, errors::contact_law(contact)?, None)
+        Model::build(text, errors::contact_law(contact)?, None, None)
     }
 
     /// The model of the descriptor file at `path`.
@@ -82,7 +91,8 @@ impl Model {
     fn load(path: PathBuf, contact: Option<&str>) -> PyResult<Model> {
         let shown = path.display().to_string();
         let text = read_descriptor(&path).map_err(|e| PyOSError::new_err(e.to_string()))?;
-        Model::build(text, errors::contact_law(contact)?, Some(&shown))
+        let folder = path.parent().map(PathBuf::from);
+        Model::build(text, errors::contact_law(contact)?, Some(&shown), folder)
     }
 
     /// A new model: this one with parameters set by their paths under `params`, e.g.
@@ -102,7 +112,7 @@ impl Model {
             text = guarded(|| nbm_core::yaml::with_param(&text, &path, value))?
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
         }
-        Model::build(text, self.contact, None)
+        Model::build(text, self.contact, None, self.folder.clone())
     }
 
     /// The descriptor as YAML text (with the overrides of `with_params` written in).
@@ -230,7 +240,7 @@ impl Model {
                 )))
             }
         };
-        let loaded = nbm_core::yaml::load(&self.text)
+        let loaded = nbm_core::yaml::load_in(&self.text, self.folder.as_deref())
             .map_err(|errors| load_error(None, nbm_runtime::LoadError::Source(errors)))?;
         guarded(|| symbolic::render(&Ir::new(loaded.layout, &loaded.contacts), format))
     }
