@@ -6,4 +6,4 @@ params:
     cam: { table: { file: lift.csv, angle: rad, lift: mm, smoothing: { knots: 24 } } }
     main: { mass: 0.3, stiffness: 5.0e6 }
   branches:
-    2: { cam: { table: { file: /dev/zero }, phase_deg: 90 } }
+    2: { cam: { table: { file: other.txt }, phase_deg: 90 } }

@@ -218,22 +218,20 @@ impl Resolver<'_> {
             return None;
         };
         let (angle, lift, smoothing) = (angle?, lift?, smoothing?);
-        let resolved = FilePath::new(file);
-        let full = match self.folder {
-            _ if resolved.is_absolute() => resolved.to_path_buf(),
-            Some(folder) => folder.join(resolved),
-            None => {
-                self.invalid(
-                    file_path,
-                    format!(
-                        "`{name}`: the lift table `{file}` is relative to the descriptor's \
-                         folder, but the descriptor was given as text: load it from its file \
-                         (a path) instead"
-                    ),
-                );
-                return None;
-            }
+        // Text has no folder, and reading any file it names (an absolute path) would let
+        // whoever writes the text read that file back through the messages.
+        let Some(folder) = self.folder else {
+            self.invalid(
+                file_path,
+                format!(
+                    "`{name}`: the lift table `{file}` is relative to the descriptor's folder, \
+                     but the descriptor was given as text: load it from its file (a path) \
+                     instead"
+                ),
+            );
+            return None;
         };
+        let full = folder.join(file);
         let text = match read_lift_table(&full) {
             Ok(text) => text,
             Err(error) => {
