@@ -283,12 +283,13 @@ impl Basis<'_> {
                 core::mem::swap(&mut s1, &mut s2);
             }
         }
-        let mut factor = DEGREE as f64;
-        for k in 1..=DEGREE {
-            for value in ders[k].iter_mut() {
+        // The k-th derivative carries the factor DEGREE! / (DEGREE − k)!.
+        let mut factor = 1.0;
+        for (k, row) in ders.iter_mut().enumerate().skip(1) {
+            factor *= (DEGREE + 1 - k) as f64;
+            for value in row.iter_mut() {
                 *value *= factor;
             }
-            factor *= (DEGREE - k) as f64;
         }
         ders
     }
