@@ -345,3 +345,22 @@ fn the_compiled_example_is_the_model_loaded_from_its_file() {
     b.copy_from_slice(dynamic.as_slice());
     assert!((a - b).norm() <= 1e-12 * a.norm(), "{a} vs {b}");
 }
+
+/// Cargo rebuilds a crate when a file in its dep-info changes: this test's own, which compiles
+/// `MeasuredLift`, must list the lift table file beside the descriptor.
+#[test]
+fn the_lift_table_file_is_a_build_dependency() {
+    let executable = std::env::current_exe().expect("test executable");
+    let deps = executable.parent().expect("deps directory");
+    let listed = std::fs::read_dir(deps)
+        .expect("deps directory")
+        .filter_map(Result::ok)
+        .filter(|entry| entry.file_name().to_string_lossy().starts_with("lift_file-"))
+        .filter(|entry| entry.path().extension().is_some_and(|e| e == "d"))
+        .filter_map(|entry| std::fs::read_to_string(entry.path()).ok())
+        .any(|depinfo| {
+            depinfo.contains("examples/models/measured_lift.yaml")
+                && depinfo.contains("examples/models/measured_lift.csv")
+        });
+    assert!(listed, "no dep-info in {} lists the lift table", deps.display());
+}
