@@ -355,12 +355,21 @@ fn the_lift_table_file_is_a_build_dependency() {
     let listed = std::fs::read_dir(deps)
         .expect("deps directory")
         .filter_map(Result::ok)
-        .filter(|entry| entry.file_name().to_string_lossy().starts_with("lift_file-"))
+        .filter(|entry| {
+            entry
+                .file_name()
+                .to_string_lossy()
+                .starts_with("lift_file-")
+        })
         .filter(|entry| entry.path().extension().is_some_and(|e| e == "d"))
         .filter_map(|entry| std::fs::read_to_string(entry.path()).ok())
         .any(|depinfo| {
             depinfo.contains("examples/models/measured_lift.yaml")
                 && depinfo.contains("examples/models/measured_lift.csv")
         });
-    assert!(listed, "no dep-info in {} lists the lift table", deps.display());
+    assert!(
+        listed,
+        "no dep-info in {} lists the lift table",
+        deps.display()
+    );
 }

@@ -219,3 +219,30 @@ fn points_that_cannot_make_a_law_are_errors_naming_the_point() {
         "smoothing with 36 knots is not determined by the lift points: too few lie near"
     ));
 }
+
+#[test]
+fn points_from_any_first_angle_and_up_to_the_cap_are_interpolated() {
+    let law = known(Law::Cycloidal);
+    // The first point at 0.5°: the interval from the last point round to it closes the
+    // revolution.
+    let angles: Vec<f64> = (0..360)
+        .map(|d| (f64::from(d) + 0.5).to_radians())
+        .collect();
+    let fitted = cam(points_of(&law, &angles, 0.0, None));
+    let [value, velocity, ..] = deviation(&fitted, &law);
+    assert!(value < 1e-8 && velocity < 1e-5, "{value:e} {velocity:e}");
+    let (start, end) = (lift(&fitted, 0.0), lift(&fitted, TAU));
+    for d in 0..4 {
+        assert!(
+            (start[d] - end[d]).abs() <= 1e-9 * (1.0 + start[d].abs()),
+            "{d}"
+        );
+    }
+    let cap = nbm_core::limits::MAX_TABLE_POINTS;
+    let angles: Vec<f64> = (0..cap).map(|k| TAU * k as f64 / cap as f64).collect();
+    let report = *cam(points_of(&law, &angles, 0.0, None))
+        .fit_report()
+        .unwrap();
+    assert_eq!(report.knots, cap);
+    assert!(report.max_residual.value < 1e-15, "{report:?}");
+}

@@ -17,14 +17,15 @@
 //! [`spec`] is the schema, [`resolve()`] applies the rules above to it, and the bending subsystem's
 //! part of the resolution is in its own file. The contact structure ([`contact_structure`]: the
 //! contact laws, the seats) is resolved apart: it shapes the equations, so a model is built with
-//! it even when its values are to be given at run time.
+//! it even when its values are to be given at run time. A cam's lift table file is read and
+//! checked where its cam is resolved (`table`), from the descriptor's folder ([`resolve_in`]).
 
 mod bending;
 mod contact;
 mod ranges;
 pub mod resolve;
 pub mod spec;
-pub mod table;
+mod table;
 
 pub use contact::contact_structure;
 pub use resolve::{resolve, resolve_in, ResolveError};

@@ -68,24 +68,24 @@ impl LiftUnit {
 /// A problem at a line (1-based) of a lift table file, and at a column (1-based, in characters)
 /// where it is about one number.
 #[derive(Clone, Debug, PartialEq)]
-pub struct LineError {
-    pub line: usize,
-    pub column: Option<usize>,
-    pub message: String,
+struct LineError {
+    line: usize,
+    column: Option<usize>,
+    message: String,
 }
 
 /// A lift table file's points as written, with the line each is on.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Rows {
-    pub lines: Vec<usize>,
-    pub angles: Vec<f64>,
-    pub lifts: Vec<f64>,
+struct Rows {
+    lines: Vec<usize>,
+    angles: Vec<f64>,
+    lifts: Vec<f64>,
 }
 
 /// The points of a lift table file's text: a line holds an angle and a lift separated by a comma,
 /// a tab or spaces; a blank line, or one starting with `#`, is skipped, and so is a first line
 /// that is not numbers (a header). At most [`MAX_TABLE_POINTS`] points.
-pub fn parse_lift_table(text: &str) -> Result<Rows, LineError> {
+fn parse_lift_table(text: &str) -> Result<Rows, LineError> {
     let mut rows = Rows::default();
     let mut header_allowed = true;
     for (index, line) in text.lines().enumerate() {
