@@ -53,13 +53,14 @@ pub enum ProfileError {
     /// Measured lift points that break a rule of [`LiftPoints::checked`].
     #[error("{}", points_message(.0))]
     LiftPoints(PointsError),
-    /// `angle` in radians: where the smoothing spline's knots have too few points under them.
+    /// `angle` in radians: where the spline's knots have too few points under them (a
+    /// smoothing fit), or points so close that they do not tell its B-splines apart.
     #[error(
-        "smoothing with {knots} knots is not determined by the lift points: too few lie near \
-         {}° (give fewer knots, or more points there)",
+        "the lift points do not determine a spline on {knots} knots near {}°: too few lie \
+         there, or they nearly coincide (with smoothing, give fewer knots)",
         rounded_degrees(*angle)
     )]
-    SmoothingUndetermined { knots: usize, angle: f64 },
+    SplineUndetermined { knots: usize, angle: f64 },
 }
 
 /// A lift points error, naming its point counted from 1 where it has one.

@@ -212,12 +212,12 @@ fn points_that_cannot_make_a_law_are_errors_naming_the_point() {
     let gapped = points_of(&law, &gapped, 0.0, Some(Smoothing { knots: 36 }));
     let error = Cam::new(&PositionLaw::Points(gapped), 0.0).unwrap_err();
     assert!(
-        matches!(error, ProfileError::SmoothingUndetermined { knots: 36, angle } if (100f64.to_radians()..200f64.to_radians()).contains(&angle)),
+        matches!(error, ProfileError::SplineUndetermined { knots: 36, angle } if (100f64.to_radians()..200f64.to_radians()).contains(&angle)),
         "{error:?}"
     );
-    assert!(error.to_string().starts_with(
-        "smoothing with 36 knots is not determined by the lift points: too few lie near"
-    ));
+    assert!(error
+        .to_string()
+        .starts_with("the lift points do not determine a spline on 36 knots near"));
 }
 
 #[test]

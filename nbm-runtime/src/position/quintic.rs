@@ -93,7 +93,7 @@ impl QuinticSpline {
         let coefficients = normal.solve(rhs).map_err(|row| {
             // B-spline `row` is centred on knot row + 3.
             let centre = basis.knot(row as isize + 3);
-            ProfileError::SmoothingUndetermined {
+            ProfileError::SplineUndetermined {
                 knots: count,
                 angle: centre - TAU * libm::floor(centre / TAU),
             }
