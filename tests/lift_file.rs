@@ -208,7 +208,7 @@ fn every_problem_of_a_lift_table_names_the_cam_and_the_line() {
     unparsable[2] = "120, 2,5";
     assert_eq!(
         error("values", cam, &table(&unparsable)),
-        format!("{at}:3:8: 3 value(s); a line holds two, the angle and the lift, separated by a comma, a tab or spaces")
+        format!("{at}:3:8: more than two values; a line holds two, the angle and the lift, separated by a comma, a tab or spaces")
     );
     unparsable[2] = "120; 2";
     assert_eq!(

@@ -108,13 +108,16 @@ fn parse_lift_table(text: &str) -> Result<Rows, LineError> {
             message,
         };
         if fields.len() != 2 {
+            let found = match fields.len() {
+                1 => "one value",
+                _ => "more than two values",
+            };
             return Err(LineError {
                 line: number,
                 column: fields.get(2).map(|&(column, _)| column),
                 message: format!(
-                    "{} value(s); a line holds two, the angle and the lift, separated by a \
-                     comma, a tab or spaces",
-                    fields.len()
+                    "{found}; a line holds two, the angle and the lift, separated by a comma, a \
+                     tab or spaces"
                 ),
             });
         }
@@ -149,8 +152,8 @@ fn parse_lift_table(text: &str) -> Result<Rows, LineError> {
     Ok(rows)
 }
 
-/// The fields of a line with their 1-based columns: split at commas where it has one, else at
-/// tabs and spaces.
+/// The first three fields of a line (a third is already one too many) with their 1-based
+/// columns: split at commas where it has one, else at tabs and spaces.
 fn fields(line: &str) -> Vec<(usize, &str)> {
     // Every field is a slice of `line`, so its offset in it is where it starts.
     let column = |field: &str| {
@@ -158,9 +161,9 @@ fn fields(line: &str) -> Vec<(usize, &str)> {
         line[..offset].chars().count() + 1
     };
     let split: Vec<&str> = if line.contains(',') {
-        line.split(',').map(str::trim).collect()
+        line.split(',').map(str::trim).take(3).collect()
     } else {
-        line.split_whitespace().collect()
+        line.split_whitespace().take(3).collect()
     };
     split
         .into_iter()
@@ -374,6 +377,12 @@ mod tests {
         assert_eq!(error.message, "the angle `angle` is not a number");
         let error = parse_lift_table("0 0\n1\n").unwrap_err();
         assert_eq!((error.line, error.column), (2, None));
+        assert!(error.message.starts_with("one value; a line holds two"));
+        // A line of many values is read no further than its third.
+        let many = format!("0 0\n{}\n", "1,".repeat(1_000_000));
+        let error = parse_lift_table(&many).unwrap_err();
+        assert_eq!((error.line, error.column), (2, Some(5)));
+        assert!(error.message.starts_with("more than two values"));
         assert!(parse_lift_table("").unwrap().angles.is_empty());
     }
 
