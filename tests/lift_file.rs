@@ -41,7 +41,8 @@ fn folder(test: &str) -> PathBuf {
 fn load(test: &str, cam: &str, table: &str) -> Result<DynamicModel, String> {
     let folder = folder(test);
     std::fs::write(folder.join("lift.csv"), table).expect("the lift table is written");
-    DynamicModel::from_yaml_in(&descriptor(cam), Some(&folder), None).map_err(|e| e.to_string())
+    DynamicModel::from_yaml_in(&descriptor(cam), Some(folder.as_path()), None)
+        .map_err(|e| e.to_string())
 }
 
 fn error(test: &str, cam: &str, table: &str) -> String {
@@ -294,7 +295,8 @@ fn every_problem_of_a_lift_table_names_the_cam_and_the_line() {
     );
     let folder = folder("directory");
     std::fs::create_dir(folder.join("lift.csv")).unwrap();
-    let directory = DynamicModel::from_yaml_in(&descriptor(cam), Some(&folder), None).unwrap_err();
+    let directory =
+        DynamicModel::from_yaml_in(&descriptor(cam), Some(folder.as_path()), None).unwrap_err();
     assert!(
         directory
             .to_string()
@@ -321,7 +323,7 @@ fn a_descriptor_given_as_text_has_no_folder_for_its_lift_table() {
 #[test]
 fn the_compiled_example_is_the_model_loaded_from_its_file() {
     let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/models");
-    let loaded = DynamicModel::from_yaml_in(MEASURED_LIFT, Some(&folder), None).unwrap();
+    let loaded = DynamicModel::from_yaml_in(MEASURED_LIFT, Some(folder.as_path()), None).unwrap();
     let compiled = MeasuredLift::new(MeasuredLiftParams::default()).unwrap();
     let report = cam(&loaded).fit_report().expect("a fitted law reports");
     assert_eq!(compiled.cams()[0].fit_report(), Some(report));

@@ -24,7 +24,7 @@ use crate::ir::ContactStructure;
 use crate::layout::Layout;
 use crate::limits::{MAX_DESCRIPTOR_BYTES, MAX_REPORTED_ERRORS};
 use crate::params::{
-    contact_structure, lift_table_files, resolve, resolve_in, ParamsSpec, ResolveError,
+    contact_structure, lift_table_files, resolve, resolve_in, LiftTables, ParamsSpec, ResolveError,
 };
 use crate::prescan::prescan;
 use crate::validate::validate;
@@ -72,12 +72,16 @@ pub struct Loaded {
 /// A descriptor given as text has no folder to read a lift table file from: naming one is an
 /// error here, and [`load_in`] reads it.
 pub fn load(src: &str) -> Result<Loaded, Vec<SourceError>> {
-    load_in(src, None)
+    load_in(src, LiftTables::Unavailable)
 }
 
-/// [`load`] for a descriptor in `folder` (the folder of its file; None for text), from which its
-/// lift table files are read.
-pub fn load_in(src: &str, folder: Option<&Path>) -> Result<Loaded, Vec<SourceError>> {
+/// [`load`] with the descriptor's lift table files read from `tables`: the folder of its file
+/// (`Some(folder)`; None for text), or their texts read before.
+pub fn load_in<'a>(
+    src: &str,
+    tables: impl Into<LiftTables<'a>>,
+) -> Result<Loaded, Vec<SourceError>> {
+    let tables = tables.into();
     let src = checked_text(src)?;
     // serde stops at the first error, so the top-level keys, the matrices and `params` are read
     // in separate passes: an error in one part does not hide those of another. A syntax error
@@ -122,7 +126,7 @@ pub fn load_in(src: &str, folder: Option<&Path>) -> Result<Loaded, Vec<SourceErr
             .ok()
     });
     let state = match (&params, &layout) {
-        (Some(spec), Some(layout)) => match resolve_in(spec, layout, folder) {
+        (Some(spec), Some(layout)) => match resolve_in(spec, layout, tables) {
             Ok(resolved) => ParamsState::Complete(Box::new(resolved)),
             Err(ResolveError { missing, invalid }) => {
                 invalid.iter().for_each(|e| errors.at_site(e, PARAMS_KEY));
@@ -143,7 +147,7 @@ pub fn load_in(src: &str, folder: Option<&Path>) -> Result<Loaded, Vec<SourceErr
             contacts,
             params: state,
             lift_tables: params.as_ref().map_or_else(Vec::new, |spec| {
-                lift_table_files(spec, folder.unwrap_or(Path::new("")))
+                lift_table_files(spec, tables.folder().unwrap_or(Path::new("")))
             }),
         }),
         _ => Err(errors.finish()),

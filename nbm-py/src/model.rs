@@ -31,7 +31,7 @@ pub struct Model {
     pub(crate) contact: Option<ContactLaw>,
     /// The folder of the descriptor's file (`Model.load`), from which its lift table files are
     /// read; None for text.
-    folder: Option<PathBuf>,
+    pub(crate) folder: Option<PathBuf>,
 }
 
 impl Model {

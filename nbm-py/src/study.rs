@@ -2,6 +2,7 @@
 //! here on every core or anywhere as plain data, the records as bytes, the design database and
 //! the table.
 
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use nbm_runtime::simulate::{Duration, MAX_SAMPLES_PER_REVOLUTION};
@@ -24,8 +25,19 @@ type PlainVariant = (usize, f64, Vec<(String, f64)>);
 type IndexedRecord<'py> = (usize, Bound<'py, PyBytes>);
 
 /// Everything a worker needs to rebuild a study: the descriptor's text, the contact override,
-/// and how each variant runs (revolutions, steady, samples per revolution, rtol).
-type Spec = (String, Option<String>, f64, bool, usize, f64);
+/// how each variant runs (revolutions, steady, samples per revolution, rtol), and the
+/// descriptor's folder with the texts of the lift table files it names, by path (so that a
+/// worker needs none of the files).
+type Spec = (
+    String,
+    Option<String>,
+    f64,
+    bool,
+    usize,
+    f64,
+    Option<PathBuf>,
+    Vec<(PathBuf, String)>,
+);
 
 /// A design study: one descriptor, how each of its variants runs, and the grid's variants.
 #[pyclass(module = "nbm._nbm", frozen)]
@@ -62,7 +74,7 @@ fn encoded<'py>(py: Python<'py>, records: &[Record]) -> Vec<Bound<'py, PyBytes>>
 
 impl Study {
     fn build(spec: Spec) -> PyResult<Study> {
-        let (text, contact, revs, steady, samples_per_rev, rtol) = &spec;
+        let (text, contact, revs, steady, samples_per_rev, rtol, folder, lift_tables) = &spec;
         let duration = if *steady {
             Duration::steady_state()
         } else {
@@ -81,8 +93,17 @@ impl Study {
             poincare: None,
         };
         let contact = errors::contact_law(contact.as_deref())?;
-        let study = guarded(|| nbm_study::Study::new(text, contact, options))?
-            .map_err(|e| load_error(None, e))?;
+        let lift_tables = lift_tables.iter().cloned().collect();
+        let study = guarded(|| {
+            nbm_study::Study::with_lift_tables(
+                text,
+                folder.as_deref(),
+                lift_tables,
+                contact,
+                options,
+            )
+        })?
+        .map_err(|e| load_error(None, e))?;
         Ok(Study { study, spec })
     }
 }
@@ -102,6 +123,13 @@ impl Study {
         contact: Option<String>,
     ) -> PyResult<Study> {
         let contact = contact.or_else(|| model.contact.map(|law| law.as_str().to_string()));
+        let lift_tables = match &model.folder {
+            Some(folder) => guarded(|| nbm_study::lift_tables(&model.text, folder))?
+                .map_err(|e| load_error(None, e))?
+                .into_iter()
+                .collect(),
+            None => Vec::new(),
+        };
         Study::build((
             model.text.clone(),
             contact,
@@ -109,6 +137,8 @@ impl Study {
             steady,
             samples_per_rev,
             rtol,
+            model.folder.clone(),
+            lift_tables,
         ))
     }
 
@@ -124,7 +154,7 @@ impl Study {
         self.spec.clone()
     }
 
-    /// The SHA-256 of the descriptor's text.
+    /// The SHA-256 of the descriptor's text and its lift tables'.
     #[getter]
     fn model_hash(&self) -> String {
         self.study.model_hash()

@@ -2,6 +2,7 @@
 failed variants as rows; the design database and its resume; the same table as `nbm sweep`."""
 
 import os
+import shutil
 import signal
 import sqlite3
 import subprocess
@@ -105,6 +106,23 @@ def read_csv_mixed(path):
 def test_dask_gives_the_local_table_to_the_bit(cluster, weak_spring, local_table):
     on_dask = nbm.sweep(weak_spring, SPEEDS, MASSES, revs=2, client=cluster, chunk_size=3)
     same_to_the_bit(on_dask, local_table)
+
+
+def test_a_measured_cam_reaches_the_workers_with_its_descriptor(cluster, tmp_path):
+    # The lift table is read once, when the study is made, and shipped in its spec: the workers
+    # rebuild the model from it, so the file may be gone by the time they run.
+    from nbm import _nbm, _sweep
+
+    for name in ["measured_lift.yaml", "measured_lift.csv"]:
+        shutil.copy(model_path("measured_lift").with_name(name), tmp_path / name)
+    model = nbm.Model.load(str(tmp_path / "measured_lift.yaml"))
+    study = _nbm.Study(model, 2.0, False, 90, 1e-6)
+    variants = study.grid([600.0, 900.0], [])
+    here = study.run(variants)
+    (tmp_path / "measured_lift.csv").unlink()
+    there = cluster.submit(_sweep._run_chunk, study.spec, variants, pure=False).result()
+    assert there == here
+    assert all(error is None for error in _nbm.records_table(here)["error"])
 
 
 def test_a_worker_lost_midway_costs_no_variant(cluster, tmp_path):

@@ -6,13 +6,13 @@
 //! sums, in the same order), so the two agree to rounding.
 
 use std::format;
-use std::path::Path;
 use std::string::{String, ToString};
 use std::vec;
 use std::vec::Vec;
 
 use nalgebra::{DMatrix, DVector, Dyn};
 use nbm_core::ir::{ContactStructure, Factor, Force, Inertial, Ir, Param, SwitchKind, Term, Var};
+use nbm_core::params::LiftTables;
 use nbm_core::values::ResolvedParams;
 use nbm_core::yaml::{self, ParamsState};
 use nbm_core::Layout;
@@ -280,18 +280,19 @@ impl DynamicModel {
         source: &str,
         law: Option<ContactLaw>,
     ) -> Result<DynamicModel, LoadError> {
-        Self::from_yaml_in(source, None, law)
+        Self::from_yaml_in(source, LiftTables::Unavailable, law)
     }
 
-    /// [`DynamicModel::from_yaml_with_law`] for a descriptor whose file is in `folder`, from
-    /// which its lift table files (`table: { file }`) are read; None for a descriptor given as
-    /// text, where naming a lift table file is an error.
-    pub fn from_yaml_in(
+    /// [`DynamicModel::from_yaml_with_law`] with the descriptor's lift table files
+    /// (`table: { file }`) read from `tables`: `Some(folder)`, the folder of its file; None for
+    /// a descriptor given as text, where naming a lift table file is an error; or
+    /// [`LiftTables::Texts`], the tables read before.
+    pub fn from_yaml_in<'a>(
         source: &str,
-        folder: Option<&Path>,
+        tables: impl Into<LiftTables<'a>>,
         law: Option<ContactLaw>,
     ) -> Result<DynamicModel, LoadError> {
-        let loaded = yaml::load_in(source, folder).map_err(LoadError::Source)?;
+        let loaded = yaml::load_in(source, tables).map_err(LoadError::Source)?;
         let contacts = law.map_or(loaded.contacts.clone(), |law| loaded.contacts.with_law(law));
         match loaded.params {
             ParamsState::Complete(mut values) => {

@@ -82,6 +82,9 @@ pub use dynamic::DynamicModel;
 pub use load::LoadError;
 pub use model::{Jacobians, JacobiansOf, Matrices, MatricesOf, Model, System};
 pub use nalgebra;
+/// Where a descriptor's lift table files are read from ([`DynamicModel::from_yaml_in`]).
+#[cfg(feature = "std")]
+pub use nbm_core::params::LiftTables;
 pub use nbm_macros::nbm_model;
 pub use params::ParamError;
 pub use params::{

@@ -1,13 +1,16 @@
 //! A study: one descriptor, how each variant runs, and the records its variants give.
 
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
-use nbm_core::yaml::with_param;
+use nbm_core::file::read_lift_table;
+use nbm_core::yaml::{self, with_param};
 use nbm_runtime::simulate::Duration;
 use nbm_runtime::sweep::{parallel, run_variant, PoincareSection, SweepError, SweepOptions};
 use nbm_runtime::sweep::{Sweep, SweepRow, VariantError, VariantMetrics, VariantResult};
-use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
+use nbm_runtime::{ContactLaw, DynamicModel, LiftTables, LoadError};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -54,6 +57,11 @@ pub struct RunOptions {
 #[derive(Clone, Debug)]
 pub struct Study {
     text: String,
+    /// The descriptor's folder, which the paths of its lift tables start from; None for text.
+    folder: Option<PathBuf>,
+    /// The lift table files the descriptor names, read once with it, by their paths: every
+    /// variant is built from these texts, wherever it runs.
+    lift_tables: BTreeMap<PathBuf, String>,
     contact: Option<ContactLaw>,
     options: StudyOptions,
     model: DynamicModel,
@@ -135,6 +143,29 @@ pub fn as_sweep(parameter: &str, records: &[Record]) -> Sweep<String> {
     }
 }
 
+/// The lift table files that the descriptor `text`, whose file is in `folder`, names, by path,
+/// with their texts: what, besides the descriptor, its model is made of.
+pub fn lift_tables(text: &str, folder: &Path) -> Result<BTreeMap<PathBuf, String>, LoadError> {
+    let files = yaml::load_in(text, Some(folder))
+        .map_err(LoadError::Source)?
+        .lift_tables;
+    let mut tables = BTreeMap::new();
+    for path in files {
+        // The load above read each file: one that cannot be read now changed meanwhile.
+        let table = read_lift_table(&path).map_err(|e| LoadError::Structure(e.to_string()))?;
+        tables.insert(path, table);
+    }
+    Ok(tables)
+}
+
+/// Where a study's models read their lift tables: the texts read with the descriptor.
+fn tables<'a>(folder: Option<&'a Path>, texts: &'a BTreeMap<PathBuf, String>) -> LiftTables<'a> {
+    match folder {
+        Some(folder) => LiftTables::Texts { folder, texts },
+        None => LiftTables::Unavailable,
+    }
+}
+
 impl Study {
     /// The study of `text` under `options`, every contact under `contact` when given; the
     /// descriptor's errors as `DynamicModel` gives them.
@@ -143,16 +174,53 @@ impl Study {
         contact: Option<ContactLaw>,
         options: StudyOptions,
     ) -> Result<Study, LoadError> {
+        Self::with_lift_tables(text, None, BTreeMap::new(), contact, options)
+    }
+
+    /// [`Study::new`] for a descriptor whose file is in `folder`, its lift table files
+    /// (`table: { file }`) read from there now, once.
+    pub fn in_folder(
+        text: &str,
+        folder: &Path,
+        contact: Option<ContactLaw>,
+        options: StudyOptions,
+    ) -> Result<Study, LoadError> {
+        let lift_tables = lift_tables(text, folder)?;
+        Self::with_lift_tables(text, Some(folder), lift_tables, contact, options)
+    }
+
+    /// [`Study::new`] for a descriptor in `folder` whose lift table files were read before:
+    /// the study rebuilt from [`Study::lift_tables`] elsewhere (a worker of a cluster).
+    pub fn with_lift_tables(
+        text: &str,
+        folder: Option<&Path>,
+        lift_tables: BTreeMap<PathBuf, String>,
+        contact: Option<ContactLaw>,
+        options: StudyOptions,
+    ) -> Result<Study, LoadError> {
+        let model = DynamicModel::from_yaml_in(text, tables(folder, &lift_tables), contact)?;
         Ok(Study {
             text: text.to_string(),
+            folder: folder.map(Path::to_path_buf),
+            lift_tables,
             contact,
             options,
-            model: DynamicModel::from_yaml_with_law(text, contact)?,
+            model,
         })
     }
 
     pub fn text(&self) -> &str {
         &self.text
+    }
+
+    /// The descriptor's folder ([`Study::in_folder`]; None for text).
+    pub fn folder(&self) -> Option<&Path> {
+        self.folder.as_deref()
+    }
+
+    /// The lift table files the descriptor names, by path, with their texts.
+    pub fn lift_tables(&self) -> &BTreeMap<PathBuf, String> {
+        &self.lift_tables
     }
 
     pub fn contact(&self) -> Option<ContactLaw> {
@@ -168,9 +236,17 @@ impl Study {
         &self.model
     }
 
-    /// The SHA-256 of the descriptor's text, in hex: which model a result belongs to.
+    /// The SHA-256, in hex, of the descriptor's text followed by each of its lift tables' (each
+    /// after a NUL byte, in the order of their paths): which model a result belongs to, wherever
+    /// the files lie.
     pub fn model_hash(&self) -> String {
-        Sha256::digest(self.text.as_bytes())
+        let mut hash = Sha256::new();
+        hash.update(self.text.as_bytes());
+        for table in self.lift_tables.values() {
+            hash.update([0]);
+            hash.update(table.as_bytes());
+        }
+        hash.finalize()
             .iter()
             .map(|byte| format!("{byte:02x}"))
             .collect()
@@ -201,7 +277,8 @@ impl Study {
         for (path, value) in &variant.overrides {
             text = with_param(&text, path, *value).map_err(|e| e.to_string())?;
         }
-        let model = DynamicModel::from_yaml_with_law(&text, self.contact).map_err(|e| {
+        let tables = tables(self.folder.as_deref(), &self.lift_tables);
+        let model = DynamicModel::from_yaml_in(&text, tables, self.contact).map_err(|e| {
             format!(
                 "{} makes the descriptor invalid: {e}",
                 variant.overrides_json()

@@ -202,3 +202,52 @@ fn a_study_stopped_midway_resumes_with_every_variant_once() {
     assert_eq!(best[0].value, smallest);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A study of examples/models/measured_lift.yaml, whose cam is a lift table file.
+fn measured_lift_study(folder: &std::path::Path) -> Result<Study, nbm_runtime::LoadError> {
+    let text = std::fs::read_to_string(folder.join("measured_lift.yaml")).unwrap();
+    let options = StudyOptions {
+        duration: Duration::Revolutions(REVOLUTIONS),
+        samples_per_revolution: 90,
+        ..Default::default()
+    };
+    Study::in_folder(&text, folder, None, options)
+}
+
+#[test]
+fn a_study_carries_its_lift_tables_to_wherever_its_variants_run() {
+    let folder = std::env::temp_dir().join(format!("nbm-study-lift-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(&folder).unwrap();
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/models");
+    for file in ["measured_lift.yaml", "measured_lift.csv"] {
+        std::fs::copy(examples.join(file), folder.join(file)).unwrap();
+    }
+    let study = measured_lift_study(&folder).unwrap();
+    assert_eq!(study.lift_tables().len(), 1);
+    let variant = grid(&[900.0], &[("branch.main.mass".to_string(), vec![0.35])]).unwrap();
+    let here = study.run(0, &variant[0]);
+    assert!(here.outcome.is_ok(), "{:?}", here.outcome);
+
+    // A worker rebuilds the study from its parts with the files gone, and gets the same record.
+    let text = study.text().to_string();
+    let tables = study.lift_tables().clone();
+    std::fs::remove_dir_all(&folder).unwrap();
+    let options = *study.options();
+    let elsewhere = Study::with_lift_tables(&text, Some(&folder), tables, None, options).unwrap();
+    assert_eq!(elsewhere.model_hash(), study.model_hash());
+    assert_eq!(elsewhere.run(0, &variant[0]).to_bytes(), here.to_bytes());
+
+    // The hash covers the table: another reading is another model.
+    let mut other = study.lift_tables().clone();
+    let csv = other.values_mut().next().unwrap();
+    let reading = csv.replacen("\n0, -0.02\n", "\n0, -0.03\n", 1);
+    assert_ne!(*csv, reading, "the first reading changed");
+    *csv = reading;
+    let changed = Study::with_lift_tables(&text, Some(&folder), other, None, options).unwrap();
+    assert_ne!(changed.model_hash(), study.model_hash());
+
+    // Given as text, the descriptor cannot name a file.
+    let error = Study::new(&text, None, options).unwrap_err().to_string();
+    assert!(error.contains("given as text"), "{error}");
+}

@@ -8,6 +8,7 @@
 use super::ranges::shown;
 use super::resolve::{join, named, Layers, Resolver};
 use super::spec::{ContactSpec, OneOrList, ParamsSpec, SeatSpec};
+use super::LiftTables;
 use crate::ir::ContactStructure;
 use crate::layout::Layout;
 use crate::limits::LASH;
@@ -164,7 +165,7 @@ impl<'a> Resolver<'a> {
 /// `None` when a `contact` names no law: [`super::resolve()`] reports that, with every other
 /// fault of the mapping.
 pub fn contact_structure(spec: &ParamsSpec, layout: &Layout) -> Option<ContactStructure> {
-    let mut resolver = Resolver::new(spec, layout, None);
+    let mut resolver = Resolver::new(spec, layout, LiftTables::Unavailable);
     let laws = layout
         .cams
         .iter()

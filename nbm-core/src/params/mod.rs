@@ -30,4 +30,4 @@ mod table;
 pub use contact::contact_structure;
 pub use resolve::{resolve, resolve_in, ResolveError};
 pub use spec::*;
-pub use table::lift_table_files;
+pub use table::{lift_table_files, LiftTables};

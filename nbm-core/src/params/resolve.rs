@@ -15,6 +15,7 @@ use crate::values::{
 
 use super::ranges::shown;
 use super::spec::*;
+use super::LiftTables;
 
 /// Why a `params` mapping does not resolve: values left unset (the user may still supply them,
 /// e.g. at run time) and values that contradict each other or the layout.
@@ -33,17 +34,16 @@ pub struct ResolveError {
 /// A lift table file (`table: { file }`) cannot be read without the descriptor's folder: it is an
 /// error here, and [`resolve_in`] reads it.
 pub fn resolve(spec: &ParamsSpec, layout: &Layout) -> Result<ResolvedParams, ResolveError> {
-    resolve_in(spec, layout, None)
+    resolve_in(spec, layout, LiftTables::Unavailable)
 }
 
-/// [`resolve()`] for a descriptor in `folder`, where its lift table files are read from (None:
-/// a descriptor given as text, whose relative lift table files are errors).
-pub fn resolve_in(
+/// [`resolve()`] with the descriptor's lift table files read from `tables` (its folder, say).
+pub fn resolve_in<'a>(
     spec: &ParamsSpec,
     layout: &Layout,
-    folder: Option<&std::path::Path>,
+    tables: impl Into<LiftTables<'a>>,
 ) -> Result<ResolvedParams, ResolveError> {
-    let mut r = Resolver::new(spec, layout, folder);
+    let mut r = Resolver::new(spec, layout, tables.into());
     r.check_ranges();
     r.check_overrides();
     r.check_seats();
@@ -146,8 +146,8 @@ type Section<T> = fn(&BranchSpec) -> Option<&OneOrList<T>>;
 pub(super) struct Resolver<'a> {
     pub(super) spec: &'a ParamsSpec,
     pub(super) layout: &'a Layout,
-    /// Where lift table files are read from: the descriptor's folder, when it has one.
-    pub(super) folder: Option<&'a std::path::Path>,
+    /// Where lift table files are read from.
+    pub(super) tables: LiftTables<'a>,
     /// Each lift table read, by its path in `params` (a default applies to many branches).
     pub(super) lift_tables: HashMap<Path, Option<PositionLaw>>,
     missing: Vec<DescriptorError>,
@@ -158,12 +158,12 @@ impl<'a> Resolver<'a> {
     pub(super) fn new(
         spec: &'a ParamsSpec,
         layout: &'a Layout,
-        folder: Option<&'a std::path::Path>,
+        tables: LiftTables<'a>,
     ) -> Resolver<'a> {
         Resolver {
             spec,
             layout,
-            folder,
+            tables,
             lift_tables: HashMap::new(),
             missing: Vec::new(),
             invalid: Vec::new(),

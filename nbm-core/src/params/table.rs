@@ -3,7 +3,8 @@
 //! rules of [`LiftPoints`], each error naming the cam's key, and the file's line (and column)
 //! where there is one.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
+use std::io;
 use std::path::{Path as FilePath, PathBuf};
 
 use crate::file::{read_lift_table, ReadProblem};
@@ -14,6 +15,52 @@ use crate::values::PositionLaw;
 use super::ranges::shown;
 use super::resolve::{join, named, Path, Resolver};
 use super::spec::{ParamsSpec, TableFileSpec, TableSpec};
+
+/// Where the lift table files a descriptor names (`table: { file }`) are read from.
+#[derive(Clone, Copy, Debug)]
+pub enum LiftTables<'a> {
+    /// Nowhere: a descriptor given as text names none, since a file it named (an absolute path)
+    /// could be read back through the messages by whoever wrote the text.
+    Unavailable,
+    /// The folder of the descriptor's file, each table read from disk.
+    Folder(&'a FilePath),
+    /// Texts read before, by their paths from the descriptor's `folder` (as
+    /// `Loaded::lift_tables` gives them): the model built again away from the files, as a
+    /// study's variants are, on whichever machine runs them.
+    Texts {
+        folder: &'a FilePath,
+        texts: &'a BTreeMap<PathBuf, String>,
+    },
+}
+
+impl<'a> From<Option<&'a FilePath>> for LiftTables<'a> {
+    /// The folder of a descriptor's file, or none for text.
+    fn from(folder: Option<&'a FilePath>) -> Self {
+        folder.map_or(LiftTables::Unavailable, LiftTables::Folder)
+    }
+}
+
+impl LiftTables<'_> {
+    /// The descriptor's folder, which the paths of its lift tables start from.
+    pub fn folder(&self) -> Option<&FilePath> {
+        match self {
+            LiftTables::Unavailable => None,
+            LiftTables::Folder(folder) | LiftTables::Texts { folder, .. } => Some(folder),
+        }
+    }
+
+    fn read(&self, path: &FilePath) -> Result<String, ReadProblem> {
+        match self {
+            LiftTables::Texts { texts, .. } => texts.get(path).cloned().ok_or_else(|| {
+                ReadProblem::Io(io::Error::new(
+                    io::ErrorKind::NotFound,
+                    "it is not among the lift tables read with the descriptor",
+                ))
+            }),
+            _ => read_lift_table(path).map_err(|error| error.problem),
+        }
+    }
+}
 
 /// The angle units of a lift table file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -223,7 +270,7 @@ impl Resolver<'_> {
         let (angle, lift, smoothing) = (angle?, lift?, smoothing?);
         // Text has no folder, and reading any file it names (an absolute path) would let
         // whoever writes the text read that file back through the messages.
-        let Some(folder) = self.folder else {
+        let Some(folder) = self.tables.folder() else {
             self.invalid(
                 file_path,
                 format!(
@@ -235,10 +282,10 @@ impl Resolver<'_> {
             return None;
         };
         let full = folder.join(file);
-        let text = match read_lift_table(&full) {
+        let text = match self.tables.read(&full) {
             Ok(text) => text,
-            Err(error) => {
-                let problem = match &error.problem {
+            Err(problem) => {
+                let problem = match &problem {
                     ReadProblem::NotAFile(kind) => format!("it is {kind}, not a regular file"),
                     ReadProblem::NotUtf8 => "it is not UTF-8 text".to_string(),
                     ReadProblem::TooLarge { size } => format!(

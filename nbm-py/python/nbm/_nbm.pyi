@@ -2,6 +2,7 @@
 ``nbm.sweep`` runs."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any, Literal, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
@@ -100,7 +101,9 @@ class Model:
 _Variant: TypeAlias = tuple[int, float, list[tuple[str, float]]]
 # What a worker needs to rebuild a study: descriptor text, contact override, revs, steady,
 # samples per revolution, rtol.
-_Spec: TypeAlias = tuple[str, Optional[str], float, bool, int, float]
+_Spec: TypeAlias = tuple[
+    str, Optional[str], float, bool, int, float, Optional[Path], list[tuple[Path, str]]
+]
 
 @final
 class Study:

@@ -72,7 +72,7 @@ def sweep(
     else:
         records = _on_dask(study, variants, client, db, chunk_size)
     columns: Dict[str, Any] = _nbm.records_table(records)
-    _, contact_law, _, _, _, _ = study.spec
+    contact_law = study.spec[1]
     n = len(variants)
     columns["revs"] = [math.nan if steady else float(revs)] * n
     columns["steady"] = [bool(steady)] * n
