@@ -665,3 +665,99 @@ fn contact_run<I: Integrator<Dyn>>(
         .value;
     (simulation.crossings().to_vec(), min)
 }
+
+/// The column of `table` named `name`.
+fn column(table: &nbm_runtime::simulate::SampleTable, name: &str) -> Vec<f64> {
+    let k = table
+        .header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {:?}", table.header));
+    table.rows.iter().map(|row| row[k]).collect()
+}
+
+/// The valve's absolute lift, its rate and its acceleration in states.csv are one motion: the
+/// rate is the lift's derivative and the acceleration the rate's, by central differences over
+/// the samples, and each coordinate's acceleration is its rate's.
+#[test]
+fn the_valve_lift_its_rate_and_its_acceleration_agree_with_finite_differences() {
+    let model = DynamicModel::from_yaml(CAMSHAFT16).unwrap();
+    let dopri5 = Dopri5::new(Dyn(model.dof()), dopri(1e-10)).unwrap();
+    let start = rigid_rotation(&model, RPM_600);
+    let mut simulation = Simulation::new(&model, dopri5, start, revolutions(1.5, 7200)).unwrap();
+    simulation.run().unwrap();
+    let table = simulation.states_table();
+    let t = column(&table, "t_s");
+    for (position, rate) in [
+        ("lift3_m", "lift3_dot_m_s"),
+        ("lift3_dot_m_s", "lift3_ddot_m_s2"),
+        ("z3_dot_m_s", "z3_ddot_m_s2"),
+        ("phi3_dot_rad_s", "phi3_ddot_rad_s2"),
+    ] {
+        let (x, v) = (column(&table, position), column(&table, rate));
+        let range = v.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        // From the second revolution's half on: the start's transient has died down there.
+        let worst = (t.len() / 2..t.len() - 1)
+            .map(|k| ((x[k + 1] - x[k - 1]) / (t[k + 1] - t[k - 1]) - v[k]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 2e-3 * range,
+            "{rate}: off by {worst:e} of a range {range:e}"
+        );
+    }
+    // Branch 3's valve is its additional mass: its lift is the cam's plus z3.
+    let (lift, z) = (column(&table, "lift3_m"), column(&table, "z3_m"));
+    let phi3 = column(&table, "phi3_rad");
+    let cam = &model.cams()[2];
+    for k in 0..t.len() {
+        assert!((lift[k] - (cam.eval(phi3[k]).value + z[k])).abs() < 1e-15);
+    }
+}
+
+/// A very stiff follower on a cam on a heavy motor, run at its drive's nominal speed, moves as
+/// the cam law says: the valve's acceleration is `Π″ ω²` (the motor's speed barely changes, and
+/// the follower lags the cam by the contact's `2ζ/ω_n`, 8 µs here).
+#[test]
+fn a_rigid_follower_accelerates_as_the_cam_law_times_the_speed_squared() {
+    let rigid = "
+de: [[1, 0], [0, 1], [0, 0]]
+params:
+  motor: { inertia: 50.0, drive: { linear: { torque: 0.0, speed: 104.72, slope: 1000.0 } } }
+  branch:
+    cam:
+      profile:
+        - { rise: { law: cycloidal, angle_deg: 90, lift: 0.01 } }
+        - { dwell: { angle_deg: 90 } }
+        - { return: { law: cycloidal, angle_deg: 90 } }
+        - { dwell: { angle_deg: 90 } }
+    main: { mass: 0.3, stiffness: 1.0e10, zeta: 0.7, closing: { stiffness: 1.0e3, force: 60.0 } }
+";
+    let model = DynamicModel::from_yaml(rigid).unwrap();
+    let speed = 104.72;
+    let dopri5 = Dopri5::new(Dyn(model.dof()), dopri(1e-9)).unwrap();
+    let start = rigid_rotation(&model, speed);
+    let mut simulation = Simulation::new(&model, dopri5, start, revolutions(3.0, 360)).unwrap();
+    simulation.run().unwrap();
+    let table = simulation.states_table();
+    let (rev, acceleration) = (column(&table, "rev"), column(&table, "lift1_ddot_m_s2"));
+    let cam = &model.cams()[0];
+    // Cycloidal, 10 mm over 90°: Π″ peaks at 2π h / β².
+    let peak = TAU * 0.01 / (PI / 2.0).powi(2) * speed * speed;
+    let mut compared = 0;
+    for k in (0..rev.len()).filter(|&k| rev[k] == 2.0) {
+        let angle = (table.rows[k][1]).to_radians();
+        let ideal = cam.eval(angle).d2 * speed * speed;
+        assert!(
+            (acceleration[k] - ideal).abs() < 3e-3 * peak,
+            "at {angle} rad: {} against Π″ω² = {ideal}",
+            acceleration[k]
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, 360);
+    let largest = acceleration.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+    assert!(
+        (largest / peak - 1.0).abs() < 3e-3,
+        "{largest} against {peak}"
+    );
+}

@@ -64,7 +64,9 @@ fn a_sweep_gives_the_same_table_in_any_order_and_with_any_number_of_threads() {
     );
     let text = csv(&one);
     assert_eq!(text.lines().count(), 1 + rpms.len());
-    assert!(text.starts_with("rpm,status,finish,revolutions,speed_fluctuation,lost_contact,peak1,"));
+    assert!(text.starts_with(
+        "speed_rpm,status,finish,revolutions,speed_fluctuation_of_mean,lost_contact,peak1_of_lift,"
+    ));
 }
 
 #[test]

@@ -27,7 +27,8 @@ pub struct Args {
     #[arg(long, value_name = "A", default_value_t = 0.0,
           value_parser = values::finite, allow_negative_numbers = true)]
     angle_deg: f64,
-    /// Prints only `f_hz,zeta` and one row per oscillatory mode, ascending
+    /// Prints only `f_Hz,zeta_of_critical` (the frequency and the damping ratio, a fraction of
+    /// critical damping) and one row per oscillatory mode, ascending
     #[arg(long)]
     csv: bool,
 }
@@ -44,7 +45,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let found = modes(&model, 0.0, &state.q, &state.qd)
         .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;
     if csv {
-        say!("f_hz,zeta");
+        say!("f_Hz,zeta_of_critical");
         for mode in found.oscillatory() {
             say!(
                 "{},{}",

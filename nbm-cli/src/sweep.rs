@@ -376,7 +376,7 @@ fn write_section_and_notes<E>(
     if let Some(section) = section {
         let csv = folder.join("poincare.csv");
         publish_with(&csv, |out| {
-            sweep.write_poincare_csv(&section.coordinate.name, out)
+            sweep.write_poincare_csv(&section.coordinate, out)
         })?;
         let svg = folder.join("bifurcation.svg");
         figures::bifurcation(sweep, &section.coordinate, &svg)?;

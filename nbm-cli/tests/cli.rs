@@ -76,29 +76,40 @@ fn simulate_writes_one_row_per_sample_with_the_documented_columns() {
     names.extend((1..=16).map(|j| format!("y{j}")));
     names.extend((1..=16).map(|j| format!("z{j}")));
     names.extend((1..=16).map(|j| format!("w{j}")));
-    let mut expected = vec!["angle_deg".to_string(), "t".to_string()];
-    expected.extend(names.iter().cloned());
-    expected.extend(names.iter().map(|n| format!("{n}_dot")));
-    expected.extend((1..=16).map(|j| format!("F{j}")));
+    let unit = |n: &String| if n.starts_with("phi") { "rad" } else { "m" };
+    let mut expected: Vec<String> = ["rev", "angle_deg", "t_s"].map(String::from).to_vec();
+    expected.extend(names.iter().map(|n| format!("{n}_{}", unit(n))));
+    expected.extend(names.iter().map(|n| format!("{n}_dot_{}_s", unit(n))));
+    expected.extend(names.iter().map(|n| format!("{n}_ddot_{}_s2", unit(n))));
+    expected.extend((1..=16).map(|j| format!("F{j}_N")));
+    for j in 1..=16 {
+        expected.extend([
+            format!("lift{j}_m"),
+            format!("lift{j}_dot_m_s"),
+            format!("lift{j}_ddot_m_s2"),
+        ]);
+    }
     assert_eq!(header, expected);
     // 0.1 revolution at 100 samples a revolution: angles 0, 3.6, …, 32.4 degrees.
     assert_eq!(rows.len(), 10);
     let speed = 600.0 * std::f64::consts::TAU / 60.0;
+    let (q, qd, forces) = (3, 3 + 65, 3 + 3 * 65);
     for (k, row) in rows.iter().enumerate() {
         assert_eq!(row.len(), expected.len());
-        assert!((row[0] - 3.6 * k as f64).abs() < 1e-9, "angle {}", row[0]);
+        assert_eq!(row[0], 0.0, "every sample lies in revolution 0");
+        assert!((row[1] - 3.6 * k as f64).abs() < 1e-9, "angle {}", row[1]);
         // φ0 is the sampled angle, reached at about the nominal speed.
-        assert!((row[2].to_degrees() - row[0]).abs() < 1e-6);
-        assert!((row[1] - row[2] / speed).abs() < 1e-2 * row[1].max(1e-9));
+        assert!((row[q].to_degrees() - row[1]).abs() < 1e-6);
+        assert!((row[2] - row[q] / speed).abs() < 1e-2 * row[2].max(1e-9));
     }
     // The start is the rigid rotation: every station at angle 0 and speed Ω, the rest at rest.
-    assert_eq!(rows[0][1], 0.0);
-    assert!(rows[0][2..2 + 65].iter().all(|&x| x == 0.0));
-    assert!(rows[0][2 + 65..2 + 65 + 17].iter().all(|&x| x == speed));
+    assert_eq!(rows[0][2], 0.0);
+    assert!(rows[0][q..q + 65].iter().all(|&x| x == 0.0));
+    assert!(rows[0][qd..qd + 17].iter().all(|&x| x == speed));
     // The start has no deflection, so no contact force; the followers then settle on their
     // cams under the 280 N preload.
-    assert!(rows[0][2 + 130..].iter().all(|&f| f == 0.0));
-    let last = &rows[9][2 + 130..];
+    assert!(rows[0][forces..forces + 16].iter().all(|&f| f == 0.0));
+    let last = &rows[9][forces..forces + 16];
     assert!(last.iter().all(|&f| f > 100.0), "{last:?}");
     let text = stdout(&output);
     assert!(text.contains("every follower stays on its cam"), "{text}");
@@ -106,8 +117,12 @@ fn simulate_writes_one_row_per_sample_with_the_documented_columns() {
     assert!(text.contains("fluctuation"), "{text}");
     let (perturbation_header, perturbation_rows) = read_csv(&out.join("perturbations.csv"));
     assert_eq!(perturbation_rows.len(), 10);
-    assert!(perturbation_header.contains(&"d_phi3".to_string()));
-    assert!(perturbation_header.contains(&"n_z16".to_string()));
+    assert_eq!(
+        perturbation_header[..5],
+        ["rev", "angle_deg", "t_s", "phi0_dot_rad_s", "d_phi1_rad"]
+    );
+    assert!(perturbation_header.contains(&"d_y3_dot_m_s".to_string()));
+    assert!(perturbation_header.contains(&"z16_of_lift".to_string()));
 }
 
 #[test]
@@ -137,7 +152,10 @@ fn simulate_reports_where_the_follower_leaves_its_cam() {
         assert!(text.contains("the follower LEAVES the cam at"), "{text}");
         let (header, rows) = read_csv(&out.join("states.csv"));
         assert_eq!(rows.len(), 360);
-        let f1 = header.iter().position(|h| h == "F1").expect("an F1 column");
+        let f1 = header
+            .iter()
+            .position(|h| h == "F1_N")
+            .expect("an F1_N column");
         assert!(rows.iter().any(|row| row[f1] < 0.0));
     }
 }
@@ -594,7 +612,7 @@ fn modes_csv(args: &[&str]) -> Vec<(f64, f64)> {
     assert!(output.status.success(), "{}", stderr(&output));
     let text = stdout(&output);
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("f_hz,zeta"), "{text}");
+    assert_eq!(lines.next(), Some("f_Hz,zeta_of_critical"), "{text}");
     let rows: Vec<(f64, f64)> = lines
         .map(|line| {
             let (f, zeta) = line.split_once(',').expect("two columns");
@@ -765,7 +783,11 @@ fn a_sweep_writes_one_row_per_speed_and_brackets_the_separation_speed() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
-    let (rpm, status, force) = (column("rpm"), column("status"), column("min_contact1"));
+    let (rpm, status, force) = (
+        column("speed_rpm"),
+        column("status"),
+        column("min_contact1_N"),
+    );
     let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
     let speeds: Vec<f64> = rows.iter().map(|r| r[rpm].parse().unwrap()).collect();
     assert_eq!(speeds, [200.0, 400.0, 600.0, 800.0, 1000.0]);
@@ -851,7 +873,7 @@ fn a_poincare_sweep_writes_k_points_a_speed_and_one_dot_each() {
         "{text}"
     );
     let (header, rows) = read_csv(&out.join("poincare.csv"));
-    assert_eq!(header, ["rpm", "revolution", "t", "y1", "y1_dot"]);
+    assert_eq!(header, ["speed_rpm", "rev", "t_s", "y1_m", "y1_dot_m_s"]);
     assert_eq!(rows.len(), 3 * 3);
     // φ0 ≡ 0 is in the dwell before the rise, where the follower rests on the cam with the
     // closing spring's preload F0 through the contact: y1 = −F0 / (c1 + c′).
@@ -900,12 +922,12 @@ fn a_poincare_sweep_writes_k_points_a_speed_and_one_dot_each() {
     assert_eq!(
         header,
         [
-            "rpm",
-            "branch.main.closing.force",
-            "revolution",
-            "t",
-            "y1",
-            "y1_dot"
+            "speed_rpm",
+            "branch.main.closing.force_N",
+            "rev",
+            "t_s",
+            "y1_m",
+            "y1_dot_m_s"
         ]
     );
     assert_eq!(rows.len(), 2 * 3);
@@ -991,7 +1013,7 @@ fn simulate_plot_writes_the_figures() {
             let peak = header
                 .iter()
                 .enumerate()
-                .filter(|(_, h)| *h == &format!("n_y{j}") || *h == &format!("n_z{j}"))
+                .filter(|(_, h)| *h == &format!("y{j}_of_lift") || *h == &format!("z{j}_of_lift"))
                 .flat_map(|(i, _)| rows.iter().map(move |row| row[i].abs()))
                 .fold(0.0, f64::max);
             (j, peak)
@@ -1031,9 +1053,9 @@ fn a_parameter_sweep_runs_each_value_at_one_speed() {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
     let (value, rpm, force) = (
-        column("branch.main.closing.force"),
-        column("rpm"),
-        column("min_contact1"),
+        column("branch.main.closing.force_N"),
+        column("speed_rpm"),
+        column("min_contact1_N"),
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|line| {
@@ -1144,7 +1166,7 @@ fn unilateral_contact_flies_reports_its_separations_and_gets_a_verdict() {
     );
     let (header, rows) = read_csv(&out.join("states.csv"));
     let column = |name: &str| header.iter().position(|h| h == name).expect(name);
-    let (force, gap) = (column("F1"), column("gap1"));
+    let (force, gap) = (column("F1_N"), column("gap1_m"));
     assert!(rows.iter().all(|row| row[force] >= 0.0 && row[gap] >= 0.0));
     assert!(
         rows.iter().any(|row| row[gap] > 0.0),

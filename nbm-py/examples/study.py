@@ -52,9 +52,9 @@ except ImportError:
 else:
     OUT.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(8, 4))
-    last = perturbations[perturbations["angle_deg"] >= perturbations["angle_deg"].max() - 360.0]
+    last = perturbations[perturbations["rev"] == perturbations["rev"].max()]
     for name in [c for c in perturbations.columns if c.startswith("d_y")][:4]:
-        ax.plot(last["angle_deg"] - last["angle_deg"].iloc[0], last[name] * 1e6, label=name)
+        ax.plot(last["angle_deg"], last[name] * 1e6, label=name)
     ax.set(xlabel="cam angle over the last revolution (°)", ylabel="perturbation (µm)")
     ax.legend()
     fig.savefig(OUT / "perturbations.png", dpi=150, bbox_inches="tight")

@@ -245,17 +245,21 @@ pub struct SimulationResult {
 
 #[pymethods]
 impl SimulationResult {
-    /// One row per sample: angle_deg, t, every coordinate, every rate (<name>_dot), F<j> (the
-    /// force each branch's cam transmits, N), gap<j> and seat_gap<j> of unilateral elements.
-    /// Built at each access: keep it in a variable.
+    /// One row per sample, each column named with its unit (docs/model.md, "Outputs"): rev,
+    /// angle_deg (within the revolution), t_s, every coordinate (<name>_rad or <name>_m), every
+    /// rate (<name>_dot_rad_s, <name>_dot_m_s), every acceleration (<name>_ddot_rad_s2,
+    /// <name>_ddot_m_s2), F<j>_N (the force each branch's cam transmits), gap<j>_m and
+    /// seat_gap<j>_m of unilateral elements, and lift<j>_m, lift<j>_dot_m_s, lift<j>_ddot_m_s2
+    /// (the absolute motion of each branch's valve). Built at each access: keep it in a variable.
     #[getter]
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         table(py, &self.recorded.states)
     }
 
-    /// One row per sample: angle_deg, t, phi0_dot, then d_<name> and d_<name>_dot for every
-    /// coordinate but the motor (a station's twist φ_s − φ0, a deflection itself) and n_<name>,
-    /// a follower's perturbation normalized by its cam's lift. Built at each access.
+    /// One row per sample: rev, angle_deg, t_s, phi0_dot_rad_s, then d_<name>_<unit> and
+    /// d_<name>_dot_<unit>_s for every coordinate but the motor (a station's twist φ_s − φ0 in
+    /// rad, a deflection itself in m) and <name>_of_lift, a follower's perturbation divided by
+    /// its cam's lift. Built at each access.
     #[getter]
     fn perturbations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         table(py, &self.recorded.perturbations)

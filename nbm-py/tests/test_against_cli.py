@@ -43,7 +43,7 @@ def test_modes_equal_the_cli_csv(nbm_bin, name, rpm, angle):
     out = run_cli(nbm_bin, "modes", str(model_path(name)), "--rpm", str(rpm), "--angle-deg",
                   str(angle), "--csv")
     lines = out.strip().splitlines()
-    assert lines[0] == "f_hz,zeta"
+    assert lines[0] == "f_Hz,zeta_of_critical"
     expected = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
     modes = nbm.Model.load(model_path(name)).modes(rpm=rpm, angle_deg=angle)
     oscillatory = np.array([k == "oscillatory" for k in modes["kind"]])

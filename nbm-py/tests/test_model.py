@@ -187,8 +187,8 @@ def test_without_pandas_tables_are_dicts_of_arrays(camshaft, monkeypatch):
     monkeypatch.setitem(sys.modules, "pandas", None)
     states = result.states
     assert isinstance(states, dict)
-    assert list(states)[:3] == ["angle_deg", "t", "phi0"]
-    assert states["t"].dtype == np.float64 and states["t"].shape == (len(states["angle_deg"]),)
+    assert list(states)[:4] == ["rev", "angle_deg", "t_s", "phi0_rad"]
+    assert states["t_s"].dtype == np.float64 and states["t_s"].shape == (len(states["angle_deg"]),)
 
 
 def test_with_params_a_heavier_mass_lowers_the_first_frequency():

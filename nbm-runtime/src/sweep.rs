@@ -23,7 +23,7 @@ use crate::contact::ContactLaw;
 use crate::integrate::{default_atol, Dopri5, Dopri5Options, Integrator, Stats};
 use crate::model::System;
 use crate::simulate::{
-    rigid_rotation, BranchSummary, Duration, Finish, Simulation, SimulationError,
+    rigid_rotation, BranchSummary, Duration, Finish, NamedCoordinate, Simulation, SimulationError,
     SimulationOptions, Summary,
 };
 
@@ -145,6 +145,8 @@ pub struct BranchMetrics {
     pub branch: usize,
     /// The largest follower perturbation, normalized by the lift where there is one.
     pub peak: Option<f64>,
+    /// The same divided by the lift; `None` without one.
+    pub peak_of_lift: Option<f64>,
     /// The same in metres.
     pub peak_m: Option<f64>,
     /// The smallest contact force (N) and the cam angle where it occurs (degrees in the
@@ -181,6 +183,7 @@ impl VariantResult {
                     BranchMetrics {
                         branch: b.branch,
                         peak: peak.map(|p| p.normalized.unwrap_or(p.value).abs()),
+                        peak_of_lift: peak.and_then(|p| p.normalized).map(f64::abs),
                         peak_m: peak.map(|p| p.value.abs()),
                         min_contact: contact.map(|c| c.value),
                         min_contact_deg: contact.map(|c| degrees(c.angle)),
@@ -564,11 +567,13 @@ impl<E> Sweep<E> {
             .collect()
     }
 
-    /// One line per variant: `rpm`, the parameter (unless the sweep is over speed), `status`
-    /// (`ok` or the error), `finish`, `revolutions`, `speed_fluctuation`, `lost_contact`
+    /// One line per variant, every column named with its unit (docs/model.md, "Outputs"):
+    /// `speed_rpm`, the parameter (unless the sweep is over speed: its name with
+    /// [`parameter_unit`]'s suffix), `status` (`ok` or the error), `finish`, `revolutions`,
+    /// `speed_fluctuation_of_mean` (`(max − min) / mean` of the motor speed), `lost_contact`
     /// (`true` when a follower left its cam, [`VariantResult::lost_contact`]), and per branch
-    /// `peak<j>` (the largest follower perturbation, normalized by the lift where there is one),
-    /// `peak<j>_m` (the same in metres), `min_contact<j>` (N), `min_contact<j>_deg` and
+    /// `peak<j>_of_lift` (the largest follower perturbation divided by the lift, empty without
+    /// one), `peak<j>_m` (the same in metres), `min_contact<j>_N`, `min_contact<j>_deg` and
     /// `leaves<j>_deg` (the cam angle where the follower first leaves, empty if it does not).
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()>
     where
@@ -585,16 +590,16 @@ impl<E> Sweep<E> {
     /// The header line of [`Sweep::write_csv`] for the branches `branches`: the start of a
     /// table written a row at a time, as the variants finish.
     pub fn csv_header(&self, branches: &[usize]) -> String {
-        let mut header = vec!["rpm".to_string()];
+        let mut header = vec!["speed_rpm".to_string()];
         if self.parameter != "rpm" {
-            header.push(self.parameter.clone());
+            header.push(parameter_column(&self.parameter));
         }
         header.extend(
             [
                 "status",
                 "finish",
                 "revolutions",
-                "speed_fluctuation",
+                "speed_fluctuation_of_mean",
                 "lost_contact",
             ]
             .iter()
@@ -602,9 +607,9 @@ impl<E> Sweep<E> {
         );
         for j in branches {
             header.extend([
-                format!("peak{j}"),
+                format!("peak{j}_of_lift"),
                 format!("peak{j}_m"),
-                format!("min_contact{j}"),
+                format!("min_contact{j}_N"),
                 format!("min_contact{j}_deg"),
                 format!("leaves{j}_deg"),
             ]);
@@ -640,7 +645,7 @@ impl<E> Sweep<E> {
                 for j in branches {
                     let b = metrics.branches.iter().find(|b| b.branch == *j);
                     cells.extend([
-                        text(b.and_then(|b| b.peak)),
+                        text(b.and_then(|b| b.peak_of_lift)),
                         text(b.and_then(|b| b.peak_m)),
                         text(b.and_then(|b| b.min_contact)),
                         text(b.and_then(|b| b.min_contact_deg)),
@@ -652,21 +657,28 @@ impl<E> Sweep<E> {
         cells.join(",")
     }
 
-    /// One line per point of every variant's Poincaré section ([`SweepOptions::poincare`]):
-    /// `rpm`, the parameter (unless the sweep is over speed), `revolution`, `t` (s), then
-    /// `coordinate` (its name: m or rad) and `<coordinate>_dot` (m/s or rad/s). Failed variants
-    /// have no points (their errors are in [`Sweep::write_csv`]).
-    pub fn write_poincare_csv(&self, coordinate: &str, mut out: impl Write) -> io::Result<()> {
+    /// One line per point of every variant's Poincaré section ([`SweepOptions::poincare`]),
+    /// every column named with its unit: `speed_rpm`, the parameter (unless the sweep is over
+    /// speed), `rev` (the revolution the crossing completes), `t_s`, then the coordinate
+    /// `<coordinate>_<unit>` and its rate `<coordinate>_dot_<unit>_s`, with `unit` its own
+    /// (`rad` for the motor and stations, `m` for the rest). Failed variants have no points
+    /// (their errors are in [`Sweep::write_csv`]).
+    pub fn write_poincare_csv(
+        &self,
+        coordinate: &NamedCoordinate,
+        mut out: impl Write,
+    ) -> io::Result<()> {
         let over_speed = self.parameter == "rpm";
-        let mut header = vec!["rpm".to_string()];
+        let mut header = vec!["speed_rpm".to_string()];
         if !over_speed {
-            header.push(self.parameter.clone());
+            header.push(parameter_column(&self.parameter));
         }
+        let (name, unit) = (&coordinate.name, coordinate.unit());
         header.extend([
-            "revolution".to_string(),
-            "t".to_string(),
-            coordinate.to_string(),
-            format!("{coordinate}_dot"),
+            "rev".to_string(),
+            "t_s".to_string(),
+            format!("{name}_{unit}"),
+            format!("{name}_dot_{unit}_s"),
         ]);
         writeln!(out, "{}", header.join(","))?;
         for row in &self.rows {
@@ -687,6 +699,47 @@ impl<E> Sweep<E> {
         }
         out.flush()
     }
+}
+
+/// The column of a swept parameter: its name with [`parameter_unit`]'s suffix, if any.
+fn parameter_column(name: &str) -> String {
+    match parameter_unit(name) {
+        Some(unit) => format!("{name}_{unit}"),
+        None => name.to_string(),
+    }
+}
+
+/// The suffix that gives the unit of the descriptor parameter at `path` (its keys under
+/// `params`, docs/model.md, "Parameters"), as the CSV headers write units: `kg`, `N_m` (N/m),
+/// `N_m_rad` (N m/rad), `of_critical` for a damping factor ζ, … `None` for a key that already
+/// ends with its unit (`phase_deg`) and for a name that is no descriptor key.
+pub fn parameter_unit(path: &str) -> Option<&'static str> {
+    let keys: Vec<&str> = path
+        .split('.')
+        .filter(|key| key.parse::<usize>().is_err())
+        .collect();
+    let under = |section: &str| keys.contains(&section);
+    let rotational = under("shaft");
+    Some(match *keys.last()? {
+        "mass" => "kg",
+        "inertia" => "kg_m2",
+        "stiffness" if rotational => "N_m_rad",
+        "stiffness" => "N_m",
+        "b" if under("fourier") => "m",
+        "b" if rotational => "N_m_s_rad",
+        "b" => "N_s_m",
+        "zeta" => "of_critical",
+        "force" => "N",
+        "constant" | "torque" => "N_m",
+        "speed" => "rad_s",
+        "slope" => "N_m_s_rad",
+        "position" | "lift" | "at" | "length" | "a0" | "a" | "lash" | "table" => "m",
+        "angle" | "phase" => "rad",
+        "ratio" => "m_rad",
+        "EI" => "N_m2",
+        "flexibility" => "m_N",
+        _ => return None,
+    })
 }
 
 /// Text as one CSV cell: quoted, with quotes doubled.

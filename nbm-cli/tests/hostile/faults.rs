@@ -115,14 +115,21 @@ fn stopped_simulation_keeps_whole_revolutions(name: &str, how: &str) {
     no_parts(&out);
     let (header, states) = read_csv(&out.join("states.csv"), &[]);
     let (_, perturbations) = read_csv(&out.join("perturbations.csv"), &[]);
-    assert_eq!(header[0], "angle_deg");
+    assert_eq!(header[..3], ["rev", "angle_deg", "t_s"]);
     assert_eq!(states.len(), perturbations.len());
-    // Whole revolutions and the sample that opens the next: 36 k + 1 rows, the last at 360 k°.
+    // Whole revolutions and the sample that opens the next: 36 k + 1 rows, the last at 0° of
+    // revolution k.
     assert!(states.len() > 36, "{} rows", states.len());
     assert_eq!(states.len() % 36, 1, "{} rows", states.len());
-    let last: f64 = states.last().unwrap()[0].parse().unwrap();
-    let revolutions = (states.len() / 36) as f64;
-    assert!((last - 360.0 * revolutions).abs() < 1e-6, "ends at {last}°");
+    let last = states.last().unwrap();
+    let revolutions = states.len() / 36;
+    assert_eq!(
+        last[0],
+        revolutions.to_string(),
+        "ends in revolution {}",
+        last[0]
+    );
+    assert_eq!(last[1], "0", "ends at {}°", last[1]);
 }
 
 #[test]
@@ -173,7 +180,7 @@ fn stopped_sweep_keeps_its_variants(name: &str, how: &str) {
         &out.join("sweep.csv"),
         &["status", "finish", "lost_contact"],
     );
-    assert_eq!(header[0], "rpm");
+    assert_eq!(header[0], "speed_rpm");
     assert!(rows.len() >= 2 && rows.len() < 40, "{} rows", rows.len());
     assert!(rows.iter().all(|row| row[1] == "ok"), "{rows:?}");
     let done = format!("with {} of 40 variants done", rows.len());
@@ -309,7 +316,10 @@ fn a_second_run_into_a_busy_folder_fails_and_leaves_the_first_intact() {
     assert_eq!(first.code, Some(130), "{first:?}");
     // The first run's files, whole, with the 16-BM's 65 coordinates.
     let (header, rows) = read_csv(&out.join("states.csv"), &[]);
-    assert_eq!(header.iter().filter(|h| h.ends_with("_dot")).count(), 65);
+    assert_eq!(
+        header.iter().filter(|h| h.contains("_dot_")).count(),
+        65 + 16
+    );
     assert_eq!(rows.len() % 36, 1);
     // Free again once the first has ended.
     nbm(&[

@@ -27,6 +27,17 @@ impl NamedCoordinate {
     pub fn is_shaft_angle(&self) -> bool {
         matches!(self.layout.kind, Kind::Motor | Kind::Station)
     }
+
+    /// The SI unit of the coordinate as the CSV headers write it (docs/model.md, "Outputs"):
+    /// `rad` for the motor and the stations, `m` for the deviations y, z and w. Its rate is in
+    /// `<unit>_s`, its acceleration in `<unit>_s2`.
+    pub fn unit(&self) -> &'static str {
+        if self.is_shaft_angle() {
+            "rad"
+        } else {
+            "m"
+        }
+    }
 }
 
 /// Every coordinate of a model. Those of [`Coordinate::PLAIN`] layout (a model that is no n-BM)
@@ -90,4 +101,91 @@ where
 {
     let h = coordinates.get(i)?.lift?;
     Some(q[i] / h)
+}
+
+/// Where a branch's cam and its valve sit among the coordinates: what its absolute valve lift
+/// is computed from (docs/model.md, "Outputs").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Valve {
+    /// The index of the cam in the order of `System::cams`.
+    pub cam: usize,
+    /// The branch, from 1.
+    pub branch: usize,
+    /// The coordinate the cam turns with: the branch's last station, or the last station
+    /// before it in the series, or the motor (docs/model.md, "Descriptor").
+    pub station: usize,
+    /// The branch's outermost follower mass: the last additional mass where the branch has
+    /// additional masses, else its last main mass.
+    pub mass: usize,
+}
+
+/// The valve of every cam of a model, in cam order; a cam whose branch has no follower mass in
+/// the coordinates (a model that is no n-BM) has none.
+pub fn valves<D: Dim, M: System<D> + ?Sized>(
+    model: &M,
+    coordinates: &[NamedCoordinate],
+) -> Vec<Valve>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let last = |kind: Kind, branch: usize| {
+        coordinates
+            .iter()
+            .rposition(|c| c.layout.kind == kind && c.layout.branch == branch)
+    };
+    model
+        .cam_branches()
+        .iter()
+        .enumerate()
+        .filter_map(|(cam, &branch)| {
+            // Stations come in branch order right after the motor, so the last one of a branch
+            // up to this one is where the cam turns.
+            let station = coordinates
+                .iter()
+                .rposition(|c| c.layout.kind == Kind::Station && c.layout.branch <= branch)
+                .unwrap_or(0);
+            let mass = last(Kind::Additional, branch).or_else(|| last(Kind::Main, branch))?;
+            Some(Valve {
+                cam,
+                branch,
+                station,
+                mass,
+            })
+        })
+        .collect()
+}
+
+/// The absolute motion of a valve along its follower axis: the ideal lift `Π` of its cam plus
+/// the mass's deviation from it (docs/model.md, "Equations of motion").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ValveLift {
+    /// `Π(φc) + q_v` (m).
+    pub position: f64,
+    /// `Π′ φ̇c + q̇_v` (m/s).
+    pub velocity: f64,
+    /// `Π′ φ̈c + Π″ φ̇c² + q̈_v` (m/s²).
+    pub acceleration: f64,
+}
+
+impl Valve {
+    /// The valve's absolute motion at the state `(q, q̇, q̈)`, with `cam` its cam's position
+    /// function.
+    pub fn lift<D: Dim>(
+        &self,
+        cam: &crate::position::Cam,
+        q: &OVector<f64, D>,
+        qd: &OVector<f64, D>,
+        qdd: &OVector<f64, D>,
+    ) -> ValveLift
+    where
+        DefaultAllocator: Allocator<D>,
+    {
+        let (c, v) = (self.station, self.mass);
+        let ideal = cam.eval(q[c]);
+        ValveLift {
+            position: ideal.value + q[v],
+            velocity: ideal.d1 * qd[c] + qd[v],
+            acceleration: ideal.d1 * qdd[c] + ideal.d2 * qd[c] * qd[c] + qdd[v],
+        }
+    }
 }
