@@ -1,5 +1,6 @@
 //! `nbm simulate`: a run from the rigid rotation, written as CSV, summarized on stdout.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use nbm_runtime::integrate::{self, Integrator, Method, MethodError, Stepping};
@@ -17,17 +18,18 @@ use crate::{figures, fixed_step, model, values, Failure};
 pub const USAGE: &str = "\
 nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha|rk4]
                     [--rtol X] [--atol X] [--step H [--force]] [--rho-inf P] [--samples-per-rev S]
-                    [--plot] [--contact bilateral|unilateral] --out DIR";
+                    [--keep all|steady|last:K] [--plot] [--contact bilateral|unilateral] --out DIR";
 
 /// Runs the model from the rigid rotation at R rpm and writes the states and perturbations.
 ///
 /// The run lasts K revolutions or until a steady state; it writes DIR/states.csv and
-/// DIR/perturbations.csv and prints a summary. dopri5 and gen-alpha adapt their step to --rtol
+/// DIR/perturbations.csv (the revolutions --keep says) and prints a summary. dopri5 and gen-alpha adapt their step to --rtol
 /// and --atol unless --step fixes it; rk4 needs --step. A fixed step above the limit of the
 /// model's fastest mode at the start (rk4, dopri5: its stability; gen-alpha: two steps a period)
-/// is refused unless --force. The CSVs are written as the run goes, a revolution at a time, as
-/// NAME.part until complete; SIGINT or SIGTERM stops the run at the end of a revolution with
-/// every whole revolution written (exit status 130).
+/// is refused unless --force. With --keep all the CSVs are written as the run goes, a revolution
+/// at a time; otherwise the revolutions kept are written at the end, holding no more than them
+/// in memory; either way as NAME.part until complete. SIGINT or SIGTERM stops the run at the end
+/// of a revolution and writes what is kept (exit status 130).
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
@@ -70,6 +72,11 @@ pub struct Args {
           value_parser = values::count_in(1, MAX_SAMPLES_PER_REVOLUTION),
           allow_negative_numbers = true)]
     samples_per_revolution: usize,
+    /// The revolutions written to the CSVs: all of them; steady, the steady revolution (the
+    /// last, with --steady); or last:K, the last K whole revolutions [default: steady with
+    /// --steady, else all]
+    #[arg(long, value_name = "WHICH", value_parser = keep)]
+    keep: Option<Keep>,
     /// Also writes the figures: DIR/branch<j>.svg for every branch, DIR/branches.svg (the three
     /// branches with the largest peaks) and DIR/frequencies.svg (the frequencies against the cam
     /// angle)
@@ -101,8 +108,51 @@ struct Request {
     method: Method,
     out: String,
     samples_per_revolution: usize,
+    keep: Keep,
     plot: bool,
     force: bool,
+}
+
+/// Which revolutions the CSVs hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Keep {
+    /// Every sample, written as the run goes.
+    All,
+    /// The steady revolution: the last one of a run to a steady state.
+    Steady,
+    /// The last K whole revolutions.
+    Last(usize),
+}
+
+impl Keep {
+    /// How many whole revolutions are kept; `None`: all of them.
+    fn revolutions(self) -> Option<usize> {
+        match self {
+            Keep::All => None,
+            Keep::Steady => Some(1),
+            Keep::Last(k) => Some(k),
+        }
+    }
+}
+
+/// `all`, `steady` or `last:K`.
+fn keep(text: &str) -> Result<Keep, String> {
+    match text {
+        "all" => Ok(Keep::All),
+        "steady" => Ok(Keep::Steady),
+        _ => {
+            let count = text
+                .strip_prefix("last:")
+                .ok_or_else(|| "expected all, steady or last:K".to_string())?;
+            match count.parse::<usize>() {
+                Ok(0) => Err("last:K keeps K whole revolutions, at least 1, not 0".to_string()),
+                Ok(k) => Ok(Keep::Last(k)),
+                Err(_) => Err(format!(
+                    "last:K takes a whole number of revolutions, not {count:?}"
+                )),
+            }
+        }
+    }
 }
 
 fn describe(method: &Method) -> String {
@@ -152,6 +202,24 @@ fn request(args: Args) -> Result<Request, Failure> {
             }
             MethodError::Rk4WithoutStep => "--method rk4 needs --step H".to_string(),
         })?;
+    let keep =
+        match (args.keep, args.steady) {
+            (None, true) => Keep::Steady,
+            (None, false) => Keep::All,
+            (Some(Keep::Steady), false) => return Err(
+                "--keep steady keeps the steady revolution of a run with --steady; --keep last:1 \
+                 keeps the last revolution"
+                    .into(),
+            ),
+            (Some(Keep::Last(k)), false) if (k as f64) > args.revs => {
+                return Err(format!(
+                    "--keep last:{k} needs at least {k} whole revolutions, and --revs is {}",
+                    args.revs
+                )
+                .into())
+            }
+            (Some(keep), _) => keep,
+        };
     Ok(Request {
         model_path: args.model,
         contact: args.contact,
@@ -160,6 +228,7 @@ fn request(args: Args) -> Result<Request, Failure> {
         method,
         out: args.out,
         samples_per_revolution: args.samples_per_revolution,
+        keep,
         plot: args.plot,
         force: args.force,
     })
@@ -182,7 +251,7 @@ fn simulate<I: Integrator<Dyn>>(
         Simulation::new(model, integrator, start, options).map_err(|e| e.to_string())?;
     let mut csv = Csv::create(folder)?;
     // What was computed is written whether or not the run gets to its end.
-    let outcome = run_written(&mut simulation, &mut csv, stop_flag()?)?;
+    let outcome = run_written(&mut simulation, &mut csv, request.keep, stop_flag()?)?;
 
     say!(
         "{}: {} coordinates, {} cams; from the rigid rotation at {} rpm; {}",
@@ -276,19 +345,23 @@ fn simulate<I: Integrator<Dyn>>(
         None if left.is_empty() => say!("every follower stays on its cam"),
         None => {}
     }
-    let rows = simulation.sample_count();
+    let written = csv.written.clone();
     let (states, perturbations) = csv.finish()?;
     say!(
-        "wrote {rows} samples to {} and {}",
+        "wrote {} to {} and {}",
+        written_samples(&written, request.samples_per_revolution),
         states.display(),
         perturbations.display()
     );
     let outcome = outcome.map_err(|e| Failure::Runtime(format!("the simulation failed: {e}")))?;
     if outcome.is_none() {
         let state = simulation.state();
+        let held = match request.keep {
+            Keep::All => "every sample up to there".to_string(),
+            _ => written_samples(&written, request.samples_per_revolution),
+        };
         return Err(Failure::Interrupted(format!(
-            "stopped by a signal at t = {} s, {:.3} revolutions in: the files hold every sample \
-             up to there",
+            "stopped by a signal at t = {} s, {:.3} revolutions in: the files hold {held}",
             state.t,
             (state.q[0] - simulation.start_angle()) / std::f64::consts::TAU
         )));
@@ -302,33 +375,82 @@ fn simulate<I: Integrator<Dyn>>(
     Ok(())
 }
 
-/// Runs `simulation` a revolution at a time, appending each revolution's samples to the CSVs
-/// and then letting them go, so that memory stays flat and a killed run leaves every whole
-/// revolution on disk. `Ok(None)`: SIGINT or SIGTERM stopped the run at a revolution's end.
+/// What `samples` of a run of `s` samples a revolution are: "360 samples (revolution 7)".
+fn written_samples(samples: &Range<usize>, s: usize) -> String {
+    let count = samples.len();
+    if count == 0 {
+        return "no samples (no whole revolution)".to_string();
+    }
+    let (first, last) = (samples.start / s, (samples.end - 1) / s);
+    let revolutions = if first == last {
+        format!("revolution {first}")
+    } else {
+        format!("revolutions {first} to {last}")
+    };
+    format!("{count} samples ({revolutions})")
+}
+
+/// Runs `simulation` a revolution at a time and writes the samples `keep` asks for: with
+/// [`Keep::All`] it appends each revolution's samples to the CSVs and lets them go, so that a
+/// killed run leaves every whole revolution on disk; otherwise it lets go of all but the last
+/// revolutions it keeps, and writes those once the run has ended. Either way memory stays flat.
+/// `Ok(None)`: SIGINT or SIGTERM stopped the run at a revolution's end.
 fn run_written<I: Integrator<Dyn>>(
     simulation: &mut Simulation<'_, Dyn, DynamicModel, I>,
     csv: &mut Csv,
+    keep: Keep,
     stop: &AtomicBool,
 ) -> Result<Result<Option<Finish>, SimulationError>, Failure> {
-    loop {
+    let outcome = loop {
         let outcome = simulation.run_revolutions(1);
-        csv.append(simulation)?;
-        simulation.forget_samples_before(csv.rows);
+        match keep.revolutions() {
+            None => {
+                csv.append(simulation, csv.next..simulation.sample_count())?;
+                simulation.forget_samples_before(csv.next);
+            }
+            Some(k) => {
+                let kept = kept_samples(simulation, k, false);
+                simulation.forget_samples_before(kept.start);
+            }
+        }
         match outcome {
             Ok(None) if !stop.load(Ordering::SeqCst) => {}
-            Ok(None) => return Ok(Ok(None)),
-            Ok(Some(finish)) => return Ok(Ok(Some(finish))),
-            Err(error) => return Ok(Err(error)),
+            Ok(None) => break Ok(None),
+            Ok(Some(finish)) => break Ok(Some(finish)),
+            Err(error) => break Err(error),
         }
+    };
+    if let Some(k) = keep.revolutions() {
+        csv.append(simulation, kept_samples(simulation, k, outcome.is_err()))?;
     }
+    Ok(outcome)
 }
 
-/// states.csv and perturbations.csv, written as the run goes.
+/// The run's samples of its last `k` whole revolutions, and after a failure (`failed`) those of
+/// the revolution it failed in as well.
+fn kept_samples<I: Integrator<Dyn>>(
+    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    k: usize,
+    failed: bool,
+) -> Range<usize> {
+    let s = simulation.options().samples_per_revolution;
+    let complete = simulation.sample_count() / s;
+    let end = if failed {
+        simulation.sample_count()
+    } else {
+        complete * s
+    };
+    complete.saturating_sub(k) * s..end
+}
+
+/// states.csv and perturbations.csv, written as the run goes or once at its end.
 struct Csv {
     states: PartFile,
     perturbations: PartFile,
-    /// The samples written so far.
-    rows: usize,
+    /// The run's samples written so far.
+    written: Range<usize>,
+    /// The run's sample the next [`Csv::append`] of a run written as it goes starts from.
+    next: usize,
 }
 
 impl Csv {
@@ -336,23 +458,29 @@ impl Csv {
         Ok(Csv {
             states: PartFile::create(folder.join("states.csv"))?,
             perturbations: PartFile::create(folder.join("perturbations.csv"))?,
-            rows: 0,
+            written: 0..0,
+            next: 0,
         })
     }
 
-    /// The samples taken since the last call (the header first).
+    /// The run's samples `samples`, which follow those written before (the header first).
     fn append<I: Integrator<Dyn>>(
         &mut self,
         simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+        samples: Range<usize>,
     ) -> Result<(), Failure> {
-        let first = self.rows == 0;
-        for (file, table) in [
-            (&mut self.states, simulation.states_table_from(self.rows)),
+        let first = self.next == 0 && self.written.is_empty();
+        for (file, mut table) in [
+            (
+                &mut self.states,
+                simulation.states_table_from(samples.start),
+            ),
             (
                 &mut self.perturbations,
-                simulation.perturbations_table_from(self.rows),
+                simulation.perturbations_table_from(samples.start),
             ),
         ] {
+            table.rows.truncate(samples.len());
             file.append(|out| {
                 if first {
                     table.write_header(&mut *out)?;
@@ -360,7 +488,12 @@ impl Csv {
                 table.write_rows(out)
             })?;
         }
-        self.rows = simulation.sample_count();
+        if self.written.is_empty() {
+            self.written = samples.clone();
+        } else {
+            self.written.end = samples.end;
+        }
+        self.next = samples.end;
         Ok(())
     }
 
