@@ -19,6 +19,7 @@ mod output;
 mod query;
 mod simulate;
 mod stability;
+mod summary_json;
 mod sweep;
 mod values;
 

@@ -19,7 +19,16 @@ pub fn read(path: &str) -> Result<String, Failure> {
 /// The whole model (every parameter given) of the descriptor at `path`, every contact under
 /// `contact` when given (`--contact`).
 pub fn load(path: &str, contact: Option<ContactLaw>) -> Result<DynamicModel, Failure> {
-    DynamicModel::from_yaml_with_law(&read(path)?, contact).map_err(|e| load_error(path, e))
+    from_text(path, &read(path)?, contact)
+}
+
+/// [`load`] of the descriptor `text`, read from `path`.
+pub fn from_text(
+    path: &str,
+    text: &str,
+    contact: Option<ContactLaw>,
+) -> Result<DynamicModel, Failure> {
+    DynamicModel::from_yaml_with_law(text, contact).map_err(|e| load_error(path, e))
 }
 
 /// The help of `--contact`, the same for every command that runs a model.

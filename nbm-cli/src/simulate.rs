@@ -7,13 +7,13 @@ use nbm_runtime::integrate::{self, Integrator, Method, MethodError, Stepping};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
     degrees_in_revolution, rigid_rotation, Crossing, Duration, EventSource, Finish, Simulation,
-    SimulationError, SimulationOptions, MAX_SAMPLES_PER_REVOLUTION,
+    SimulationError, SimulationOptions, Summary, MAX_SAMPLES_PER_REVOLUTION,
 };
 use nbm_runtime::{ContactLaw, DynamicModel, System};
 
 use crate::files::{stop_flag, Folder, PartFile};
 use crate::output::say;
-use crate::{figures, fixed_step, model, values, Failure};
+use crate::{figures, fixed_step, model, summary_json, values, Failure};
 
 pub const USAGE: &str = "\
 nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha|rk4]
@@ -102,6 +102,8 @@ enum MethodName {
 /// What the user asked for, checked.
 struct Request {
     model_path: String,
+    /// The command line's values, as summary.json records them.
+    options: serde_json::Value,
     contact: Option<ContactLaw>,
     rpm: f64,
     duration: Duration,
@@ -122,6 +124,16 @@ enum Keep {
     Steady,
     /// The last K whole revolutions.
     Last(usize),
+}
+
+impl std::fmt::Display for Keep {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Keep::All => write!(f, "all"),
+            Keep::Steady => write!(f, "steady"),
+            Keep::Last(k) => write!(f, "last:{k}"),
+        }
+    }
 }
 
 impl Keep {
@@ -174,7 +186,8 @@ fn describe(method: &Method) -> String {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let request = request(args)?;
-    let model = model::load(&request.model_path, request.contact)?.at_rpm(request.rpm);
+    let text = model::read(&request.model_path)?;
+    let model = model::from_text(&request.model_path, &text, request.contact)?.at_rpm(request.rpm);
     let start = rigid_rotation(&model, model::rad_per_s(request.rpm));
     fixed_step::check(&model, &start, &request.method, request.force)?;
     let integrator = request
@@ -182,7 +195,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         .integrator(model.dim())
         .map_err(|e| e.to_string())?;
     let folder = Folder::lock(&request.out)?;
-    simulate(&model, integrator, &request, &folder)
+    simulate(&model, &text, integrator, &request, &folder)
 }
 
 /// The checks that span several options.
@@ -220,8 +233,23 @@ fn request(args: Args) -> Result<Request, Failure> {
             }
             (Some(keep), _) => keep,
         };
+    let options = serde_json::json!({
+        "rpm": args.rpm,
+        "revs": if args.steady { None } else { Some(args.revs) },
+        "steady": args.steady,
+        "method": clap::ValueEnum::to_possible_value(&args.method).map(|v| v.get_name().to_string()),
+        "rtol": args.rtol,
+        "atol": args.atol.unwrap_or_else(|| integrate::default_atol(args.rtol)),
+        "step_s": args.step,
+        "rho_inf": args.rho_inf,
+        "samples_per_rev": args.samples_per_revolution,
+        "keep": keep.to_string(),
+        "contact": args.contact.map(|law| law.as_str()),
+        "force": args.force,
+    });
     Ok(Request {
         model_path: args.model,
+        options,
         contact: args.contact,
         rpm: args.rpm,
         duration: model::duration(args.revs, args.steady),
@@ -236,6 +264,7 @@ fn request(args: Args) -> Result<Request, Failure> {
 
 fn simulate<I: Integrator<Dyn>>(
     model: &DynamicModel,
+    text: &str,
     integrator: I,
     request: &Request,
     folder: &Folder,
@@ -347,11 +376,16 @@ fn simulate<I: Integrator<Dyn>>(
     }
     let written = csv.written.clone();
     let (states, perturbations) = csv.finish()?;
+    let json = summary_json::write(
+        folder,
+        &summary_document(&simulation, text, request, &outcome, &summary),
+    )?;
     say!(
-        "wrote {} to {} and {}",
+        "wrote {} to {} and {}, and {}",
         written_samples(&written, request.samples_per_revolution),
         states.display(),
-        perturbations.display()
+        perturbations.display(),
+        json.display()
     );
     let outcome = outcome.map_err(|e| Failure::Runtime(format!("the simulation failed: {e}")))?;
     if outcome.is_none() {
@@ -373,6 +407,47 @@ fn simulate<I: Integrator<Dyn>>(
         }
     }
     Ok(())
+}
+
+/// summary.json of a run (docs/model.md, "summary.json"): the head, the options, how the run
+/// ended, the summary, every event and impact and the integrator's counts.
+fn summary_document<I: Integrator<Dyn>>(
+    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    text: &str,
+    request: &Request,
+    outcome: &Result<Option<Finish>, SimulationError>,
+    summary: &Summary,
+) -> serde_json::Map<String, serde_json::Value> {
+    let coordinates: Vec<String> = simulation
+        .coordinates()
+        .iter()
+        .map(|c| c.name.clone())
+        .collect();
+    let mut document = summary_json::head("simulate", &request.model_path, text, &coordinates);
+    let (finish, error) = match outcome {
+        Ok(finish) => (summary_json::value(finish), None),
+        Err(error) => (serde_json::Value::Null, Some(error.to_string())),
+    };
+    let fields = [
+        ("options", request.options.clone()),
+        ("finish", finish),
+        ("error", serde_json::json!(error)),
+        (
+            "stopped_by_signal",
+            serde_json::json!(matches!(outcome, Ok(None))),
+        ),
+        ("summary", summary_json::value(summary)),
+        ("events", summary_json::value(&simulation.crossings())),
+        ("impacts", summary_json::value(&simulation.impacts())),
+        (
+            "integrator",
+            summary_json::value(&simulation.integrator().stats()),
+        ),
+    ];
+    for (name, value) in fields {
+        document.insert(name.to_string(), value);
+    }
+    document
 }
 
 /// What `samples` of a run of `s` samples a revolution are: "360 samples (revolution 7)".

@@ -16,7 +16,7 @@ use nbm_study::{
 
 use crate::files::{publish_with, stop_flag, Folder, PartFile};
 use crate::output::{say, tell};
-use crate::{figures, model, values, Failure};
+use crate::{figures, model, summary_json, values, Failure};
 
 /// Revolutions of each variant when neither --revs nor --steady says.
 const DEFAULT_REVOLUTIONS: f64 = 5.0;
@@ -186,7 +186,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
     let stop = stop_flag()?;
     let finished = Finished::create(&folder, &parameter, model.layout().branch_count())?;
-    if revs.is_none() && !steady {
+    let unsettled = (revs.is_none() && !steady)
+        .then(|| format!("not steady: {DEFAULT_REVOLUTIONS} revolutions from the rigid rotation"));
+    if unsettled.is_some() {
         tell!(
             "note: each variant runs {DEFAULT_REVOLUTIONS} revolutions from the rigid rotation, \
              which may not have settled (a transient's peaks can differ from the steady ones by \
@@ -202,12 +204,32 @@ pub fn run(args: Args) -> Result<(), Failure> {
             .map_err(|e| Failure::Runtime(e.to_string()))?,
     };
     let sweep = as_sweep(&parameter, &records);
-    print_table(&sweep);
+    print_table(&sweep, unsettled.as_deref());
     finished.check()?;
 
     let csv = folder.join("sweep.csv");
     let svg = folder.join("resonance.svg");
     publish_with(&csv, |out| sweep.write_csv(out))?;
+    let options = serde_json::json!({
+        "rpm": rpms,
+        "param": params.first().map(|(path, values)| serde_json::json!({
+            "path": path,
+            "values": values,
+        })),
+        "revs": if steady { None } else { Some(revs.unwrap_or(DEFAULT_REVOLUTIONS)) },
+        "revs_given": revs.is_some(),
+        "steady": steady,
+        "poincare": section.as_ref().map(|s| serde_json::json!({
+            "coordinate": s.coordinate.name,
+            "keep_revs": s.section.revolutions,
+        })),
+        "threads": threads,
+        "contact": contact.map(|law| law.as_str()),
+        "db": db,
+    });
+    let head = summary_json::head("sweep", &path, &text, &coordinate_names(model));
+    let document = sweep_document(head, options, &sweep, variants.len(), unsettled.as_deref());
+    let json = summary_json::write(&folder, &document)?;
     if records.len() < variants.len() {
         let kept = db.map_or_else(String::new, |db| {
             format!(", each also kept in {db}: the same command again runs the rest")
@@ -235,7 +257,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             }
         }
     }
-    let mut written = vec![csv.clone(), svg];
+    let mut written = vec![csv.clone(), json, svg];
     if let Some(db) = db {
         written.push(PathBuf::from(db));
     }
@@ -412,8 +434,72 @@ fn contact_note<E>(sweep: &Sweep<E>) -> Option<String> {
     }
 }
 
-/// Prints the short table, a row per variant.
-fn print_table<E: std::fmt::Display>(sweep: &Sweep<E>) {
+/// The names of `model`'s coordinates.
+fn coordinate_names(model: &DynamicModel) -> Vec<String> {
+    coordinates_of(model).into_iter().map(|c| c.name).collect()
+}
+
+/// summary.json of a sweep (docs/model.md, "summary.json"): `head`, the options, whether the
+/// variants may not have settled, how many were asked for and done, each variant's result (its
+/// finish, summary, integrator counts and Poincaré points, or its error) and over speeds each
+/// branch's separation speed.
+fn sweep_document(
+    mut document: serde_json::Map<String, serde_json::Value>,
+    options: serde_json::Value,
+    sweep: &Sweep<String>,
+    asked: usize,
+    unsettled: Option<&str>,
+) -> serde_json::Map<String, serde_json::Value> {
+    let variants: Vec<serde_json::Value> = sweep
+        .rows
+        .iter()
+        .map(|row| {
+            let (result, error) = match &row.result {
+                Ok(result) => (summary_json::value(result), None),
+                Err(e) => (serde_json::Value::Null, Some(e.to_string())),
+            };
+            serde_json::json!({
+                "rpm": row.rpm,
+                "value": row.value,
+                "lost_contact": row.result.as_ref().ok().map(|r| r.lost_contact()),
+                "held_on_cam": row.result.as_ref().ok().map(|r| r.held_on_cam()),
+                "result": result,
+                "error": error,
+            })
+        })
+        .collect();
+    let separations: Option<Vec<serde_json::Value>> = (sweep.parameter == "rpm").then(|| {
+        sweep
+            .separation_speeds()
+            .into_iter()
+            .map(|(branch, rpm)| serde_json::json!({ "branch": branch, "rpm": rpm }))
+            .collect()
+    });
+    let fields = [
+        ("options", options),
+        ("parameter", serde_json::json!(sweep.parameter)),
+        (
+            "may_not_have_settled",
+            serde_json::json!(unsettled.is_some()),
+        ),
+        ("note", serde_json::json!(unsettled)),
+        ("variants_asked", serde_json::json!(asked)),
+        ("variants_done", serde_json::json!(sweep.rows.len())),
+        ("variants", serde_json::json!(variants)),
+        ("separation_speeds", serde_json::json!(separations)),
+    ];
+    for (name, value) in fields {
+        document.insert(name.to_string(), value);
+    }
+    document
+}
+
+/// Prints the short table, a row per variant, under the note `unsettled` when the variants may
+/// not have settled.
+fn print_table<E: std::fmt::Display>(sweep: &Sweep<E>, unsettled: Option<&str>) {
+    if let Some(note) = unsettled {
+        say!("{note}");
+    }
     say!(
         "{:>10}  {:<10}  {:>12}  {:>22}  {:>22}",
         sweep.parameter,

@@ -180,8 +180,19 @@ fn a_steady_run_ends_on_whole_revolutions() {
         text.lines().any(|line| line.starts_with("steady after")),
         "{text}"
     );
-    let (_, rows) = read_csv(&out.join("states.csv"));
-    assert!(rows.len() >= 72 && rows.len() % 36 == 0, "{}", rows.len());
+    // By default only the steady revolution, the last one, is written: 36 samples of one
+    // revolution, at least the third (the first two cannot be compared with one before).
+    let (header, rows) = read_csv(&out.join("states.csv"));
+    assert_eq!(header[..3], ["rev", "angle_deg", "t_s"]);
+    assert_eq!(rows.len(), 36);
+    let revolution = rows[0][0];
+    assert!(revolution >= 2.0 && rows.iter().all(|row| row[0] == revolution));
+    let angles: Vec<f64> = rows.iter().map(|row| row[1]).collect();
+    assert_eq!(angles, (0..36).map(|k| 10.0 * k as f64).collect::<Vec<_>>());
+    assert!(
+        text.contains(&format!("wrote 36 samples (revolution {revolution})")),
+        "{text}"
+    );
 }
 
 #[test]

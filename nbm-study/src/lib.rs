@@ -31,7 +31,8 @@ mod table;
 pub use db::{Database, DbError, Query, QueryRow, Resumption, RunId, METRICS};
 pub use grid::{grid, GridError, Variant, MAX_VARIANTS};
 pub use study::{
-    as_sweep, DecodeError, Outcome, Record, Resumed, RunOptions, Study, StudyError, StudyOptions,
+    as_sweep, model_hash, DecodeError, Outcome, Record, Resumed, RunOptions, Study, StudyError,
+    StudyOptions,
 };
 pub use table::{table, Cells, Column};
 

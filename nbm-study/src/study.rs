@@ -14,6 +14,15 @@ use sha2::{Digest, Sha256};
 use crate::db::{Database, DbError, Resumption};
 use crate::grid::Variant;
 
+/// The SHA-256 of a descriptor's text, in hex: which model a result belongs to (the design
+/// database's `model_hash`, and that of the command line's summary.json).
+pub fn model_hash(text: &str) -> String {
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|byte| format!("{byte:02x}"))
+        .collect()
+}
+
 /// How every variant of a study runs: what makes its results, so part of a run's identity in a
 /// design database.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -168,12 +177,9 @@ impl Study {
         &self.model
     }
 
-    /// The SHA-256 of the descriptor's text, in hex: which model a result belongs to.
+    /// [`model_hash`] of the descriptor's text.
     pub fn model_hash(&self) -> String {
-        Sha256::digest(self.text.as_bytes())
-            .iter()
-            .map(|byte| format!("{byte:02x}"))
-            .collect()
+        model_hash(&self.text)
     }
 
     /// The contact override and the options as JSON: with the model's hash, what makes a run's
