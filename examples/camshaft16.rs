@@ -61,9 +61,10 @@ fn main() -> Result<(), Box<dyn Error>> {
     let start = rigid_rotation(&model, speed);
     let modes = analysis::modes(&model, 0.0, &start.q, &start.qd)?;
     println!(
-        "\nmain frequency at 0°: {:.2} Hz ({} rigid-body eigenvalues: the shaft turning as a whole)",
+        "\nmain frequency at 0°: {:.2} Hz ({} drive poles: the shaft turning as a whole against \
+         its drive law and the cams' torque)",
         modes.main_frequency().unwrap_or(f64::NAN),
-        modes.rigid_body().count()
+        modes.drive_poles().count()
     );
     println!("{:>4} {:>10} {:>8}  largest in", "mode", "f [Hz]", "zeta");
     for (k, mode) in modes.oscillatory().take(8).enumerate() {

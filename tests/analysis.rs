@@ -278,12 +278,24 @@ fn the_16bm_at_600_rpm_has_one_rigid_rotation_and_damped_vibrations() {
     let start = rigid_rotation(&model, 62.8);
     let found = modes(&model, 0.0, &start.q, &start.qd).unwrap();
     // The shaft's rotation is a second-order motion of its own: with the drive characteristic's
-    // damping and the cams' torque at the frozen angle, two real eigenvalues.
-    let rigid: Vec<_> = found.rigid_body().collect();
-    assert_eq!(rigid.len(), 2, "{rigid:?}");
-    assert!(rigid
+    // damping and the cams' torque at the frozen angle, two real eigenvalues, the drive's
+    // poles, decaying; no free rotation is left.
+    assert_eq!(found.rigid_body().count(), 0, "{found:?}");
+    let drive: Vec<_> = found.drive_poles().collect();
+    assert_eq!(drive.len(), 2, "{drive:?}");
+    assert!(drive
         .iter()
         .all(|m| m.eigenvalue.im == 0.0 && m.eigenvalue.re < 0.0));
+    // Their sum is the drive's slope over the inertia the rigid rotation moves (the motor, the
+    // 16 stations and, through the cams' P′ at the frozen angle, part of the followers).
+    let sum: f64 = drive.iter().map(|m| m.eigenvalue.re).sum();
+    assert!(
+        sum < -10.0 / (0.8 + 16.0 * 1.8e-3) * 0.9 && sum > -10.0 / 0.8,
+        "{sum}"
+    );
+    assert!(drive
+        .iter()
+        .all(|m| m.time_constant() == Some(-1.0 / m.eigenvalue.re)));
     // Every eigenvalue is accounted for: a complex pair per vibration, one per real mode.
     let real = found
         .modes

@@ -2,17 +2,24 @@
 //! frozen cam angle.
 
 use nbm_runtime::analysis::{frozen_state, modes, modulus, Mode, ModeKind};
+use nbm_runtime::simulate::{coordinates_of, NamedCoordinate};
+use serde_json::json;
 
 use crate::output::say;
-use crate::{model, values, Failure};
+use crate::{model, summary_json, values, Failure};
 
-pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]";
+pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv | --json]";
 
 /// Prints the modes of the model linearized at a frozen cam angle.
 ///
 /// Linearizes the model with every shaft station at angle A turning at R rpm, every deflection
-/// 0, and prints its modes: frequency, damping ratio, kind and the coordinate that moves most;
-/// rigid-body rotations are listed as such.
+/// 0, and prints its modes: frequency, damping ratio, kind and the coordinates that move most.
+/// Besides the vibrations, the shaft turning as a whole gives the drive's poles (a real
+/// eigenvalue: the motor's speed relaxing against its drive law, and at a frozen angle the cams'
+/// torque, with its time constant τ = 1/|λ|) and, where nothing holds the shaft's angle or speed, a
+/// rigid-body rotation (eigenvalue 0). A mode shape mixes metres (y, z, w) and radians (φ),
+/// which do not compare: "largest [m]" names the translational coordinate with the largest
+/// entry, "largest [rad]" the rotational one.
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
@@ -29,8 +36,12 @@ pub struct Args {
     angle_deg: f64,
     /// Prints only `f_Hz,zeta_of_critical` (the frequency and the damping ratio, a fraction of
     /// critical damping) and one row per oscillatory mode, ascending
-    #[arg(long)]
+    #[arg(long, conflicts_with = "json")]
     csv: bool,
+    /// Prints the modes as JSON instead (docs/model.md, "summary.json"): every mode with its
+    /// kind, frequency, damping ratio, eigenvalue, time constant and largest entries
+    #[arg(long)]
+    json: bool,
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {
@@ -39,11 +50,14 @@ pub fn run(args: Args) -> Result<(), Failure> {
         rpm,
         angle_deg,
         csv,
+        json,
     } = args;
-    let model = model::load(&path, None)?.at_rpm(rpm);
+    let text = model::read(&path)?;
+    let model = model::from_text(&path, &text, None)?.at_rpm(rpm);
     let state = frozen_state(&model, angle_deg.to_radians(), model::rad_per_s(rpm));
     let found = modes(&model, 0.0, &state.q, &state.qd)
         .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;
+    let coordinates = coordinates_of(&model);
     if csv {
         say!("f_Hz,zeta_of_critical");
         for mode in found.oscillatory() {
@@ -55,35 +69,80 @@ pub fn run(args: Args) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let coordinates = model.coordinates();
+    if json {
+        let names: Vec<String> = coordinates.iter().map(|c| c.name.clone()).collect();
+        let mut document = summary_json::head("modes", &path, &text, &names);
+        document.insert(
+            "options".to_string(),
+            json!({ "rpm": rpm, "angle_deg": angle_deg }),
+        );
+        document.insert(
+            "main_frequency_Hz".to_string(),
+            json!(found.main_frequency()),
+        );
+        let listed: Vec<_> = found
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(rank, mode)| {
+                let largest = |unit| {
+                    largest_entry(mode, &coordinates, unit).map(|i| coordinates[i].name.clone())
+                };
+                json!({
+                    "rank": rank + 1,
+                    "kind": kind_name(mode.kind),
+                    "frequency_Hz": (mode.kind == ModeKind::Oscillatory).then_some(mode.frequency_hz),
+                    "zeta_of_critical": (mode.kind == ModeKind::Oscillatory).then_some(mode.damping_ratio),
+                    "eigenvalue_per_s": { "re": mode.eigenvalue.re, "im": mode.eigenvalue.im },
+                    "time_constant_s": mode.time_constant(),
+                    "largest_m": largest("m"),
+                    "largest_rad": largest("rad"),
+                })
+            })
+            .collect();
+        document.insert("modes".to_string(), json!(listed));
+        say!("{}", summary_json::text(&document));
+        return Ok(());
+    }
     say!(
         "{path}: {} coordinates, linearized at {angle_deg}° and {rpm} rpm (shaft stations at the \
          angle, every deflection 0)",
         model.dof()
     );
     say!(
-        "{:>4}  {:>14}  {:>8}  {:<20}  {:<8}  eigenvalue [1/s]",
+        "{:>4}  {:>14}  {:>8}  {:<23}  {:<13}  {:<13}  eigenvalue [1/s]",
         "rank",
         "f [Hz]",
         "zeta",
         "kind",
-        "largest"
+        "largest [m]",
+        "largest [rad]"
     );
     for (rank, mode) in found.modes.iter().enumerate() {
-        let largest = largest_entry(mode).map_or("-", |i| coordinates[i].as_str());
-        let (f, zeta, kind) = match mode.kind {
+        let largest = |unit| {
+            largest_entry(mode, &coordinates, unit).map_or("-", |i| coordinates[i].name.as_str())
+        };
+        let (f, zeta) = match mode.kind {
             ModeKind::Oscillatory => (
                 format!("{:.6}", mode.frequency_hz),
                 // A ratio that is 0 up to rounding prints as 0, not −0.0000.
                 format!("{:.4}", mode.damping_ratio + 0.0).replace("-0.0000", "0.0000"),
-                "oscillatory",
             ),
-            ModeKind::Overdamped => ("-".to_string(), "-".to_string(), "overdamped"),
-            ModeKind::RigidBody => ("-".to_string(), "-".to_string(), "rigid-body rotation"),
+            _ => ("-".to_string(), "-".to_string()),
+        };
+        let kind = match (mode.kind, mode.time_constant()) {
+            (ModeKind::Drive, Some(tau)) if mode.eigenvalue.re < 0.0 => {
+                format!("drive pole τ {tau:.3e} s")
+            }
+            (ModeKind::Drive, Some(tau)) => format!("drive GROWS τ {tau:.3e} s"),
+            (ModeKind::RigidBody, _) => "rigid-body rotation".to_string(),
+            (kind, _) => kind_name(kind).to_string(),
         };
         say!(
-            "{:>4}  {f:>14}  {zeta:>8}  {kind:<20}  {largest:<8}  {}",
+            "{:>4}  {f:>14}  {zeta:>8}  {kind:<23}  {:<13}  {:<13}  {}",
             rank + 1,
+            largest("m"),
+            largest("rad"),
             eigenvalue(mode)
         );
     }
@@ -91,25 +150,41 @@ pub fn run(args: Args) -> Result<(), Failure> {
         Some(f) => say!("main frequency: {f:.6} Hz"),
         None => say!("main frequency: none (no oscillatory mode)"),
     }
-    let rigid = found.rigid_body().count();
-    let overdamped = found
-        .modes
-        .iter()
-        .filter(|m| m.kind == ModeKind::Overdamped)
-        .count();
+    let count = |kind| found.modes.iter().filter(|m| m.kind == kind).count();
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     say!(
-        "{} oscillatory, {overdamped} overdamped, {rigid} rigid-body rotation{}",
-        found.oscillatory().count(),
-        if rigid == 1 { "" } else { "s" }
+        "{}, {}, {} (the shaft turning as a whole against its drive law and the cams' torque, \
+         with its time constant), {}",
+        plural(count(ModeKind::Oscillatory), "oscillatory", "oscillatory"),
+        plural(count(ModeKind::Overdamped), "overdamped", "overdamped"),
+        plural(count(ModeKind::Drive), "drive pole", "drive poles"),
+        plural(
+            count(ModeKind::RigidBody),
+            "rigid-body rotation",
+            "rigid-body rotations"
+        ),
     );
     Ok(())
 }
 
-/// The coordinate of the largest entry of the mode shape.
-fn largest_entry(mode: &Mode) -> Option<usize> {
+/// How the kind of a mode is written: `oscillatory`, `overdamped`, `drive`, `rigid-body`.
+fn kind_name(kind: ModeKind) -> &'static str {
+    match kind {
+        ModeKind::Oscillatory => "oscillatory",
+        ModeKind::Overdamped => "overdamped",
+        ModeKind::Drive => "drive",
+        ModeKind::RigidBody => "rigid-body",
+    }
+}
+
+/// The coordinate in `unit` (`m` or `rad`) with the largest entry of the mode shape: entries of
+/// different units do not compare.
+fn largest_entry(mode: &Mode, coordinates: &[NamedCoordinate], unit: &str) -> Option<usize> {
     mode.shape
         .iter()
         .enumerate()
+        .filter(|&(i, _)| coordinates[i].unit() == unit)
         .max_by(|(_, a), (_, b)| modulus(a).total_cmp(&modulus(b)))
         .map(|(i, _)| i)
 }

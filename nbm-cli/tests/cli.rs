@@ -403,7 +403,7 @@ fn help_lists_every_command() {
     let text = stdout(&output);
     for usage in [
         "equations MODEL.yaml [--format text|latex|mathematica]",
-        "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv]",
+        "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv | --json]",
         "stability MODEL.yaml --rpm R",
         "sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP",
         "[--revs K | --steady] [--poincare COORD [--keep-revs K]] [--threads T]",
@@ -654,8 +654,35 @@ fn modes_csv_has_one_ascending_row_per_oscillatory_mode() {
         table.contains(&format!("main frequency: {:.6} Hz", rows[0].0)),
         "{table}"
     );
-    assert!(table.contains("rigid-body rotation"), "{table}");
-    assert!(table.contains("64 oscillatory"), "{table}");
+    // The shaft turning as a whole against its drive and the cams' torque: two real poles, each
+    // with its time constant, and no free rotation (the drive holds the speed, the cams the
+    // angle).
+    let poles: Vec<&str> = table
+        .lines()
+        .filter(|line| line.contains("drive pole τ "))
+        .collect();
+    assert_eq!(poles.len(), 2, "{table}");
+    assert!(!table.contains("rigid-body rotation "), "{table}");
+    assert!(
+        table.contains("64 oscillatory, 0 overdamped, 2 drive poles"),
+        "{table}"
+    );
+    assert!(table.contains("0 rigid-body rotations"), "{table}");
+    // Entries of different units are compared apart: the largest translation names a y, z or
+    // w, the largest rotation a φ.
+    assert!(
+        table.contains("largest [m]") && table.contains("largest [rad]"),
+        "{table}"
+    );
+    for pole in poles {
+        let cells: Vec<&str> = pole.split_whitespace().collect();
+        // rank, -, -, drive, pole, τ, value, s, largest [m], largest [rad], eigenvalue
+        let tau: f64 = cells[6].parse().unwrap();
+        let eigenvalue: f64 = cells[10].parse().unwrap();
+        assert!((tau * eigenvalue + 1.0).abs() < 1e-3, "{pole}");
+        assert!(cells[9].starts_with("phi"), "{pole}");
+        assert!(!cells[8].starts_with("phi"), "{pole}");
+    }
     // The table's first row is the main frequency, with its damping ratio and kind.
     let first = table
         .lines()

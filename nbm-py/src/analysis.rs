@@ -45,6 +45,7 @@ pub fn modes_of<'py>(
         .map(|m| match m.kind {
             ModeKind::Oscillatory => "oscillatory",
             ModeKind::Overdamped => "overdamped",
+            ModeKind::Drive => "drive",
             ModeKind::RigidBody => "rigid-body",
         })
         .collect();

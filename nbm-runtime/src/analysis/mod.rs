@@ -111,9 +111,13 @@ pub enum ModeKind {
     Oscillatory,
     /// A real eigenvalue whose motion is not mostly a rigid rotation: an overdamped motion.
     Overdamped,
-    /// The free rotation of the whole shaft: eigenvalue 0, or one (the drive characteristic's
-    /// decay of speed, the cams' torque at a frozen angle) whose kinetic energy is mostly the
-    /// shaft turning as a whole.
+    /// A nonzero eigenvalue (real, or a slow pair) whose kinetic energy is mostly the shaft
+    /// turning as a whole: the motor's speed relaxing against its drive law (the slope of a
+    /// linear drive over the shaft's inertia), and at a frozen cam angle the cams' torque on
+    /// the shaft's angle. It decays (Re λ < 0) or grows with the time constant `1/|Re λ|`
+    /// ([`Mode::time_constant`]); it is no vibration of the mechanism, nor a free rotation.
+    Drive,
+    /// The free rotation of the whole shaft: eigenvalue 0 (within 1e-9 of the largest |λ|).
     RigidBody,
 }
 
@@ -130,8 +134,16 @@ pub struct Mode {
     pub shape: DVector<Complex<f64>>,
 }
 
-/// Every mode at one state: oscillatory modes by ascending frequency, then overdamped and
-/// rigid-body ones.
+impl Mode {
+    /// `1/|Re λ|` (s): the time in which the mode's amplitude decays (or grows) by the factor
+    /// e; `None` where Re λ = 0.
+    pub fn time_constant(&self) -> Option<f64> {
+        (self.eigenvalue.re != 0.0).then(|| 1.0 / self.eigenvalue.re.abs())
+    }
+}
+
+/// Every mode at one state: oscillatory modes by ascending frequency, then overdamped ones, the
+/// drive's poles and the rigid-body rotations.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Modes {
     pub modes: Vec<Mode>,
@@ -148,6 +160,11 @@ impl Modes {
         self.modes.iter().filter(|m| m.kind == ModeKind::RigidBody)
     }
 
+    /// The drive's poles ([`ModeKind::Drive`]).
+    pub fn drive_poles(&self) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().filter(|m| m.kind == ModeKind::Drive)
+    }
+
     /// The main frequency (Hz): the lowest of the oscillatory modes.
     pub fn main_frequency(&self) -> Option<f64> {
         self.oscillatory().next().map(|m| m.frequency_hz)
@@ -156,7 +173,8 @@ impl Modes {
 
 /// The modes of `model` linearized at a state.
 ///
-/// A mode is rigid-body when its eigenvalue vanishes, or when most of its kinetic energy (by the model's own energy function, the mass-weighted measure) is a uniform
+/// A mode is rigid-body when its eigenvalue vanishes; a real one is the drive's when most of its
+/// kinetic energy (by the model's own energy function, the mass-weighted measure) is a uniform
 /// rotation of the shaft; the rest are oscillatory (complex pairs) or overdamped (real).
 pub fn modes<D: Dim, M: System<D> + ?Sized>(
     model: &M,
@@ -249,8 +267,10 @@ where
         let shape = shape(&a, eigenvalue, n);
         let norm = modulus(&eigenvalue);
         let real = eigenvalue.im.abs() <= tiny;
-        let kind = if norm <= tiny || rigid_share(&shape) > 0.5 {
+        let kind = if norm <= tiny {
             ModeKind::RigidBody
+        } else if rigid_share(&shape) > 0.5 {
+            ModeKind::Drive
         } else if real {
             ModeKind::Overdamped
         } else {
@@ -271,7 +291,8 @@ where
     let rank = |m: &Mode| match m.kind {
         ModeKind::Oscillatory => 0,
         ModeKind::Overdamped => 1,
-        ModeKind::RigidBody => 2,
+        ModeKind::Drive => 2,
+        ModeKind::RigidBody => 3,
     };
     modes.sort_by(|x, y| {
         rank(x)
