@@ -16,6 +16,7 @@ mod fixed_step;
 mod model;
 mod modes;
 mod output;
+mod progress;
 mod query;
 mod simulate;
 mod stability;

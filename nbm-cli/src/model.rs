@@ -16,13 +16,9 @@ pub fn read(path: &str) -> Result<String, Failure> {
     read_descriptor(Path::new(path)).map_err(|e| Failure::Usage(e.to_string()))
 }
 
-/// The whole model (every parameter given) of the descriptor at `path`, every contact under
-/// `contact` when given (`--contact`).
-pub fn load(path: &str, contact: Option<ContactLaw>) -> Result<DynamicModel, Failure> {
-    from_text(path, &read(path)?, contact)
-}
-
-/// [`load`] of the descriptor `text`, read from `path`.
+/// The whole model (every parameter given) of the descriptor `text`, read from `path` (its
+/// errors are located in that file), every contact under `contact` when given (`--contact`).
+/// The text is kept by the caller: summary.json records its hash.
 pub fn from_text(
     path: &str,
     text: &str,

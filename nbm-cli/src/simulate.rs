@@ -13,6 +13,7 @@ use nbm_runtime::{ContactLaw, DynamicModel, System};
 
 use crate::files::{stop_flag, Folder, PartFile};
 use crate::output::say;
+use crate::progress::Revolutions;
 use crate::{figures, fixed_step, model, summary_json, values, Failure};
 
 pub const USAGE: &str = "\
@@ -476,8 +477,17 @@ fn run_written<I: Integrator<Dyn>>(
     keep: Keep,
     stop: &AtomicBool,
 ) -> Result<Result<Option<Finish>, SimulationError>, Failure> {
+    let s = simulation.options().samples_per_revolution;
+    let progress = match simulation.options().duration {
+        Duration::Revolutions(k) => Revolutions::of(k),
+        Duration::SteadyState {
+            tolerance,
+            max_revolutions,
+        } => Revolutions::to_steady(max_revolutions, tolerance),
+    };
     let outcome = loop {
         let outcome = simulation.run_revolutions(1);
+        progress.update(simulation.sample_count() / s, simulation.steady_deviation());
         match keep.revolutions() {
             None => {
                 csv.append(simulation, csv.next..simulation.sample_count())?;

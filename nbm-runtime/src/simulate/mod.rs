@@ -778,6 +778,14 @@ where
         &self.options
     }
 
+    /// How far the last complete revolution departs from the one before, relative to the ranges
+    /// (the steady-state test's deviation, see [`Duration::SteadyState`]): what a run to a
+    /// steady state must bring below its tolerance. `None` before two revolutions are complete,
+    /// and for a run of a set number of revolutions, which does not compare them.
+    pub fn steady_deviation(&self) -> Option<f64> {
+        self.last_repetition.map(|r| r.deviation)
+    }
+
     /// How the last run ended; `None` before one has ended.
     pub fn finish(&self) -> Option<Finish> {
         self.finish
