@@ -1357,8 +1357,10 @@ fn default_lengths_say_what_their_results_cover() {
     let explicit = sweep(&["--revs", "5"]);
     assert!(explicit.status.success(), "{}", stderr(&explicit));
     assert_eq!(stderr(&explicit), "");
-    // The same rows either way.
-    assert_eq!(stdout(&defaulted), stdout(&explicit));
+    // The same rows either way, the defaulted table under its note.
+    let note = "not steady: 5 revolutions from the rigid rotation\n";
+    assert_eq!(stdout(&defaulted).replacen(note, "", 1), stdout(&explicit));
+    assert!(stdout(&defaulted).contains(note), "{}", stdout(&defaulted));
 
     let simulate = |revs: &str| {
         nbm(&[

@@ -117,9 +117,15 @@ pub enum ModeKind {
     /// the shaft's angle. It decays (Re λ < 0) or grows with the time constant `1/|Re λ|`
     /// ([`Mode::time_constant`]); it is no vibration of the mechanism, nor a free rotation.
     Drive,
-    /// The free rotation of the whole shaft: eigenvalue 0 (within 1e-9 of the largest |λ|).
+    /// The free rotation of the whole shaft: eigenvalue 0 (within [`RIGID_BODY_EIGENVALUE`] of
+    /// the largest |λ|).
     RigidBody,
 }
+
+/// How small an eigenvalue is, relative to the largest |λ|, to count as 0 (a rigid-body
+/// rotation) rather than as one of the drive's poles: a free shaft's double zero is split by
+/// about √ε of the scale, 1e-8, and the slowest drive in the examples lies at 6e-5.
+pub const RIGID_BODY_EIGENVALUE: f64 = 1e-6;
 
 /// One eigenvalue of the state matrix and its motion.
 #[derive(Clone, Debug, PartialEq)]
@@ -246,6 +252,9 @@ where
     let eigenvalues = eigenvalues(&a)?;
     let scale = eigenvalues.iter().map(modulus).fold(0.0, f64::max);
     let tiny = 1e-9 * scale.max(f64::MIN_POSITIVE);
+    // A free shaft's zero eigenvalue is double (its angle and its speed) and defective, so the
+    // eigen solver splits it by about √ε of the scale: below this it cannot be told from 0.
+    let zero = RIGID_BODY_EIGENVALUE * scale.max(f64::MIN_POSITIVE);
     // One of each complex pair and every real eigenvalue, from the slowest: a shape costs an
     // LU, so with a `count` the fast modes are not looked at.
     let mut candidates: Vec<Complex<f64>> = eigenvalues
@@ -267,7 +276,7 @@ where
         let shape = shape(&a, eigenvalue, n);
         let norm = modulus(&eigenvalue);
         let real = eigenvalue.im.abs() <= tiny;
-        let kind = if norm <= tiny {
+        let kind = if norm <= zero {
             ModeKind::RigidBody
         } else if rigid_share(&shape) > 0.5 {
             ModeKind::Drive
