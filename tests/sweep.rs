@@ -158,7 +158,10 @@ fn a_parameter_sweep_runs_the_model_of_each_value_and_the_preload_adds_to_the_co
     assert!(min_contact_force(&sweep, 1) > 0.0, "80 N hold the follower");
     assert!(min_contact_force(&sweep, 2) < 0.0, "60 N let it go");
     let csv = csv(&sweep);
-    assert!(csv.starts_with("rpm,closing.force,status,"), "{csv}");
+    assert!(
+        csv.starts_with("speed_rpm,closing.force_N,status,"),
+        "{csv}"
+    );
     assert!(
         csv.lines().last().unwrap().starts_with("1000,NaN,\""),
         "{csv}"
