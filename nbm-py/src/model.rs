@@ -294,8 +294,9 @@ impl Model {
     /// `rpm`, every deflection 0, as `nbm modes` computes them.
     ///
     /// Returns a dict: "frequency_hz", "damping_ratio" (1-D arrays), "kind" (a list:
-    /// "oscillatory", "overdamped" or "rigid-body"), "eigenvalue" (complex), "shapes" (a
-    /// complex dof × modes array, each column scaled to a largest entry of 1),
+    /// "oscillatory", "overdamped", "drive" — a pole of the shaft turning as a whole against
+    /// its drive law, decaying in 1/|Re λ| — or "rigid-body", λ = 0), "eigenvalue" (complex),
+    /// "shapes" (a complex dof × modes array, each column scaled to a largest entry of 1),
     /// "main_frequency" (Hz, the lowest oscillatory one, or None) and "coordinates".
     /// Oscillatory modes come first, by ascending frequency.
     #[pyo3(signature = (rpm = 0.0, angle_deg = 0.0))]
