@@ -88,10 +88,19 @@ def test_the_table_is_that_of_nbm_sweep(tmp_path, nbm_bin, weak_spring):
         "branch.main.mass=0.2:0.4:0.1", "--revs", "2", "--out", str(tmp_path),
     )
     header, rows = read_csv_mixed(tmp_path / "sweep.csv")
-    assert [float(r["branch.main.mass"]) for r in rows] == masses
+    assert [float(r["branch.main.mass_kg"]) for r in rows] == masses
+    # The CSV's columns name their units (docs/model.md, "Outputs"); the table keeps the design
+    # database's names.
+    columns = {
+        "speed_fluctuation_of_mean": "speed_fluctuation",
+        "peak1_of_lift": "peak1",
+        "peak1_m": "peak1_m",
+        "min_contact1_N": "min_contact1",
+        "min_contact1_deg": "min_contact1_deg",
+    }
     for k, row in enumerate(rows):
-        for name in ["speed_fluctuation", "peak1", "peak1_m", "min_contact1", "min_contact1_deg"]:
-            assert float(row[name]) == table[name][k], name
+        for csv_name, name in columns.items():
+            assert float(row[csv_name]) == table[name][k], name
 
 
 def read_csv_mixed(path):
