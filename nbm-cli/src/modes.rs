@@ -18,8 +18,8 @@ pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv |
 /// eigenvalue: the motor's speed relaxing against its drive law, and at a frozen angle the cams'
 /// torque, with its time constant τ = 1/|λ|) and, where nothing holds the shaft's angle or speed, a
 /// rigid-body rotation (eigenvalue 0). A mode shape mixes metres (y, z, w) and radians (φ),
-/// which do not compare: "largest [m]" names the translational coordinate with the largest
-/// entry, "largest [rad]" the rotational one.
+/// which do not compare: `largest [m]` names the translational coordinate with the largest
+/// entry, `largest [rad]` the rotational one.
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
