@@ -125,6 +125,8 @@ fn keep_writes_every_revolution_the_steady_one_or_the_last_k() {
         args.extend_from_slice(extra);
         let output = nbm(&args);
         assert!(output.status.success(), "{extra:?}: {}", stderr(&output));
+        // No progress bar where stderr is no terminal.
+        assert_eq!(stderr(&output), "", "{extra:?}");
         assert!(!out.join("states.csv.part").exists());
         (stdout(&output), revolutions_written(&out))
     };
