@@ -394,6 +394,18 @@ fn a_diverging_run_exits_with_1_after_writing_what_it_computed() {
     );
     let (_, rows) = read_csv(&out.join("states.csv"));
     assert!(!rows.is_empty() && rows.len() < 360, "{}", rows.len());
+    // summary.json says so too.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        summary["error"].as_str().unwrap().contains("diverged"),
+        "{summary}"
+    );
+    assert_eq!(summary["finish"], serde_json::Value::Null);
+    assert!(
+        summary["summary"]["withheld"]["RunFailed"]["t"].is_number(),
+        "{summary}"
+    );
 }
 
 #[test]
