@@ -24,7 +24,9 @@ nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha
 /// Runs the model from the rigid rotation at R rpm and writes the states and perturbations.
 ///
 /// The run lasts K revolutions or until a steady state; it writes DIR/states.csv and
-/// DIR/perturbations.csv (the revolutions --keep says) and prints a summary. dopri5 and gen-alpha adapt their step to --rtol
+/// DIR/perturbations.csv (the revolutions --keep says, every column named with its unit),
+/// prints a summary and writes it to DIR/summary.json with the options, every event and
+/// impact, the model's hash and the version (docs/model.md, "Outputs"). dopri5 and gen-alpha adapt their step to --rtol
 /// and --atol unless --step fixes it; rk4 needs --step. A fixed step above the limit of the
 /// model's fastest mode at the start (rk4, dopri5: its stability; gen-alpha: two steps a period)
 /// is refused unless --force. With --keep all the CSVs are written as the run goes, a revolution
@@ -85,7 +87,8 @@ pub struct Args {
     plot: bool,
     #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]
     contact: Option<ContactLaw>,
-    /// The folder for states.csv, perturbations.csv and the figures, made if missing
+    /// The folder for states.csv, perturbations.csv, summary.json and the figures, made if
+    /// missing
     #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
 }

@@ -34,7 +34,8 @@ nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
 /// parallel.
 ///
 /// Each run starts from the rigid rotation and lasts K revolutions or until a steady state. The
-/// sweep writes DIR/sweep.csv (one row per variant) and DIR/resonance.svg (peaks and smallest
+/// sweep writes DIR/sweep.csv (one row per variant), DIR/summary.json (every variant's results,
+/// the options, the model's hash and the version) and DIR/resonance.svg (peaks and smallest
 /// contact forces against the speed or the parameter); over speeds it prints the speed at which
 /// each follower leaves its cam. Where the contact is bilateral, results past a loss of contact
 /// hold the follower on its cam, which a real one would leave: the figure draws them grey and
@@ -58,8 +59,8 @@ pub struct Args {
     #[arg(long, value_name = "PATH=FROM:TO:STEP", value_parser = parameter,
           allow_hyphen_values = true)]
     param: Option<Parameter>,
-    /// Revolutions at each speed, fractions allowed; unless given (or --steady), a note says that
-    /// 5 may not have settled the motion [default: 5]
+    /// Revolutions at each speed, fractions allowed; unless given (or --steady), a note on
+    /// stderr, the table and summary.json say that 5 may not have settled the motion [default: 5]
     #[arg(long, value_name = "K", value_parser = values::revolutions,
           allow_negative_numbers = true, conflicts_with = "steady")]
     revs: Option<f64>,
@@ -88,8 +89,8 @@ pub struct Args {
     /// "Design database")
     #[arg(long, value_name = "FILE.sqlite")]
     db: Option<String>,
-    /// The folder for sweep.csv, resonance.svg and with --poincare poincare.csv and
-    /// bifurcation.svg, made if missing
+    /// The folder for sweep.csv, summary.json, resonance.svg and with --poincare poincare.csv
+    /// and bifurcation.svg, made if missing
     #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
 }
