@@ -67,7 +67,7 @@ pub struct Args {
     /// Runs each speed to a steady state instead
     #[arg(long)]
     steady: bool,
-    /// Records the coordinate COORD (a name of states.csv: phi0, phi1, y1, ...) and its rate
+    /// Records the coordinate COORD (a coordinate's name: phi0, phi1, y1, ...) and its rate
     /// where the motor angle crosses each multiple of 2π, on --keep-revs revolutions run after
     /// the --revs (whole revolutions) or the steady state; writes DIR/poincare.csv and the
     /// bifurcation diagram DIR/bifurcation.svg
