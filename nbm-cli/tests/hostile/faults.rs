@@ -383,7 +383,9 @@ fn a_simulation_killed_outright_leaves_what_it_flushed() {
     let out = scratch("sigkill-simulate").join("out");
     let (mut child, args) = long_simulation(&out);
     let part = out.join("states.csv.part");
-    wait_for(&mut child, &part, 100_000);
+    // A revolution of the 16-BM's rows (262 numbers each) at 36 samples is about 190 kB, and
+    // its buffered writes reach the disk as they fill: past 400 kB, one is whole.
+    wait_for(&mut child, &part, 400_000);
     signal(&child, "KILL");
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     assert_eq!(wait(child, &refs).code, None);
