@@ -17,14 +17,16 @@ pub fn read(path: &str) -> Result<String, Failure> {
 }
 
 /// The whole model (every parameter given) of the descriptor `text`, read from `path` (its
-/// errors are located in that file), every contact under `contact` when given (`--contact`).
-/// The text is kept by the caller: summary.json records its hash.
+/// errors are located in that file, its lift table files read beside it), every contact under
+/// `contact` when given (`--contact`). The text is kept by the caller: summary.json records its
+/// hash.
 pub fn from_text(
     path: &str,
     text: &str,
     contact: Option<ContactLaw>,
 ) -> Result<DynamicModel, Failure> {
-    DynamicModel::from_yaml_with_law(text, contact).map_err(|e| load_error(path, e))
+    DynamicModel::from_yaml_in(text, Path::new(path).parent(), contact)
+        .map_err(|e| load_error(path, e))
 }
 
 /// The help of `--contact`, the same for every command that runs a model.
