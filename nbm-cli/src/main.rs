@@ -16,9 +16,11 @@ mod fixed_step;
 mod model;
 mod modes;
 mod output;
+mod progress;
 mod query;
 mod simulate;
 mod stability;
+mod summary_json;
 mod sweep;
 mod values;
 

@@ -1,13 +1,15 @@
 //! Reading a descriptor file: the model for the numeric commands, the structure alone for the
 //! symbolic one; every error with the file in front of its position.
 
-use std::path::Path;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
 use nbm_core::file::read_descriptor;
 
 use nbm_core::yaml::SourceError;
 use nbm_runtime::simulate::Duration;
-use nbm_runtime::{ContactLaw, DynamicModel, LoadError};
+use nbm_runtime::{ContactLaw, DynamicModel, LiftTables, LoadError};
+use nbm_study::{Study, StudyOptions};
 
 use crate::Failure;
 
@@ -16,11 +18,58 @@ pub fn read(path: &str) -> Result<String, Failure> {
     read_descriptor(Path::new(path)).map_err(|e| Failure::Usage(e.to_string()))
 }
 
-/// The whole model (every parameter given) of the descriptor at `path`, every contact under
-/// `contact` when given (`--contact`).
-pub fn load(path: &str, contact: Option<ContactLaw>) -> Result<DynamicModel, Failure> {
-    DynamicModel::from_yaml_in(&read(path)?, Path::new(path).parent(), contact)
-        .map_err(|e| load_error(path, e))
+/// A descriptor file as the commands that run it read it: its text and the lift table files it
+/// names (read beside it), each read once, so that the model, its hash and a study's variants
+/// are all made of the same bytes.
+pub struct Descriptor {
+    pub path: String,
+    text: String,
+    lift_tables: BTreeMap<PathBuf, String>,
+}
+
+impl Descriptor {
+    pub fn read(path: &str) -> Result<Descriptor, Failure> {
+        let text = read(path)?;
+        let lift_tables =
+            nbm_study::lift_tables(&text, folder(path)).map_err(|e| load_error(path, e))?;
+        Ok(Descriptor {
+            path: path.to_string(),
+            text,
+            lift_tables,
+        })
+    }
+
+    /// The whole model (every parameter given), every contact under `contact` when given
+    /// (`--contact`); its errors located in the file.
+    pub fn model(&self, contact: Option<ContactLaw>) -> Result<DynamicModel, Failure> {
+        let tables = LiftTables::Texts {
+            folder: folder(&self.path),
+            texts: &self.lift_tables,
+        };
+        DynamicModel::from_yaml_in(&self.text, tables, contact)
+            .map_err(|e| load_error(&self.path, e))
+    }
+
+    /// The study of the descriptor under `options`, every contact under `contact` when given.
+    pub fn study(
+        &self,
+        contact: Option<ContactLaw>,
+        options: StudyOptions,
+    ) -> Result<Study, Failure> {
+        let (folder, tables) = (Some(folder(&self.path)), self.lift_tables.clone());
+        Study::with_lift_tables(&self.text, folder, tables, contact, options)
+            .map_err(|e| load_error(&self.path, e))
+    }
+
+    /// The model's hash, as the design database has it ([`nbm_study::model_hash`]).
+    pub fn hash(&self) -> String {
+        nbm_study::model_hash(&self.text, &self.lift_tables)
+    }
+}
+
+/// The folder of the descriptor file at `path`, where its lift table files are.
+fn folder(path: &str) -> &Path {
+    Path::new(path).parent().unwrap_or(Path::new(""))
 }
 
 /// The help of `--contact`, the same for every command that runs a model.

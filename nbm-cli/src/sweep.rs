@@ -16,7 +16,7 @@ use nbm_study::{
 
 use crate::files::{publish_with, stop_flag, Folder, PartFile};
 use crate::output::{say, tell};
-use crate::{figures, model, values, Failure};
+use crate::{figures, model, summary_json, values, Failure};
 
 /// Revolutions of each variant when neither --revs nor --steady says.
 const DEFAULT_REVOLUTIONS: f64 = 5.0;
@@ -34,7 +34,8 @@ nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
 /// parallel.
 ///
 /// Each run starts from the rigid rotation and lasts K revolutions or until a steady state. The
-/// sweep writes DIR/sweep.csv (one row per variant) and DIR/resonance.svg (peaks and smallest
+/// sweep writes DIR/sweep.csv (one row per variant), DIR/summary.json (every variant's results,
+/// the options, the model's hash and the version) and DIR/resonance.svg (peaks and smallest
 /// contact forces against the speed or the parameter); over speeds it prints the speed at which
 /// each follower leaves its cam. Where the contact is bilateral, results past a loss of contact
 /// hold the follower on its cam, which a real one would leave: the figure draws them grey and
@@ -58,15 +59,15 @@ pub struct Args {
     #[arg(long, value_name = "PATH=FROM:TO:STEP", value_parser = parameter,
           allow_hyphen_values = true)]
     param: Option<Parameter>,
-    /// Revolutions at each speed, fractions allowed; unless given (or --steady), a note says that
-    /// 5 may not have settled the motion [default: 5]
+    /// Revolutions at each speed, fractions allowed; unless given (or --steady), a note on
+    /// stderr, the table and summary.json say that 5 may not have settled the motion [default: 5]
     #[arg(long, value_name = "K", value_parser = values::revolutions,
           allow_negative_numbers = true, conflicts_with = "steady")]
     revs: Option<f64>,
     /// Runs each speed to a steady state instead
     #[arg(long)]
     steady: bool,
-    /// Records the coordinate COORD (a name of states.csv: phi0, phi1, y1, ...) and its rate
+    /// Records the coordinate COORD (a coordinate's name: phi0, phi1, y1, ...) and its rate
     /// where the motor angle crosses each multiple of 2π, on --keep-revs revolutions run after
     /// the --revs (whole revolutions) or the steady state; writes DIR/poincare.csv and the
     /// bifurcation diagram DIR/bifurcation.svg
@@ -88,8 +89,8 @@ pub struct Args {
     /// "Design database")
     #[arg(long, value_name = "FILE.sqlite")]
     db: Option<String>,
-    /// The folder for sweep.csv, resonance.svg and with --poincare poincare.csv and
-    /// bifurcation.svg, made if missing
+    /// The folder for sweep.csv, summary.json, resonance.svg and with --poincare poincare.csv
+    /// and bifurcation.svg, made if missing
     #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
 }
@@ -120,9 +121,8 @@ pub fn run(args: Args) -> Result<(), Failure> {
         out,
     } = args;
     let duration = model::duration(revs.unwrap_or(DEFAULT_REVOLUTIONS), steady);
-    let text = model::read(&path)?;
-    let base = Study::new(&text, contact, StudyOptions::default())
-        .map_err(|e| model::load_error(&path, e))?;
+    let descriptor = model::Descriptor::read(&path)?;
+    let base = descriptor.study(contact, StudyOptions::default())?;
     let section = poincare
         .map(|name| section(base.model(), &path, &name, keep_revs, duration))
         .transpose()?;
@@ -131,7 +131,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         poincare: section.as_ref().map(|s| s.section),
         ..StudyOptions::default()
     };
-    let study = Study::new(&text, contact, options).map_err(|e| model::load_error(&path, e))?;
+    let study = descriptor.study(contact, options)?;
     let model = study.model();
     let (parameter, params) = match (param, &rpms[..]) {
         (Some(Parameter { path, values }), &[_]) => (path.clone(), vec![(path, values)]),
@@ -186,7 +186,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
     let stop = stop_flag()?;
     let finished = Finished::create(&folder, &parameter, model.layout().branch_count())?;
-    if revs.is_none() && !steady {
+    let unsettled = (revs.is_none() && !steady)
+        .then(|| format!("not steady: {DEFAULT_REVOLUTIONS} revolutions from the rigid rotation"));
+    if unsettled.is_some() {
         tell!(
             "note: each variant runs {DEFAULT_REVOLUTIONS} revolutions from the rigid rotation, \
              which may not have settled (a transient's peaks can differ from the steady ones by \
@@ -202,12 +204,32 @@ pub fn run(args: Args) -> Result<(), Failure> {
             .map_err(|e| Failure::Runtime(e.to_string()))?,
     };
     let sweep = as_sweep(&parameter, &records);
-    print_table(&sweep);
+    print_table(&sweep, unsettled.as_deref());
     finished.check()?;
 
     let csv = folder.join("sweep.csv");
     let svg = folder.join("resonance.svg");
     publish_with(&csv, |out| sweep.write_csv(out))?;
+    let options = serde_json::json!({
+        "rpm": rpms,
+        "param": params.first().map(|(path, values)| serde_json::json!({
+            "path": path,
+            "values": values,
+        })),
+        "revs": if steady { None } else { Some(revs.unwrap_or(DEFAULT_REVOLUTIONS)) },
+        "revs_given": revs.is_some(),
+        "steady": steady,
+        "poincare": section.as_ref().map(|s| serde_json::json!({
+            "coordinate": s.coordinate.name,
+            "keep_revs": s.section.revolutions,
+        })),
+        "threads": threads,
+        "contact": contact.map(|law| law.as_str()),
+        "db": db,
+    });
+    let head = summary_json::head("sweep", &descriptor, &coordinate_names(model));
+    let document = sweep_document(head, options, &sweep, variants.len(), unsettled.as_deref());
+    let json = summary_json::write(&folder, &document)?;
     if records.len() < variants.len() {
         let kept = db.map_or_else(String::new, |db| {
             format!(", each also kept in {db}: the same command again runs the rest")
@@ -235,7 +257,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             }
         }
     }
-    let mut written = vec![csv.clone(), svg];
+    let mut written = vec![csv.clone(), json, svg];
     if let Some(db) = db {
         written.push(PathBuf::from(db));
     }
@@ -376,7 +398,7 @@ fn write_section_and_notes<E>(
     if let Some(section) = section {
         let csv = folder.join("poincare.csv");
         publish_with(&csv, |out| {
-            sweep.write_poincare_csv(&section.coordinate.name, out)
+            sweep.write_poincare_csv(&section.coordinate, out)
         })?;
         let svg = folder.join("bifurcation.svg");
         figures::bifurcation(sweep, &section.coordinate, &svg)?;
@@ -412,8 +434,72 @@ fn contact_note<E>(sweep: &Sweep<E>) -> Option<String> {
     }
 }
 
-/// Prints the short table, a row per variant.
-fn print_table<E: std::fmt::Display>(sweep: &Sweep<E>) {
+/// The names of `model`'s coordinates.
+fn coordinate_names(model: &DynamicModel) -> Vec<String> {
+    coordinates_of(model).into_iter().map(|c| c.name).collect()
+}
+
+/// summary.json of a sweep (docs/model.md, "summary.json"): `head`, the options, whether the
+/// variants may not have settled, how many were asked for and done, each variant's result (its
+/// finish, summary, integrator counts and Poincaré points, or its error) and over speeds each
+/// branch's separation speed.
+fn sweep_document(
+    mut document: serde_json::Map<String, serde_json::Value>,
+    options: serde_json::Value,
+    sweep: &Sweep<String>,
+    asked: usize,
+    unsettled: Option<&str>,
+) -> serde_json::Map<String, serde_json::Value> {
+    let variants: Vec<serde_json::Value> = sweep
+        .rows
+        .iter()
+        .map(|row| {
+            let (result, error) = match &row.result {
+                Ok(result) => (summary_json::value(result), None),
+                Err(e) => (serde_json::Value::Null, Some(e.to_string())),
+            };
+            serde_json::json!({
+                "rpm": row.rpm,
+                "value": row.value,
+                "lost_contact": row.result.as_ref().ok().map(|r| r.lost_contact()),
+                "held_on_cam": row.result.as_ref().ok().map(|r| r.held_on_cam()),
+                "result": result,
+                "error": error,
+            })
+        })
+        .collect();
+    let separations: Option<Vec<serde_json::Value>> = (sweep.parameter == "rpm").then(|| {
+        sweep
+            .separation_speeds()
+            .into_iter()
+            .map(|(branch, rpm)| serde_json::json!({ "branch": branch, "rpm": rpm }))
+            .collect()
+    });
+    let fields = [
+        ("options", options),
+        ("parameter", serde_json::json!(sweep.parameter)),
+        (
+            "may_not_have_settled",
+            serde_json::json!(unsettled.is_some()),
+        ),
+        ("note", serde_json::json!(unsettled)),
+        ("variants_asked", serde_json::json!(asked)),
+        ("variants_done", serde_json::json!(sweep.rows.len())),
+        ("variants", serde_json::json!(variants)),
+        ("separation_speeds", serde_json::json!(separations)),
+    ];
+    for (name, value) in fields {
+        document.insert(name.to_string(), value);
+    }
+    document
+}
+
+/// Prints the short table, a row per variant, under the note `unsettled` when the variants may
+/// not have settled.
+fn print_table<E: std::fmt::Display>(sweep: &Sweep<E>, unsettled: Option<&str>) {
+    if let Some(note) = unsettled {
+        say!("{note}");
+    }
     say!(
         "{:>10}  {:<10}  {:>12}  {:>22}  {:>22}",
         sweep.parameter,

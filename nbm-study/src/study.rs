@@ -17,6 +17,23 @@ use sha2::{Digest, Sha256};
 use crate::db::{Database, DbError, Resumption};
 use crate::grid::Variant;
 
+/// The SHA-256, in hex, of a descriptor's text followed by each of its lift tables' (each after a
+/// NUL byte, in the order of their paths; [`lift_tables`]): which model a result belongs to,
+/// wherever the files lie (the design database's `model_hash`, and that of the command line's
+/// summary.json). A descriptor that names no lift table has the hash of its text.
+pub fn model_hash(text: &str, lift_tables: &BTreeMap<PathBuf, String>) -> String {
+    let mut hash = Sha256::new();
+    hash.update(text.as_bytes());
+    for table in lift_tables.values() {
+        hash.update([0]);
+        hash.update(table.as_bytes());
+    }
+    hash.finalize()
+        .iter()
+        .map(|byte| format!("{byte:02x}"))
+        .collect()
+}
+
 /// How every variant of a study runs: what makes its results, so part of a run's identity in a
 /// design database.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -236,20 +253,9 @@ impl Study {
         &self.model
     }
 
-    /// The SHA-256, in hex, of the descriptor's text followed by each of its lift tables' (each
-    /// after a NUL byte, in the order of their paths): which model a result belongs to, wherever
-    /// the files lie.
+    /// [`model_hash`] of the descriptor and its lift tables.
     pub fn model_hash(&self) -> String {
-        let mut hash = Sha256::new();
-        hash.update(self.text.as_bytes());
-        for table in self.lift_tables.values() {
-            hash.update([0]);
-            hash.update(table.as_bytes());
-        }
-        hash.finalize()
-            .iter()
-            .map(|byte| format!("{byte:02x}"))
-            .collect()
+        model_hash(&self.text, &self.lift_tables)
     }
 
     /// The contact override and the options as JSON: with the model's hash, what makes a run's

@@ -51,7 +51,10 @@ use crate::coordinate::Kind;
 use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
-pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, NamedCoordinate};
+pub use coordinates::{
+    coordinates_of, normalized_perturbation, perturbation, valves, NamedCoordinate, Valve,
+    ValveLift,
+};
 #[cfg(feature = "std")]
 pub use csv::SampleTable;
 pub use impacts::{ContactSummary, Impact, SeatSummary, Separation};
@@ -773,6 +776,14 @@ where
 
     pub fn options(&self) -> &SimulationOptions {
         &self.options
+    }
+
+    /// How far the last complete revolution departs from the one before, relative to the ranges
+    /// (the steady-state test's deviation, see [`Duration::SteadyState`]): what a run to a
+    /// steady state must bring below its tolerance. `None` before two revolutions are complete,
+    /// and for a run of a set number of revolutions, which does not compare them.
+    pub fn steady_deviation(&self) -> Option<f64> {
+        self.last_repetition.map(|r| r.deviation)
     }
 
     /// How the last run ended; `None` before one has ended.
