@@ -1,5 +1,6 @@
-//! The SVG figures the commands write: a run's branches and frequencies (`simulate --plot`), the
-//! resonance curve of a sweep and its bifurcation diagram.
+//! The figures the commands write, each as SVG and as PNG beside it (the same name, `.png`): a
+//! run's branches and frequencies (`simulate --plot`), the resonance curve of a sweep and its
+//! bifurcation diagram, the laws of a model's cams (`cams --plot`).
 
 use std::path::{Path, PathBuf};
 
@@ -8,6 +9,7 @@ use nbm_runtime::integrate::Integrator;
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
     bifurcation_figure, branch_figure, branches_figure, frequencies_figure, resonance_figure,
+    write_png, PlotError,
 };
 use nbm_runtime::simulate::{NamedCoordinate, Simulation};
 use nbm_runtime::sweep::Sweep;
@@ -22,21 +24,35 @@ const COMPARED: usize = 3;
 const ANGLES: usize = 72;
 const FREQUENCIES: usize = 6;
 
-pub fn resonance<E>(sweep: &Sweep<E>, path: &Path) -> Result<(), Failure> {
-    publish(path, |part| resonance_figure(sweep, part))
+/// Writes the SVG figure `draw` makes as `path` (`.svg`), then the PNG rendered from it beside
+/// it; returns both paths.
+pub fn publish_figure(
+    path: &Path,
+    draw: impl FnOnce(&Path) -> Result<(), PlotError>,
+) -> Result<[PathBuf; 2], Failure> {
+    publish(path, draw)?;
+    let svg = std::fs::read_to_string(path)
+        .map_err(|e| Failure::Runtime(format!("cannot read {}: {e}", path.display())))?;
+    let png = path.with_extension("png");
+    publish(&png, |part| write_png(&svg, part))?;
+    Ok([path.to_path_buf(), png])
+}
+
+pub fn resonance<E>(sweep: &Sweep<E>, path: &Path) -> Result<[PathBuf; 2], Failure> {
+    publish_figure(path, |part| resonance_figure(sweep, part))
 }
 
 pub fn bifurcation<E>(
     sweep: &Sweep<E>,
     coordinate: &NamedCoordinate,
     path: &Path,
-) -> Result<(), Failure> {
-    publish(path, |part| bifurcation_figure(sweep, coordinate, part))
+) -> Result<[PathBuf; 2], Failure> {
+    publish_figure(path, |part| bifurcation_figure(sweep, coordinate, part))
 }
 
 /// `branch<j>.svg` for every branch, `branches.svg` comparing the (up to) three branches with
 /// the largest follower peaks, and `frequencies.svg`: the lowest frequencies over the cam angle at
-/// `speed` (rad/s). Returns the paths written.
+/// `speed` (rad/s), each with its PNG. Returns the paths written.
 pub fn simulation<I: Integrator<Dyn>>(
     simulation: &Simulation<'_, Dyn, DynamicModel, I>,
     model: &DynamicModel,
@@ -47,21 +63,20 @@ pub fn simulation<I: Integrator<Dyn>>(
     let branches = model.layout().branch_count();
     for branch in 1..=branches {
         let path = out.join(format!("branch{branch}.svg"));
-        publish(&path, |part| branch_figure(simulation, branch, part))?;
-        written.push(path);
+        written.extend(publish_figure(&path, |part| {
+            branch_figure(simulation, branch, part)
+        })?);
     }
     let path = out.join("branches.svg");
-    publish(&path, |part| {
+    written.extend(publish_figure(&path, |part| {
         branches_figure(simulation, &compared(simulation, branches), part)
-    })?;
-    written.push(path);
+    })?);
     let path = out.join("frequencies.svg");
     let frequencies = modes_over_revolution(model, speed, ANGLES)
         .map_err(|e| Failure::Runtime(format!("cannot write {}: {e}", path.display())))?;
-    publish(&path, |part| {
+    written.extend(publish_figure(&path, |part| {
         frequencies_figure(&frequencies, FREQUENCIES, part)
-    })?;
-    written.push(path);
+    })?);
     Ok(written)
 }
 

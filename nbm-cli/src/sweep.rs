@@ -223,7 +223,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         // Nothing to draw: the failures are what to report.
         return all_rows_ran(&sweep, &csv);
     }
-    figures::resonance(&sweep, &svg)?;
+    let resonance = figures::resonance(&sweep, &svg)?;
     if params.is_empty() {
         let top = rpms[rpms.len() - 1];
         for (branch, speed) in sweep.separation_speeds() {
@@ -235,7 +235,8 @@ pub fn run(args: Args) -> Result<(), Failure> {
             }
         }
     }
-    let mut written = vec![csv.clone(), svg];
+    let mut written = vec![csv.clone()];
+    written.extend(resonance);
     if let Some(db) = db {
         written.push(PathBuf::from(db));
     }
@@ -379,8 +380,9 @@ fn write_section_and_notes<E>(
             sweep.write_poincare_csv(&section.coordinate.name, out)
         })?;
         let svg = folder.join("bifurcation.svg");
-        figures::bifurcation(sweep, &section.coordinate, &svg)?;
-        written.extend([csv, svg]);
+        let figure = figures::bifurcation(sweep, &section.coordinate, &svg)?;
+        written.push(csv);
+        written.extend(figure);
     }
     if let Some(note) = contact_note(sweep) {
         say!("{note}");

@@ -10,7 +10,7 @@ use nbm_runtime::integrate::{Dopri5, Dopri5Options};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
     bifurcation_figure, branch_figure, branches_figure, frequencies_figure, resonance_figure,
-    PlotError,
+    write_png, PlotError,
 };
 use nbm_runtime::simulate::{
     coordinates_of, rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
@@ -82,7 +82,7 @@ fn out(name: &str) -> PathBuf {
     dir.join(name)
 }
 
-/// The file, checked to be a whole SVG document.
+/// The file, checked to be a whole SVG document whose every text reads at print size.
 fn svg(path: &PathBuf) -> String {
     let text = std::fs::read_to_string(path).unwrap();
     assert!(text.trim_start().starts_with("<svg"), "{}", &text[..100]);
@@ -91,7 +91,53 @@ fn svg(path: &PathBuf) -> String {
         text.matches("<text").count(),
         text.matches("</text>").count()
     );
+    let sizes = font_sizes(&text);
+    assert_eq!(
+        sizes.len(),
+        text.matches("<text").count(),
+        "a text without a size"
+    );
+    for size in sizes {
+        assert!(size >= 14.0, "{}: a text of {size} px", path.display());
+    }
     text
+}
+
+/// Every font size the SVG gives, as `font-size` attributes or in `style`s (px).
+fn font_sizes(svg: &str) -> Vec<f64> {
+    let document = roxmltree::Document::parse(svg).unwrap();
+    document
+        .descendants()
+        .filter_map(|node| {
+            let attribute = node.attribute("font-size").map(String::from);
+            let style = node.attribute("style").and_then(|style| {
+                style
+                    .split(';')
+                    .find_map(|d| d.trim().strip_prefix("font-size:").map(String::from))
+            });
+            attribute.or(style)
+        })
+        .map(|size| size.trim().trim_end_matches("px").parse::<f64>().unwrap())
+        .collect()
+}
+
+/// The PNG file's width, height and its share of dark pixels.
+fn png_picture(path: &PathBuf) -> (u32, u32, f64) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut pixels).unwrap();
+    assert_eq!(frame.color_type, png::ColorType::Rgb);
+    let pixels = &pixels[..frame.buffer_size()];
+    let dark = pixels
+        .chunks_exact(3)
+        .filter(|p| u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2]) < 3 * 100)
+        .count();
+    (
+        frame.width,
+        frame.height,
+        dark as f64 / (pixels.len() / 3) as f64,
+    )
 }
 
 /// The texts of the figure, as a viewer shows them (entities decoded).
@@ -197,6 +243,32 @@ fn valve_bounce_figure(law: Option<ContactLaw>, name: &str) -> String {
     let path = out(name);
     branch_figure(&simulation, 1, &path).unwrap();
     svg(&path)
+}
+
+#[test]
+fn a_figure_renders_as_a_png_of_its_size_that_shows_it() {
+    let model = model();
+    let start = rigid_rotation(&model, RPM_600);
+    let mut simulation = Simulation::new(&model, dopri(&model), start, options(1.0, 72)).unwrap();
+    simulation.run().unwrap();
+    let path = out("branch1_png.svg");
+    branch_figure(&simulation, 1, &path).unwrap();
+    let svg = svg(&path);
+    let root = roxmltree::Document::parse(&svg).unwrap();
+    let size = |name: &str| -> u32 {
+        root.root_element()
+            .attribute(name)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let png = out("branch1.png");
+    write_png(&svg, &png).unwrap();
+    let (width, height, dark) = png_picture(&png);
+    assert_eq!((width, height), (size("width"), size("height")));
+    assert_eq!(width, 1500);
+    // Text, axes and curves on white: a few per cent of the pixels, neither none nor most.
+    assert!(dark > 0.002 && dark < 0.3, "{dark}");
 }
 
 #[test]

@@ -99,8 +99,7 @@ pub fn bifurcation_figure<E>(
             coordinate.name
         ),
         subtitle,
-        width: 1200,
-        row_height: 600,
+        row_height: 700,
         rows: vec![vec![panel]],
     }
     .save(path.as_ref())

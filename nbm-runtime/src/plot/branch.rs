@@ -6,7 +6,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
 use super::axis::{Axis, Zero};
-use super::cam_angle::{names, pretty, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS, WIDTH};
+use super::cam_angle::{names, pretty, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS};
 use super::panel::{below, color, number, Curve, Figure, Panel, GREEN, RED};
 use super::PlotError;
 use crate::contact::Switch;
@@ -122,7 +122,6 @@ where
             Some(h) => format!("{}; cam lift h = {} mm", run.description(), number(h * 1e3)),
             None => run.description(),
         },
-        width: WIDTH,
         row_height: ROW_HEIGHT,
         rows,
     }

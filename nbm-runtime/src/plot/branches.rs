@@ -6,7 +6,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim};
 
 use super::axis::{Axis, Zero};
-use super::cam_angle::{names, pretty, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS, WIDTH};
+use super::cam_angle::{names, pretty, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS};
 use super::panel::{color, number, Curve, Figure, Panel};
 use super::PlotError;
 use crate::coordinate::Kind;
@@ -53,7 +53,6 @@ where
             list.join(", ")
         ),
         subtitle: run.description(),
-        width: WIDTH,
         row_height: ROW_HEIGHT,
         rows,
     }

@@ -19,9 +19,8 @@ use crate::simulate::{
 };
 
 pub(crate) const CAM_ANGLE: &str = "cam angle φ0 within the revolution (°)";
-/// The width of a figure over the cam angle and the height of each of its rows of panels (px).
-pub(crate) const WIDTH: u32 = 1500;
-pub(crate) const ROW_HEIGHT: u32 = 300;
+/// The height of each row of panels of a figure over the cam angle (px).
+pub(crate) const ROW_HEIGHT: u32 = 360;
 
 /// What a figure over the cam angle needs of a simulation.
 pub(crate) struct Run<'s, D: Dim>

@@ -103,8 +103,7 @@ pub fn frequencies_figure(
             points.len(),
             if log { "; logarithmic scale" } else { "" }
         ),
-        width: 1200,
-        row_height: 640,
+        row_height: 700,
         rows: vec![vec![panel]],
     }
     .save(path.as_ref())

@@ -33,6 +33,7 @@ mod branches;
 mod cam_angle;
 mod frequencies;
 mod panel;
+mod raster;
 mod resonance;
 
 use plotters::drawing::DrawingAreaErrorKind;
@@ -41,6 +42,7 @@ pub use bifurcation::bifurcation_figure;
 pub use branch::branch_figure;
 pub use branches::branches_figure;
 pub use frequencies::frequencies_figure;
+pub use raster::write_png;
 pub use resonance::resonance_figure;
 
 /// The legend of results in which the bilateral contact law holds a follower on its cam past

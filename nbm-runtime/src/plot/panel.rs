@@ -13,6 +13,23 @@ use super::PlotError;
 use crate::simulate::degrees_in_revolution;
 
 const FONT: &str = "sans-serif";
+/// The width of every figure (px). Printed about 160 mm wide, a pixel is about 0.107 mm.
+const PAGE_WIDTH: u32 = 1500;
+/// Text sizes as the SVG gives them (`font-size`, px): none under 14 px, about 1.5 mm in print.
+const TITLE_PX: f64 = 26.0;
+const SUBTITLE_PX: f64 = 18.0;
+const CAPTION_PX: f64 = 19.0;
+const AXIS_NAME_PX: f64 = 17.0;
+const TICK_PX: f64 = 16.0;
+const LEGEND_PX: f64 = 16.0;
+/// The longest subtitle line, in characters; a longer subtitle breaks after a "; ".
+const SUBTITLE_LINE: usize = 130;
+
+/// The plotters font of text `px` high in the SVG: its SVG backend writes a font of size s as
+/// `font-size` s/1.24.
+fn font(px: f64) -> FontDesc<'static> {
+    (FONT, px * 1.24).into_font()
+}
 const GRID: RGBColor = RGBColor(208, 208, 208);
 const LIGHT_GRID: RGBColor = RGBColor(238, 238, 238);
 const AXIS: RGBColor = RGBColor(80, 80, 80);
@@ -296,15 +313,15 @@ impl Panel {
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let mut builder = ChartBuilder::on(area);
         builder
-            .caption(&self.caption, (FONT, 17).into_font())
-            .margin_top(4)
-            .margin_bottom(6)
-            .margin_left(8)
-            .margin_right(24)
-            .x_label_area_size(if self.x_desc.is_some() { 46 } else { 26 })
-            .y_label_area_size(76);
+            .caption(&self.caption, font(CAPTION_PX))
+            .margin_top(6)
+            .margin_bottom(8)
+            .margin_left(10)
+            .margin_right(28)
+            .x_label_area_size(if self.x_desc.is_some() { 64 } else { 36 })
+            .y_label_area_size(104);
         if self.secondary.is_some() {
-            builder.right_y_label_area_size(76);
+            builder.right_y_label_area_size(104);
         }
         let mut chart = builder.build_cartesian_2d(self.x.clone(), self.y.clone())?;
         match &self.secondary {
@@ -315,8 +332,8 @@ impl Panel {
                 self.draw_mesh(&mut dual)?;
                 dual.configure_secondary_axes()
                     .y_desc(desc.as_str())
-                    .label_style((FONT, 13))
-                    .axis_desc_style((FONT, 14))
+                    .label_style(font(TICK_PX))
+                    .axis_desc_style(font(AXIS_NAME_PX))
                     .axis_style(AXIS)
                     .draw()?;
                 self.draw_curves(&mut dual)
@@ -334,8 +351,8 @@ impl Panel {
     ) -> Result<(), PlotError> {
         let mut mesh = chart.configure_mesh();
         mesh.y_desc(self.y_desc.as_str())
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 14))
+            .label_style(font(TICK_PX))
+            .axis_desc_style(font(AXIS_NAME_PX))
             .bold_line_style(GRID)
             .light_line_style(LIGHT_GRID)
             .axis_style(AXIS);
@@ -408,8 +425,8 @@ impl Panel {
                 .configure_series_labels()
                 .position(corner)
                 .margin(8)
-                .legend_area_size(30)
-                .label_font((FONT, 13))
+                .legend_area_size(34)
+                .label_font(font(LEGEND_PX))
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(170, 170, 170))
                 .draw()?;
@@ -429,8 +446,8 @@ impl Panel {
             .map(|c| c.label.chars().count())
             .max()
             .unwrap_or(0);
-        let w = (chars as f64 * 7.5 + 60.0) / f64::from(width.max(1));
-        let h = (labels.len() as f64 * 19.0 + 16.0) / f64::from(height.max(1));
+        let w = (chars as f64 * 0.6 * LEGEND_PX + 64.0) / f64::from(width.max(1));
+        let h = (labels.len() as f64 * 1.4 * LEGEND_PX + 18.0) / f64::from(height.max(1));
         let corners = [
             (SeriesLabelPosition::UpperRight, 1.0 - w, 1.0 - h),
             (SeriesLabelPosition::UpperLeft, 0.0, 1.0 - h),
@@ -485,11 +502,11 @@ impl Panel {
     }
 }
 
-/// A title and a subtitle over rows of panels; the panels of a row share its width evenly.
+/// A title and a subtitle over rows of panels, [`PAGE_WIDTH`] wide; the panels of a row share
+/// its width evenly.
 pub(crate) struct Figure {
     pub title: String,
     pub subtitle: String,
-    pub width: u32,
     pub row_height: u32,
     pub rows: Vec<Vec<Panel>>,
 }
@@ -500,30 +517,30 @@ impl Figure {
         if rows.is_empty() {
             return Err(PlotError::NoData(String::from("the figure has no panels")));
         }
-        let header = 76;
+        let subtitle = subtitle_lines(&self.subtitle);
+        let line = (SUBTITLE_PX * 1.3).round() as u32;
+        let header = 64 + line * subtitle.len() as u32;
         let height = header + self.row_height * rows.len() as u32;
-        let root = SVGBackend::new(path, (self.width, height)).into_drawing_area();
+        let root = SVGBackend::new(path, (PAGE_WIDTH, height)).into_drawing_area();
         root.fill(&WHITE)?;
         let (top, body) = root.split_vertically(header);
-        let centre = self.width as i32 / 2;
+        let centre = PAGE_WIDTH as i32 / 2;
         let anchor = Pos::new(HPos::Center, VPos::Top);
         top.draw(&Text::new(
             self.title.as_str(),
-            (centre, 12),
-            (FONT, 24)
-                .into_font()
+            (centre, 14),
+            font(TITLE_PX)
                 .style(FontStyle::Bold)
                 .color(&BLACK)
                 .pos(anchor),
         ))?;
-        top.draw(&Text::new(
-            self.subtitle.as_str(),
-            (centre, 46),
-            (FONT, 15)
-                .into_font()
-                .color(&RGBColor(90, 90, 90))
-                .pos(anchor),
-        ))?;
+        for (k, text) in subtitle.iter().enumerate() {
+            top.draw(&Text::new(
+                text.as_str(),
+                (centre, 54 + (line * k as u32) as i32),
+                font(SUBTITLE_PX).color(&RGBColor(90, 90, 90)).pos(anchor),
+            ))?;
+        }
         for (area, row) in body.split_evenly((rows.len(), 1)).iter().zip(rows) {
             for (cell, panel) in area.split_evenly((1, row.len())).iter().zip(row) {
                 panel.draw(cell)?;
@@ -532,6 +549,21 @@ impl Figure {
         root.present()?;
         Ok(())
     }
+}
+
+/// The subtitle in lines of at most [`SUBTITLE_LINE`] characters where it can break (after a
+/// "; "), so that it stays on the page.
+fn subtitle_lines(subtitle: &str) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for part in subtitle.split_inclusive("; ") {
+        match lines.last_mut() {
+            Some(line) if line.chars().count() + part.chars().count() <= SUBTITLE_LINE => {
+                line.push_str(part)
+            }
+            _ => lines.push(String::from(part)),
+        }
+    }
+    lines.iter().map(|l| String::from(l.trim_end())).collect()
 }
 
 /// A speed or an angle in a sentence.

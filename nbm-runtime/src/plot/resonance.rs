@@ -112,8 +112,7 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
             )
         },
         subtitle,
-        width: 1200,
-        row_height: 420,
+        row_height: 500,
         rows: vec![vec![top], vec![bottom]],
     }
     .save(path.as_ref())
