@@ -191,6 +191,13 @@ fn the_branch_figure_shows_every_inertial_point_and_the_contact_force() {
         "S3 additional mass: perturbed speed",
         "S4 shaft bending under the cam: dynamic perturbation",
         "Contact force F2 between cam and follower",
+        "S2 main mass: absolute lift (cam of branch 2)",
+        "S2 main mass: absolute acceleration (cam of branch 2)",
+        "y2: P + y",
+        "y2: P̈ + ÿ",
+        "P = Π(φ): ideal lift",
+        "lift (mm)",
+        "acceleration (m/s²)",
         "Motor speed",
         // Axis names with units, both scales of the followers.
         "twist φs − φ0 (mrad)",
@@ -224,10 +231,10 @@ fn the_branch_figure_shows_every_inertial_point_and_the_contact_force() {
             texts(&svg)
         );
     }
-    // Eight panels of one series each (4 subsystems × perturbation and speed) plus the contact
-    // force: nine series in the first colour, each a line and its legend swatch; the motor speed
-    // in grey.
-    assert_eq!(lines_in(&svg, BLUE), 2 * 9, "{}", svg.len());
+    // Eight panels of one series each (4 subsystems × perturbation and speed), the absolute lift
+    // and acceleration, and the contact force: eleven series in the first colour, each a line
+    // and its legend swatch; the motor speed in grey.
+    assert_eq!(lines_in(&svg, BLUE), 2 * 11, "{}", svg.len());
     assert_eq!(lines_in(&svg, "#3C3C3C"), 2);
 }
 
@@ -289,11 +296,12 @@ fn the_branch_figure_of_a_unilateral_contact_shows_its_gaps() {
             texts(&svg)
         );
     }
-    // In the first colour the twist, y1.1 (perturbation and speed), the contact force and the
-    // cam gap, each a line and its legend swatch; in the second y1.2 likewise, and the seat gap
-    // in two parts, the valve's lift between them cut off the chart, and its swatch.
-    assert_eq!(lines_in(&svg, BLUE), 2 * 6);
-    assert_eq!(lines_in(&svg, ORANGE), 2 * 2 + 2 + 1);
+    // In the first colour the twist, y1.1 (perturbation, speed, absolute lift and
+    // acceleration), the contact force and the cam gap, each a line and its legend swatch; in
+    // the second y1.2 likewise, and the seat gap in two parts, the valve's lift between them cut
+    // off the chart, and its swatch.
+    assert_eq!(lines_in(&svg, BLUE), 2 * 8);
+    assert_eq!(lines_in(&svg, ORANGE), 2 * 4 + 2 + 1);
 
     // Held on its cam, the follower has no gap; the seat still has one.
     let held = valve_bounce_figure(Some(ContactLaw::Bilateral), "branch_held.svg");

@@ -7,7 +7,7 @@ use nalgebra::{DefaultAllocator, Dim};
 
 use super::axis::{Axis, Zero};
 use super::cam_angle::{names, pretty, units, Run, CAM_ANGLE, ROW_HEIGHT, SUBSYSTEMS};
-use super::panel::{below, color, number, Curve, Figure, Panel, GREEN, RED};
+use super::panel::{below, color, number, Curve, Figure, Panel, GREEN, IDEAL, RED};
 use super::PlotError;
 use crate::contact::Switch;
 use crate::coordinate::Kind;
@@ -19,7 +19,10 @@ use crate::simulate::{Direction, Simulation};
 /// torsion, S2 main masses, S3 additional masses, S4 bending), a row with the dynamic
 /// perturbation of each of its inertial points on the left (station twists φs − φ0 in mrad,
 /// deflections in µm, with a second scale in % of the cam lift for the followers) and its
-/// perturbed speed on the right (rad/s, mm/s); then the contact force F between cam and follower
+/// perturbed speed on the right (rad/s, mm/s); then the main masses' absolute lift `P + y` (mm)
+/// and acceleration `P̈ + ÿ` (m/s², from [`Sample::qdd`](crate::simulate::Sample::qdd)) with the
+/// cam's ideal `P = Π(φc)` and `P̈` dashed (docs/model.md, "Equations of motion"); then the
+/// contact force F between cam and follower
 /// (N, with the zero line below which contact is lost, and crosses where the follower leaves the
 /// cam and lands again), for a branch with unilateral elements their gaps (mm) beside it, and
 /// the motor speed (rpm), all over the cam angle.
@@ -76,6 +79,7 @@ where
         );
         rows.push(vec![left, right]);
     }
+    rows.extend(absolute_motion_row(&run, branch));
     let mut bottom = Vec::new();
     if let Some(cam) = run.cam(branch) {
         let force = Curve::line(format!("F{branch}"), color(0), run.contact_force(cam));
@@ -126,6 +130,65 @@ where
         rows,
     }
     .save(path.as_ref())
+}
+
+/// The absolute lift (mm) and acceleration (m/s²) of the branch's main masses, the ideal motion
+/// of the cam plus each one's deviation y, with the ideal motion dashed beneath: what a valve
+/// does, rather than how far it strays. None for a branch without a cam.
+fn absolute_motion_row<D: Dim>(run: &Run<'_, D>, branch: usize) -> Option<Vec<Panel>>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    run.cam(branch)?;
+    let mains = run.of_kind(branch, Kind::Main);
+    let panel = |acceleration: bool| {
+        let mut curves: Vec<Curve> = mains
+            .iter()
+            .enumerate()
+            .map(|(k, &i)| {
+                let name = pretty(&run.coordinates[i]);
+                let label = if acceleration {
+                    format!("{name}: P̈ + ÿ")
+                } else {
+                    format!("{name}: P + y")
+                };
+                Curve::line(label, color(k), run.absolute(branch, Some(i), acceleration))
+            })
+            .collect();
+        let (ideal, caption, unit) = if acceleration {
+            (
+                "P̈ = Π′φ̈ + Π″φ̇²: rigid mechanism",
+                "S2 main mass: absolute acceleration",
+                "acceleration (m/s²)",
+            )
+        } else {
+            (
+                "P = Π(φ): ideal lift",
+                "S2 main mass: absolute lift",
+                "lift (mm)",
+            )
+        };
+        curves.push(
+            Curve::line(
+                String::from(ideal),
+                IDEAL,
+                run.absolute(branch, None, acceleration),
+            )
+            .dashed_line(),
+        );
+        Panel::new(
+            format!("{caption} (cam of branch {branch})"),
+            String::from(unit),
+            Axis::degrees(),
+            curves,
+            if acceleration {
+                Zero::Within
+            } else {
+                Zero::Edge
+            },
+        )
+    };
+    Some(vec![panel(false), panel(true)])
 }
 
 /// The gaps of the branch's unilateral elements (mm): between cam and follower beyond the lash

@@ -13,9 +13,10 @@ use crate::contact::Switch;
 use crate::coordinate::Kind;
 use crate::integrate::Integrator;
 use crate::model::System;
+use crate::position::Cam;
 use crate::simulate::{
-    degrees_in_revolution, perturbation, Crossing, Direction, EventSource, Finish, NamedCoordinate,
-    Sample, Simulation,
+    cam_station, degrees_in_revolution, ideal_motion, perturbation, Crossing, Direction,
+    EventSource, Finish, NamedCoordinate, Sample, Simulation,
 };
 
 pub(crate) const CAM_ANGLE: &str = "cam angle φ0 within the revolution (°)";
@@ -30,6 +31,7 @@ where
     pub(crate) coordinates: &'s [NamedCoordinate],
     window: &'s [Sample<D>],
     cam_branches: &'s [usize],
+    cams: &'s [Cam],
     /// The model's unilateral elements, in the order of `Sample::gaps`.
     switches: &'s [Switch],
     crossings: &'s [Crossing],
@@ -54,6 +56,7 @@ where
             coordinates: simulation.coordinates(),
             window: simulation.window(),
             cam_branches: simulation.model().cam_branches(),
+            cams: simulation.model().cams(),
             switches: simulation.model().switches(),
             crossings: simulation.crossings(),
             samples_per_revolution: simulation.options().samples_per_revolution,
@@ -137,6 +140,31 @@ where
         self.over_angle(|s| {
             let x = if rate { &s.qd } else { &s.q };
             perturbation(self.coordinates, i, x).map(|v| v * scale)
+        })
+    }
+
+    /// The absolute motion of deviation `i` (a follower's y or z) on the cam of `branch`: the
+    /// ideal motion plus the deviation (docs/model.md, "Equations of motion"), as its lift (mm)
+    /// or, with `acceleration`, its acceleration (m/s²); with `i` of `None`, the ideal motion
+    /// alone. Empty for a branch without a cam.
+    pub(crate) fn absolute(
+        &self,
+        branch: usize,
+        i: Option<usize>,
+        acceleration: bool,
+    ) -> Vec<Vec<(f64, f64)>> {
+        let Some(cam) = self.cam(branch).and_then(|k| self.cams.get(k)) else {
+            return Vec::new();
+        };
+        let c = cam_station(self.coordinates, branch);
+        self.over_angle(|s| {
+            let [lift, _, ideal_acceleration] = ideal_motion(cam, s.q[c], s.qd[c], s.qdd[c]);
+            Some(match (i, acceleration) {
+                (None, false) => 1e3 * lift,
+                (None, true) => ideal_acceleration,
+                (Some(i), false) => 1e3 * (lift + s.q[i]),
+                (Some(i), true) => ideal_acceleration + s.qdd[i],
+            })
         })
     }
 

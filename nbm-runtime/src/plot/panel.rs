@@ -37,6 +37,8 @@ const AXIS: RGBColor = RGBColor(80, 80, 80);
 pub(crate) const REFERENCE: RGBColor = RGBColor(60, 60, 60);
 pub(crate) const RED: RGBColor = RGBColor(214, 39, 40);
 pub(crate) const GREEN: RGBColor = RGBColor(44, 160, 44);
+/// The motion of the rigid mechanism, beneath the elastic one.
+pub(crate) const IDEAL: RGBColor = RGBColor(120, 120, 120);
 /// Results that are not the mechanism's motion.
 pub(crate) const GREY: RGBColor = RGBColor(150, 150, 150);
 

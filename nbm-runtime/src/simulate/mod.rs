@@ -51,7 +51,10 @@ use crate::coordinate::Kind;
 use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
-pub use coordinates::{coordinates_of, normalized_perturbation, perturbation, NamedCoordinate};
+pub use coordinates::{
+    cam_station, coordinates_of, ideal_motion, normalized_perturbation, perturbation,
+    NamedCoordinate,
+};
 #[cfg(feature = "std")]
 pub use csv::SampleTable;
 pub use impacts::{ContactSummary, Impact, SeatSummary, Separation};
@@ -1121,7 +1124,8 @@ where
     fn sample(&self, angle: f64, state: &State<D>) -> Sample<D> {
         let cams = self.model.cams().len();
         let mut qdd = state.qd.clone();
-        self.model.acceleration(state.t, &state.q, &state.qd, &mut qdd);
+        self.model
+            .acceleration(state.t, &state.q, &state.qd, &mut qdd);
         Sample {
             angle,
             t: state.t,
