@@ -9,14 +9,14 @@ use nbm_runtime::analysis::modes_over_revolution;
 use nbm_runtime::integrate::{Dopri5, Dopri5Options};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
-    bifurcation_figure, branch_figure, branches_figure, frequencies_figure, resonance_figure,
-    write_png, PlotError,
+    bifurcation_figure, branch_figure, branches_figure, cam_law_figure, frequencies_figure,
+    resonance_figure, write_png, PlotError,
 };
 use nbm_runtime::simulate::{
     coordinates_of, rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
 };
 use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow, VariantError};
-use nbm_runtime::{ContactLaw, DynamicModel, System};
+use nbm_runtime::{Cam, ContactLaw, DynamicModel, Law, PositionLaw, Segment, System};
 
 /// Three typical branches on a shaft on three bearings, firing 120° apart.
 const THREE_BRANCHES: &str = "
@@ -705,4 +705,65 @@ fn frequencies_over_decades_read_on_a_log_axis() {
     // The NaN breaks the first mode's line in two.
     assert_eq!(lines_in(&svg, BLUE), 2 + 1);
     assert_eq!(lines_in(&svg, GREEN), 2);
+}
+
+#[test]
+fn the_cam_law_figure_draws_the_lift_and_its_three_derivatives() {
+    let model = model();
+    let path = out("cam2.svg");
+    cam_law_figure(&model.cams()[1], 2, &path).unwrap();
+    let figure = svg(&path);
+    for wanted in [
+        "Position function of the cam of branch 2 and its derivatives",
+        "lift h = 10.0 mm; derivatives per radian of cam angle, sampled every 0.1°",
+        "no jump in acceleration",
+        "Cam of branch 2: ideal lift Π",
+        "Cam of branch 2: jerk Π‴ = d³Π/dφ³",
+        "Π (mm)",
+        "Π′ (mm/rad)",
+        "Π″ (mm/rad²)",
+        "Π‴ (mm/rad³)",
+        "cam angle φ (°)",
+    ] {
+        assert!(
+            has_text(&figure, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&figure)
+        );
+    }
+    // One line per panel in its own colour, and its legend swatch.
+    for color in [BLUE, ORANGE, GREEN, "#D62728"] {
+        assert_eq!(lines_in(&figure, color), 2, "{color}");
+    }
+
+    // A harmonic rise next to dwells: the subtitle names the segment.
+    let harmonic = PositionLaw::Profile(vec![
+        Segment::Rise {
+            law: Law::Harmonic,
+            angle: 90f64.to_radians(),
+            lift: 0.008,
+        },
+        Segment::Dwell {
+            angle: 90f64.to_radians(),
+        },
+        Segment::Return {
+            law: Law::Cycloidal,
+            angle: 90f64.to_radians(),
+        },
+        Segment::Dwell {
+            angle: 90f64.to_radians(),
+        },
+    ]);
+    let path = out("cam_harmonic.svg");
+    cam_law_figure(&Cam::new(&harmonic, 0.0).unwrap(), 1, &path).unwrap();
+    assert!(has_text(
+        &svg(&path),
+        "the acceleration jumps at segment 1 (infinite jerk)"
+    ));
+
+    let nan = Cam::new(&PositionLaw::Linear { ratio: 0.01 }, f64::NAN).unwrap();
+    assert!(matches!(
+        cam_law_figure(&nan, 1, out("cam_nan.svg")),
+        Err(PlotError::NoData(_))
+    ));
 }
