@@ -8,6 +8,7 @@
 // (`DIR/branch<j>.svg`), not for rustdoc's HTML.
 #![allow(rustdoc::invalid_html_tags)]
 
+mod cams;
 mod codegen;
 mod equations;
 mod figures;
@@ -39,6 +40,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    Cams(cams::Args),
     Codegen(codegen::Args),
     Equations(equations::Args),
     Modes(modes::Args),
@@ -51,6 +53,7 @@ enum Command {
 /// The command line: every command's own usage (kept beside its options) listed in one.
 fn command_line() -> clap::Command {
     let usage = [
+        cams::USAGE,
         codegen::USAGE,
         equations::USAGE,
         modes::USAGE,
@@ -93,6 +96,7 @@ fn main() -> ExitCode {
         Err(status) => return status,
     };
     let outcome = match command {
+        Command::Cams(args) => cams::run(args),
         Command::Codegen(args) => codegen::run(args),
         Command::Equations(args) => equations::run(args),
         Command::Modes(args) => modes::run(args),
