@@ -5,7 +5,7 @@
 use std::f64::consts::TAU;
 use std::path::PathBuf;
 
-use nbm_runtime::analysis::modes_over_revolution;
+use nbm_runtime::analysis::{modes_over_revolution, track_modes};
 use nbm_runtime::integrate::{Dopri5, Dopri5Options};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
@@ -373,7 +373,26 @@ fn the_branches_figure_gives_each_branch_its_colour() {
 }
 
 #[test]
-fn the_frequencies_figure_draws_one_line_per_mode_rank() {
+fn the_frequencies_figure_follows_each_mode_in_a_panel_of_its_own() {
+    // One branch: two modes whose frequencies vary with the cam angle, none alike (three alike
+    // branches would have near-degenerate modes, whose shapes mix from one angle to the next).
+    let weak = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let data = modes_over_revolution(&weak, RPM_600, 24).unwrap();
+    // Followed by shape, each mode changes little from one angle to the next.
+    let tracks = track_modes(data.iter().map(|(_, m)| m), 2);
+    assert_eq!(tracks.len(), 2);
+    for track in &tracks {
+        assert!(track.modes.iter().all(Option::is_some));
+        let lowest = track.mac.iter().copied().fold(1.0, f64::min);
+        assert!(lowest > 0.99, "{:?}", track.mac);
+    }
+    let path = out("frequencies_weak.svg");
+    frequencies_figure(&data, 2, &path).unwrap();
+    assert!(has_text(
+        &svg(&path),
+        "lowest MAC between neighbouring angles 0.99"
+    ));
+
     let model = model();
     let data = modes_over_revolution(&model, RPM_600, 24).unwrap();
     let path = out("frequencies.svg");
@@ -381,12 +400,13 @@ fn the_frequencies_figure_draws_one_line_per_mode_rank() {
     let svg = svg(&path);
     for wanted in [
         "Natural frequencies over the cam angle",
-        "natural frequency (Hz)",
+        "frequency (Hz)",
         "frozen cam angle φ0 (°)",
         "the lowest 3 of",
-        "at 24 cam angles",
-        "mode 1: ",
-        "mode 3: ",
+        "at 24 frozen cam angles, each followed by its shape",
+        "lowest MAC between neighbouring angles",
+        "Mode 1: ",
+        "Mode 3: ",
     ] {
         assert!(
             has_text(&svg, wanted),
@@ -394,8 +414,9 @@ fn the_frequencies_figure_draws_one_line_per_mode_rank() {
             texts(&svg)
         );
     }
+    // One line a panel, in the mode's colour.
     for color in [BLUE, ORANGE, GREEN] {
-        assert_eq!(lines_in(&svg, color), 2, "{color}");
+        assert_eq!(lines_in(&svg, color), 1, "{color}");
     }
     // More modes than there are: every one there is.
     frequencies_figure(&data, 1000, out("frequencies_all.svg")).unwrap();
@@ -411,6 +432,39 @@ fn the_frequencies_figure_draws_one_line_per_mode_rank() {
     let path = out("frequencies_single.svg");
     frequencies_figure(&data[..1], 3, &path).unwrap();
     assert!(self::svg(&path).contains("<circle"));
+}
+
+#[test]
+fn modes_that_cross_keep_their_colour_and_their_range() {
+    use nbm_runtime::analysis::{Mode, ModeKind, Modes};
+    use nbm_runtime::nalgebra::{Complex, DVector};
+    let mode = |f: f64, shape: [f64; 2]| Mode {
+        eigenvalue: Complex::new(-0.01 * TAU * f, TAU * f),
+        kind: ModeKind::Oscillatory,
+        frequency_hz: f,
+        damping_ratio: 0.01,
+        shape: DVector::from_iterator(2, shape.map(|x| Complex::new(x, 0.0))),
+    };
+    // One mode rises from 10 to 30 Hz, the other falls from 30 to 10 Hz, ranked by frequency
+    // at each angle; the rising one has no frequency at one angle.
+    let data: Vec<(f64, Modes)> = (0..=20)
+        .map(|k| {
+            let rising = if k == 7 { f64::NAN } else { 10.0 + k as f64 };
+            let mut modes = vec![mode(rising, [1.0, 0.2]), mode(30.0 - k as f64, [0.2, 1.0])];
+            modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+            (TAU * k as f64 / 24.0, Modes { modes })
+        })
+        .collect();
+    let path = out("frequencies_crossing.svg");
+    frequencies_figure(&data, 2, &path).unwrap();
+    let svg = svg(&path);
+    // Each mode over its whole range, not the lower and upper halves of both.
+    for wanted in ["Mode 1: 10.0 … 30.0 Hz", "Mode 2: 10.0 … 30.0 Hz"] {
+        assert!(has_text(&svg, wanted), "{wanted}: {:?}", texts(&svg));
+    }
+    // The missing frequency breaks the first mode's line in two; the second is whole.
+    assert_eq!(lines_in(&svg, BLUE), 2);
+    assert_eq!(lines_in(&svg, ORANGE), 1);
 }
 
 fn quick_sweep(rpms: &[f64]) -> Sweep {
@@ -674,37 +728,6 @@ fn degenerate_input_gives_an_error_or_a_valid_figure() {
     let path = out("resonance_parameter.svg");
     resonance_figure(&sweep, &path).unwrap();
     assert!(has_text(&svg(&path), "stiffness (at 600 rpm)"));
-}
-
-#[test]
-fn frequencies_over_decades_read_on_a_log_axis() {
-    use nbm_runtime::analysis::{Mode, ModeKind, Modes};
-    use nbm_runtime::nalgebra::{Complex, DVector};
-    let mode = |f: f64| Mode {
-        eigenvalue: Complex::new(-0.01 * TAU * f, TAU * f),
-        kind: ModeKind::Oscillatory,
-        frequency_hz: f,
-        damping_ratio: 0.01,
-        shape: DVector::from_element(1, Complex::new(1.0, 0.0)),
-    };
-    let data: Vec<(f64, Modes)> = (0..36)
-        .map(|k| {
-            let angle = TAU * k as f64 / 36.0;
-            let first = if k == 7 { f64::NAN } else { 5.0 + angle.sin() };
-            let modes = vec![mode(first), mode(800.0), mode(4000.0 + 100.0 * angle.cos())];
-            (angle, Modes { modes })
-        })
-        .collect();
-    let path = out("frequencies_log.svg");
-    frequencies_figure(&data, 3, &path).unwrap();
-    let svg = svg(&path);
-    assert!(has_text(&svg, "logarithmic scale"));
-    for decade in ["1", "10", "100", "1000", "10000"] {
-        assert!(texts(&svg).iter().any(|t| t == decade), "no tick {decade}");
-    }
-    // The NaN breaks the first mode's line in two.
-    assert_eq!(lines_in(&svg, BLUE), 2 + 1);
-    assert_eq!(lines_in(&svg, GREEN), 2);
 }
 
 #[test]

@@ -15,6 +15,7 @@
 
 mod floquet;
 mod step_limit;
+mod tracking;
 
 use alloc::vec::Vec;
 
@@ -30,6 +31,7 @@ pub use floquet::{
     Monodromy, Stability,
 };
 pub use step_limit::{fixed_step_limit, StepBound, StepLimit, StepTooLarge};
+pub use tracking::{mac, track_modes, Track};
 
 /// Why an analysis could not be done.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -22,13 +22,12 @@ pub(crate) enum Zero {
     Edge,
 }
 
-/// A linear or logarithmic axis with its own ticks: `major` carry labels and bold grid lines,
+/// A linear axis with its own ticks: `major` carry labels and bold grid lines,
 /// `minor` light grid lines.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Axis {
     lo: f64,
     hi: f64,
-    log: bool,
     major: Vec<f64>,
     minor: Vec<f64>,
     /// Decimals of a label; `None` for scientific notation.
@@ -41,7 +40,6 @@ impl Axis {
         Axis {
             lo,
             hi,
-            log: false,
             major: multiples(lo, hi, step),
             minor: multiples(lo, hi, minor),
             decimals: Some(decimals(step)),
@@ -103,46 +101,9 @@ impl Axis {
         Axis {
             lo,
             hi,
-            log: false,
             major: multiples(lo, hi, step),
             minor: multiples(lo, hi, minor_step(step)),
             decimals: (!scientific).then(|| decimals(step)),
-        }
-    }
-
-    /// A logarithmic axis over whole decades holding every positive plottable value.
-    pub(crate) fn logarithmic(values: impl IntoIterator<Item = f64>) -> Axis {
-        let (lo, hi) = bounds(values.into_iter().filter(|&v| v > 0.0)).unwrap_or((1.0, 10.0));
-        let mut first = lo.log10().floor() as i32;
-        let mut last = hi.log10().ceil() as i32;
-        if last <= first {
-            first -= 1;
-            last += 1;
-        }
-        let (lo, hi) = (10f64.powi(first), 10f64.powi(last));
-        let decades = last - first;
-        let mut major = Vec::new();
-        let mut minor = Vec::new();
-        for e in first..=last {
-            let decade = 10f64.powi(e);
-            for m in 1..10 {
-                let v = m as f64 * decade;
-                if v > hi * (1.0 + 1e-12) {
-                    break;
-                }
-                minor.push(v);
-                if m == 1 || (decades <= 2 && (m == 2 || m == 5)) {
-                    major.push(v);
-                }
-            }
-        }
-        Axis {
-            lo,
-            hi,
-            log: true,
-            major,
-            minor,
-            decimals: None,
         }
     }
 
@@ -156,23 +117,12 @@ impl Axis {
 
     /// Where `v` falls along the axis, 0 at `lo` and 1 at `hi`.
     pub(crate) fn fraction(&self, v: f64) -> f64 {
-        if self.log {
-            if v <= 0.0 {
-                return 0.0;
-            }
-            (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
-        } else {
-            (v - self.lo) / (self.hi - self.lo)
-        }
+        (v - self.lo) / (self.hi - self.lo)
     }
 
-    /// `lo + f (hi − lo)` along the axis (geometric on a log axis).
+    /// `lo + f (hi − lo)` along the axis.
     pub(crate) fn at(&self, f: f64) -> f64 {
-        if self.log {
-            (self.lo.ln() + f * (self.hi.ln() - self.lo.ln())).exp()
-        } else {
-            self.lo + f * (self.hi - self.lo)
-        }
+        self.lo + f * (self.hi - self.lo)
     }
 
     /// The same axis with every value multiplied by `scale` (> 0): a second scale of the same
@@ -192,14 +142,6 @@ impl Axis {
 
     /// A tick's label.
     pub(crate) fn label(&self, v: f64) -> String {
-        if self.log {
-            return if v >= 1.0 {
-                format!("{v:.0}")
-            } else {
-                let digits = (-v.log10().floor()).max(0.0) as usize;
-                format!("{v:.digits$}")
-            };
-        }
         let step = match self.major.as_slice() {
             [a, b, ..] => b - a,
             _ => self.hi - self.lo,
@@ -349,17 +291,6 @@ mod tests {
                     assert!(!axis.label(v).is_empty());
                 }
             }
-            let axis = Axis::logarithmic(values);
-            assert!(axis.lo() < axis.hi(), "{values:?}: {axis:?}");
         }
-    }
-
-    #[test]
-    fn log_axes_span_decades() {
-        let axis = Axis::logarithmic([40.0, 3000.0, -1.0, f64::NAN]);
-        assert_eq!((axis.lo(), axis.hi()), (10.0, 10000.0));
-        assert_eq!(axis.major, [10.0, 100.0, 1000.0, 10000.0]);
-        assert!((axis.fraction(100.0) - 1.0 / 3.0).abs() < 1e-12);
-        assert_eq!(axis.label(100.0), "100");
     }
 }

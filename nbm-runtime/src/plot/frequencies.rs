@@ -2,16 +2,23 @@
 
 use std::path::Path;
 
-use super::axis::{self, Axis, Zero};
+use super::axis::{Axis, Zero};
 use super::panel::{color, number, segments, Curve, Figure, Panel};
 use super::PlotError;
-use crate::analysis::Modes;
+use crate::analysis::{track_modes, Modes};
 use crate::simulate::degrees_in_revolution;
 
-/// The lowest `count` oscillatory natural frequencies (Hz) against the frozen cam angle (°), one
-/// line per rank (the lowest frequency at each angle, the second lowest, …), as
-/// [`modes_over_revolution`](crate::analysis::modes_over_revolution) gives them. The frequency
-/// axis is logarithmic where the frequencies span more than a factor of 20.
+/// Panels a row, and the height of a row (px).
+const COLUMNS: usize = 2;
+const ROW_HEIGHT: u32 = 330;
+
+/// The lowest `count` oscillatory natural frequencies (Hz) against the frozen cam angle (°), as
+/// [`modes_over_revolution`](crate::analysis::modes_over_revolution) gives them. Each mode is
+/// followed over the angles by its shape ([`track_modes`]: the best MAC between neighbouring
+/// angles), not ranked by frequency, so that it keeps its colour where its frequency crosses
+/// another's; each has a panel of its own whose range is its own variation, with its mean and
+/// its spread (half the range, in % of the mean) in the caption. The subtitle gives the lowest
+/// MAC between neighbouring angles, which says how sure the tracking is.
 pub fn frequencies_figure(
     data: &[(f64, Modes)],
     count: usize,
@@ -22,89 +29,95 @@ pub fn frequencies_figure(
             "the number of modes to plot must be positive",
         )));
     }
+    let mut data: Vec<(f64, &Modes)> = data
+        .iter()
+        .map(|(angle, modes)| (degrees_in_revolution(*angle), modes))
+        .filter(|(x, _)| x.is_finite())
+        .collect();
     if data.is_empty() {
         return Err(PlotError::NoData(String::from("no cam angles")));
     }
-    let mut points: Vec<(f64, Vec<f64>)> = data
-        .iter()
-        .map(|(angle, modes)| {
-            let frequencies = modes
-                .oscillatory()
-                .map(|m| m.frequency_hz)
-                .take(count)
-                .collect();
-            (degrees_in_revolution(*angle), frequencies)
-        })
-        .filter(|(x, _)| x.is_finite())
-        .collect();
-    points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let found = points.iter().map(|(_, f)| f.len()).max().unwrap_or(0);
-    if found == 0 {
+    data.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let tracks = track_modes(data.iter().map(|(_, modes)| *modes), count);
+    if tracks.is_empty() {
         return Err(PlotError::NoData(String::from(
-            "no oscillatory modes at any cam angle",
+            "no oscillatory modes at the first cam angle",
         )));
     }
-    let values = || {
-        points
-            .iter()
-            .flat_map(|(_, f)| f.iter().copied())
-            .filter(|&f| axis::plottable(f) && f > 0.0)
-    };
-    let (lo, hi) = values().fold((f64::INFINITY, 0.0_f64), |(lo, hi), f| {
-        (lo.min(f), hi.max(f))
-    });
-    let log = hi > 0.0 && lo.is_finite() && hi / lo > 20.0;
-    let curves: Vec<Curve> = (0..found)
-        .map(|k| {
-            let series = points
+    let panels: Vec<Panel> = tracks
+        .iter()
+        .enumerate()
+        .map(|(k, track)| {
+            let points: Vec<(f64, f64)> = data
                 .iter()
-                .map(|(x, f)| (*x, f.get(k).copied().unwrap_or(f64::NAN)))
-                .map(|(x, f)| (x, if log && f <= 0.0 { f64::NAN } else { f }));
-            let segments = segments(series);
-            let range = segments
+                .zip(&track.modes)
+                .map(|((x, modes), index)| {
+                    let f = index
+                        .and_then(|i| modes.oscillatory().nth(i))
+                        .map_or(f64::NAN, |m| m.frequency_hz);
+                    (*x, f)
+                })
+                .collect();
+            let finite: Vec<f64> = points
                 .iter()
-                .flatten()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                    (lo.min(p.1), hi.max(p.1))
+                .map(|p| p.1)
+                .filter(|f| f.is_finite())
+                .collect();
+            let (lo, hi) = finite
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &f| {
+                    (lo.min(f), hi.max(f))
                 });
-            let label = if range.0 <= range.1 {
-                format!(
-                    "mode {}: {} … {} Hz",
-                    k + 1,
-                    number(range.0),
-                    number(range.1)
-                )
+            let mean = finite.iter().sum::<f64>() / finite.len().max(1) as f64;
+            let caption = if finite.is_empty() {
+                format!("Mode {}", k + 1)
             } else {
-                format!("mode {}", k + 1)
+                format!(
+                    "Mode {}: {} … {} Hz, mean {} Hz, ±{:.2} %",
+                    k + 1,
+                    number(lo),
+                    number(hi),
+                    number(mean),
+                    50.0 * (hi - lo) / mean
+                )
             };
-            Curve::line(label, color(k), segments).with_points(points.len() <= 90)
+            let curve = Curve::line(String::new(), color(k), segments(points.iter().copied()))
+                .with_points(points.len() <= 90);
+            Panel::new(
+                caption,
+                String::from("frequency (Hz)"),
+                Axis::degrees(),
+                vec![curve],
+                Zero::Free,
+            )
+            .x_desc("frozen cam angle φ0 (°)")
         })
         .collect();
-    let mut panel = Panel::new(
-        String::from("Natural frequencies of the system linearized at frozen cam angles"),
-        String::from("natural frequency (Hz)"),
-        Axis::degrees(),
-        curves,
-        Zero::Free,
-    )
-    .x_desc("frozen cam angle φ0 (°)");
-    if log {
-        panel.y = Axis::logarithmic(values());
+    let found = panels.len();
+    let mut panels = panels.into_iter().peekable();
+    let mut rows = Vec::new();
+    while panels.peek().is_some() {
+        rows.push(panels.by_ref().take(COLUMNS).collect());
     }
     let total = data
         .iter()
         .map(|(_, m)| m.oscillatory().count())
         .max()
         .unwrap_or(0);
+    let lowest_mac = tracks
+        .iter()
+        .flat_map(|t| t.mac.iter().copied())
+        .filter(|m| m.is_finite())
+        .fold(1.0_f64, f64::min);
     Figure {
         title: String::from("Natural frequencies over the cam angle"),
         subtitle: format!(
-            "the lowest {found} of {total} oscillatory modes at {} cam angles, ranked by frequency{}",
-            points.len(),
-            if log { "; logarithmic scale" } else { "" }
+            "the lowest {found} of {total} oscillatory modes at {} frozen cam angles, each \
+             followed by its shape; lowest MAC between neighbouring angles {lowest_mac:.3}",
+            data.len()
         ),
-        row_height: 700,
-        rows: vec![vec![panel]],
+        row_height: ROW_HEIGHT,
+        rows,
     }
     .save(path.as_ref())
 }
