@@ -957,6 +957,13 @@ fn simulate_plot_writes_the_figures() {
             "{name}: {text}"
         );
         svg(&path);
+        // Each with its PNG beside it.
+        let png = path.with_extension("png");
+        assert!(
+            text.contains(&format!("wrote {}", png.display())),
+            "{name}: {text}"
+        );
+        assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
     }
     assert!(!out.join("branch2.svg").exists());
 
@@ -1294,6 +1301,13 @@ fn default_lengths_say_what_their_results_cover() {
         "{}",
         stderr(&defaulted)
     );
+    // The resonance figure says so too, and its PNG is beside it.
+    let figure = std::fs::read_to_string(out.join("resonance.svg")).unwrap();
+    assert!(
+        figure.contains("not a steady state: 2 of 2 ran 5 revolutions from the rigid rotation"),
+        "{figure}"
+    );
+    assert!(stdout(&defaulted).contains(&format!("{}", out.join("resonance.png").display())));
     let explicit = sweep(&["--revs", "5"]);
     assert!(explicit.status.success(), "{}", stderr(&explicit));
     assert_eq!(stderr(&explicit), "");

@@ -13,7 +13,8 @@ use nbm_runtime::plot::{
     resonance_figure, write_png, PlotError,
 };
 use nbm_runtime::simulate::{
-    coordinates_of, rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
+    coordinates_of, rigid_rotation, Duration, Finish, Simulation, SimulationError,
+    SimulationOptions,
 };
 use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow, VariantError};
 use nbm_runtime::{Cam, ContactLaw, DynamicModel, Law, PositionLaw, Segment, System};
@@ -496,7 +497,9 @@ fn the_resonance_figure_marks_separation_speeds_and_failed_variants() {
         "min contact force F (N)",
         "motor speed (rpm)",
         "F = 0: the follower leaves the cam below",
-        "3 of 3 variants ran",
+        "3 of 3 variants ran;",
+        "not a steady state: 3 of 3 ran 2 revolutions from the rigid rotation, and their peaks \
+         may still be the transient of the start",
         "branch 1",
         "branch 3",
     ] {
@@ -615,6 +618,41 @@ fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
     assert_eq!(any_lines_in(&figure, GREY), 0);
     // The branch's line and its legend's swatch in each chart.
     assert_eq!(lines_in(&figure, BLUE), 2 * 2);
+}
+
+#[test]
+fn the_resonance_figure_says_whether_its_variants_reached_a_steady_state() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
+    let options = SweepOptions {
+        duration: Duration::steady_state(),
+        samples_per_revolution: 90,
+        rtol: 1e-6,
+        threads: Some(2),
+        progress: false,
+        poincare: None,
+    };
+    let mut sweep: Sweep = speed_sweep(&[700.0, 750.0], at_speed, &options).unwrap();
+    let path = out("resonance_steady.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    let figure = svg(&path);
+    assert!(
+        has_text(&figure, "2 of 2 variants ran, each to its steady state"),
+        "{:?}",
+        texts(&figure)
+    );
+    assert!(!has_text(&figure, "not a steady state"));
+    // One that ran out of revolutions first.
+    sweep.rows[1].result.as_mut().unwrap().finish = Finish::NotSteady {
+        revolutions: 40,
+        deviation: 0.1,
+        coordinate: 1,
+    };
+    resonance_figure(&sweep, &path).unwrap();
+    assert!(has_text(
+        &svg(&path),
+        "1 of 2 reached no steady state in 40 revolutions"
+    ));
 }
 
 #[test]

@@ -5,7 +5,7 @@ use std::path::Path;
 use super::axis::{self, Axis, Zero};
 use super::panel::{color, number, segments, Curve, Figure, Panel, GREY, RED};
 use super::{PlotError, HELD_ON_CAM};
-use crate::simulate::{BranchSummary, Extreme};
+use crate::simulate::{BranchSummary, Extreme, Finish};
 use crate::sweep::{Sweep, SweepRow, VariantResult};
 
 /// The resonance curve of a sweep: the peak follower perturbation of each branch (in % of its
@@ -16,7 +16,9 @@ use crate::sweep::{Sweep, SweepRow, VariantResult};
 /// curves and marked by red crosses along the bottom of the first chart. Variants held on their
 /// cams past a loss of contact ([`VariantResult::held_on_cam`]: bilateral contact laws) are
 /// drawn grey and dashed, with a legend saying they are not the mechanism's motion; with a law
-/// that lets the follower lift off they are real results, drawn as the others.
+/// that lets the follower lift off they are real results, drawn as the others. The subtitle says
+/// whether the variants ran to their steady state, or for a set number of revolutions from the
+/// rigid rotation (the peaks may then still be the transient of the start), or reached none.
 pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(), PlotError> {
     let speed = sweep.parameter == "rpm";
     let mut ok: Vec<(f64, &VariantResult)> = sweep
@@ -89,6 +91,7 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
         ));
     }
     let mut subtitle = format!("{} of {} variants ran", ok.len(), sweep.rows.len());
+    subtitle += &duration_note(&ok);
     if !failed.is_empty() {
         subtitle += &format!(", {} failed (red crosses)", failed.len());
     }
@@ -116,6 +119,56 @@ pub fn resonance_figure<E>(sweep: &Sweep<E>, path: impl AsRef<Path>) -> Result<(
         rows: vec![vec![top], vec![bottom]],
     }
     .save(path.as_ref())
+}
+
+/// Whether the variants' peaks are those of a steady state, for the subtitle: runs of a set
+/// number of revolutions from the rigid rotation, or that reached no steady state, may still
+/// show the transient of the start, whose peaks can differ from the steady ones by tens of per
+/// cent.
+fn duration_note(ok: &[(f64, &VariantResult)]) -> String {
+    let of = ok.len();
+    let mut completed = Vec::new();
+    let mut unsettled = Vec::new();
+    for (_, result) in ok {
+        match result.finish {
+            Finish::Completed { revolutions } => completed.push(revolutions),
+            Finish::NotSteady { revolutions, .. } => unsettled.push(revolutions as f64),
+            Finish::Steady { .. } | Finish::Stopped { .. } => {}
+        }
+    }
+    let span = |revolutions: &[f64]| {
+        let lo = revolutions.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = revolutions
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        if hi - lo < 1e-9 {
+            format!("{lo}")
+        } else {
+            format!("{lo}–{hi}")
+        }
+    };
+    let mut notes = Vec::new();
+    if !completed.is_empty() {
+        notes.push(format!(
+            "not a steady state: {} of {of} ran {} revolutions from the rigid rotation, and their \
+             peaks may still be the transient of the start",
+            completed.len(),
+            span(&completed)
+        ));
+    }
+    if !unsettled.is_empty() {
+        notes.push(format!(
+            "{} of {of} reached no steady state in {} revolutions",
+            unsettled.len(),
+            span(&unsettled)
+        ));
+    }
+    if notes.is_empty() {
+        String::from(", each to its steady state")
+    } else {
+        format!("; {}", notes.join("; "))
+    }
 }
 
 /// Where a row of a sweep goes along the x axis: its speed (rpm), or for a parameter sweep its
