@@ -124,11 +124,16 @@ fn font_sizes(svg: &str) -> Vec<f64> {
 
 /// The PNG file's width, height and its share of dark pixels.
 fn png_picture(path: &PathBuf) -> (u32, u32, f64) {
-    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    // The palette's colours, not their indices.
+    decoder.set_transformations(png::Transformations::EXPAND);
     let mut reader = decoder.read_info().unwrap();
+    assert_eq!(
+        reader.output_color_type(),
+        (png::ColorType::Rgb, png::BitDepth::Eight)
+    );
     let mut pixels = vec![0; reader.output_buffer_size()];
     let frame = reader.next_frame(&mut pixels).unwrap();
-    assert_eq!(frame.color_type, png::ColorType::Rgb);
     let pixels = &pixels[..frame.buffer_size()];
     let dark = pixels
         .chunks_exact(3)
@@ -415,9 +420,11 @@ fn the_frequencies_figure_follows_each_mode_in_a_panel_of_its_own() {
             texts(&svg)
         );
     }
-    // One line a panel, in the mode's colour.
+    // Each panel in its mode's colour; three alike branches have near-degenerate modes, whose
+    // lines break where their shapes mix (a MAC under 0.8).
+    assert!(has_text(&svg, "(lines break below 0.8)"));
     for color in [BLUE, ORANGE, GREEN] {
-        assert_eq!(lines_in(&svg, color), 1, "{color}");
+        assert!(lines_in(&svg, color) >= 1, "{color}");
     }
     // More modes than there are: every one there is.
     frequencies_figure(&data, 1000, out("frequencies_all.svg")).unwrap();

@@ -2,12 +2,15 @@
 
 use std::path::Path;
 
-use super::axis::{Axis, Zero};
-use super::panel::{color, number, segments, Curve, Figure, Panel};
+use super::axis::{plottable, Axis, Zero};
+use super::panel::{color, number, Curve, Figure, Panel};
 use super::PlotError;
 use crate::analysis::{track_modes, Modes};
 use crate::simulate::degrees_in_revolution;
 
+/// Below this MAC with its shape at the angle before, a mode may have been taken for another
+/// (near-degenerate modes mix their shapes): its line breaks there rather than join the two.
+const SURE_MAC: f64 = 0.8;
 /// Panels a row, and the height of a row (px).
 const COLUMNS: usize = 2;
 const ROW_HEIGHT: u32 = 330;
@@ -17,8 +20,10 @@ const ROW_HEIGHT: u32 = 330;
 /// followed over the angles by its shape ([`track_modes`]: the best MAC between neighbouring
 /// angles), not ranked by frequency, so that it keeps its colour where its frequency crosses
 /// another's; each has a panel of its own whose range is its own variation, with its mean and
-/// its spread (half the range, in % of the mean) in the caption. The subtitle gives the lowest
-/// MAC between neighbouring angles, which says how sure the tracking is.
+/// its spread (half the range, in % of the mean) in the caption. Its line breaks where the MAC
+/// with the shape at the angle before is below 0.8, where it may have been taken for another
+/// mode; the subtitle gives the lowest MAC between neighbouring angles, which says how sure the
+/// tracking is.
 pub fn frequencies_figure(
     data: &[(f64, Modes)],
     count: usize,
@@ -81,8 +86,8 @@ pub fn frequencies_figure(
                     50.0 * (hi - lo) / mean
                 )
             };
-            let curve = Curve::line(String::new(), color(k), segments(points.iter().copied()))
-                .with_points(points.len() <= 90);
+            let runs = sure_runs(&points, &track.mac);
+            let curve = Curve::line(String::new(), color(k), runs).with_points(points.len() <= 90);
             Panel::new(
                 caption,
                 String::from("frequency (Hz)"),
@@ -113,11 +118,33 @@ pub fn frequencies_figure(
         title: String::from("Natural frequencies over the cam angle"),
         subtitle: format!(
             "the lowest {found} of {total} oscillatory modes at {} frozen cam angles, each \
-             followed by its shape; lowest MAC between neighbouring angles {lowest_mac:.3}",
+             followed by its shape; lowest MAC between neighbouring angles {lowest_mac:.3} \
+             (lines break below {SURE_MAC})",
             data.len()
         ),
         row_height: ROW_HEIGHT,
         rows,
     }
     .save(path.as_ref())
+}
+
+/// A mode's points as the runs drawn joined: each breaks at a missing frequency, and where the
+/// shape's MAC with the one before falls below [`SURE_MAC`].
+fn sure_runs(points: &[(f64, f64)], mac: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = Vec::new();
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    for (&(x, f), &mac) in points.iter().zip(mac) {
+        let shown = plottable(x) && plottable(f);
+        // NaN (no shape before) breaks the line too.
+        if (!shown || !(mac >= SURE_MAC)) && !run.is_empty() {
+            runs.push(core::mem::take(&mut run));
+        }
+        if shown {
+            run.push((x, f));
+        }
+    }
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    runs
 }

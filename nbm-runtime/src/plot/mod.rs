@@ -1,5 +1,7 @@
-//! Figures as SVG: the paper's Figs 5.2–5.6 from a simulation, natural frequencies over the cam
-//! angle, the resonance curve of a sweep and its bifurcation diagram.
+//! Figures as SVG, and as PNG rendered from it: the paper's Figs 5.2–5.6 from a simulation, a
+//! cam's position function and its derivatives (Fig. 5.1), natural frequencies over the cam
+//! angle, the resonance curve of a sweep and its bifurcation diagram (docs/model.md,
+//! "Figures").
 //!
 //! ```no_run
 //! # use nbm_runtime::{DynamicModel, System};
@@ -14,17 +16,24 @@
 //! simulation.run()?;
 //! nbm_runtime::plot::branch_figure(&simulation, 1, "branch1.svg")?;
 //! nbm_runtime::plot::branches_figure(&simulation, &[1, 2, 3], "branches.svg")?;
+//! nbm_runtime::plot::write_png(&std::fs::read_to_string("branch1.svg")?, "branch1.png")?;
+//! nbm_runtime::plot::cam_law_figure(&model.cams()[0], 1, "cam1.svg")?;
 //! # Ok(())
 //! # }
 //! ```
 //!
-//! Every figure is one SVG file: a title, a line saying what the data is, and panels with a
-//! caption, axes named with their units, a grid and a legend placed where it hides least. The
-//! cam angle axis runs over one revolution, 0–360°, from the simulation's
+//! Every figure is one SVG file, 1500 px wide: a title, a line saying what the data is, and
+//! panels with a caption, axes named with their units, a grid and a legend placed where it hides
+//! least. No text is under 14 px, so that printed 160 mm wide every text is at least 1.5 mm
+//! high. The cam angle axis runs over one revolution, 0–360°, from the simulation's
 //! [`window`](crate::simulate::Simulation::window) (the last revolution of a steady state; the
-//! revolutions of any other run lie over each other). Text is SVG `<text>` in a generic
-//! `sans-serif` family, which every SVG viewer renders with its own fonts: no font files are
-//! needed or read. Non-finite values leave gaps; nothing to plot at all is an error.
+//! revolutions of any other run lie over each other). Non-finite values leave gaps; nothing to
+//! plot at all is an error.
+//!
+//! Text is SVG `<text>` in the generic `sans-serif` family, which an SVG viewer renders with its
+//! own fonts. [`write_png`] renders a figure (resvg) with the DejaVu Sans font bundled in the
+//! crate (`fonts/`, with its licence), mapped to every generic family: the PNG is the same on
+//! every machine and reads no installed font.
 
 mod axis;
 mod bifurcation;
