@@ -2,7 +2,7 @@
 //! functions", and the figures it writes.
 
 use std::f64::consts::PI;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn nbm(args: &[&str]) -> Output {
@@ -37,7 +37,7 @@ params:
     main: { mass: 0.35, stiffness: 4.0e6, zeta: 0.05, closing: { stiffness: 2.5e4, zeta: 0.02, force: 280.0 } }
 ";
 
-fn model(dir: &PathBuf) -> String {
+fn model(dir: &Path) -> String {
     let path = dir.join("one_cam.yaml");
     std::fs::write(&path, ONE_CAM).unwrap();
     path.to_str().unwrap().to_string()

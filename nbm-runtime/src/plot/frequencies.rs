@@ -136,7 +136,8 @@ fn sure_runs(points: &[(f64, f64)], mac: &[f64]) -> Vec<Vec<(f64, f64)>> {
     for (&(x, f), &mac) in points.iter().zip(mac) {
         let shown = plottable(x) && plottable(f);
         // NaN (no shape before) breaks the line too.
-        if (!shown || !(mac >= SURE_MAC)) && !run.is_empty() {
+        let sure = mac >= SURE_MAC;
+        if (!shown || !sure) && !run.is_empty() {
             runs.push(core::mem::take(&mut run));
         }
         if shown {
