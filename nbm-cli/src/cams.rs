@@ -2,10 +2,11 @@
 //! `--plot` its figure (the paper's Fig. 5.1).
 
 use std::f64::consts::TAU;
+use std::path::Path;
 
 use nbm_core::yaml::{self, ParamsState};
 use nbm_runtime::plot::cam_law_figure;
-use nbm_runtime::{Cam, DynamicModel, PositionLaw, Segment};
+use nbm_runtime::{Cam, PositionLaw, Segment};
 
 use crate::files::Folder;
 use crate::output::say;
@@ -39,15 +40,16 @@ pub struct Args {
     out: Option<String>,
 }
 
-/// The largest |value| of a derivative over the revolution and the cam angle (rad) of it.
+/// The largest |value| of a derivative over the revolution, and where: the cam angle (rad, the
+/// phase included), as the cam is turned.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Peak {
-    pub value: f64,
-    pub angle: f64,
+struct Peak {
+    value: f64,
+    angle: f64,
 }
 
 /// The peaks of |Π′|, |Π″| and |Π‴| of `cam` over [`ANGLES`] cam angles of a revolution.
-pub fn peaks(cam: &Cam) -> [Peak; 3] {
+fn peaks(cam: &Cam) -> [Peak; 3] {
     let mut peaks = [Peak {
         value: 0.0,
         angle: 0.0,
@@ -70,24 +72,26 @@ pub fn peaks(cam: &Cam) -> [Peak; 3] {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let path = &args.model;
-    let text = model::read(path)?;
-    let model = DynamicModel::from_yaml(&text).map_err(|e| model::load_error(path, e))?;
-    // The model has validated the descriptor: its laws are there to be described.
-    let laws: Vec<(PositionLaw, f64)> = match yaml::load(&text).map(|loaded| loaded.params) {
-        Ok(ParamsState::Complete(values)) => values
-            .cams
-            .into_iter()
-            .map(|c| (c.position, c.phase))
-            .collect(),
-        _ => Vec::new(),
-    };
+    let model = model::load(path, None)?;
+    // The model has validated the descriptor (and read its lift tables): its laws are there to
+    // be described.
+    let folder = Path::new(path).parent();
+    let laws: Vec<(PositionLaw, f64)> =
+        match yaml::load_in(&model::read(path)?, folder).map(|loaded| loaded.params) {
+            Ok(ParamsState::Complete(values)) => values
+                .cams
+                .into_iter()
+                .map(|c| (c.position, c.phase))
+                .collect(),
+            _ => Vec::new(),
+        };
     let cams = model.cams();
     if cams.is_empty() {
         return Err(Failure::Usage(format!(
             "{path}: the model has no cam (no branch has a main mass)"
         )));
     }
-    let folder = match (&args.out, args.plot) {
+    let out = match (&args.out, args.plot) {
         (Some(out), true) => Some(Folder::lock(out)?),
         _ => None,
     };
@@ -116,9 +120,18 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 peak.angle.to_degrees()
             );
         }
+        if let Some(fit) = cam.fit_report() {
+            say!(
+                "  fit to the points: residual {:.3e} mm rms, largest {:.3e} mm at {:.2}° of the \
+                 table",
+                1e3 * fit.rms_residual,
+                1e3 * fit.max_residual.value,
+                fit.max_residual.angle.to_degrees()
+            );
+        }
         say!("  {}", jumps(cam, law));
-        if let Some(folder) = &folder {
-            let svg = folder.join(format!("cam{branch}.svg"));
+        if let Some(out) = &out {
+            let svg = out.join(format!("cam{branch}.svg"));
             written.extend(figures::publish_figure(&svg, |part| {
                 cam_law_figure(cam, branch, part)
             })?);
@@ -151,6 +164,18 @@ fn describe(law: &PositionLaw) -> String {
             "table of {} lifts joined by a periodic cubic spline",
             samples.len()
         ),
+        PositionLaw::Points(points) => match points.smoothing {
+            Some(smoothing) => format!(
+                "{} measured lift points, fitted by least squares with a periodic quintic spline \
+                 on {} knots",
+                points.lifts.len(),
+                smoothing.knots
+            ),
+            None => format!(
+                "{} measured lift points, through which a periodic quintic spline passes",
+                points.lifts.len()
+            ),
+        },
         PositionLaw::Fourier { a, b, .. } => {
             format!("Fourier series of {} harmonics", a.len().max(b.len()))
         }

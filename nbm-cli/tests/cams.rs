@@ -44,7 +44,7 @@ fn model(dir: &Path) -> String {
 }
 
 /// The number and the angle (°) of the printed line `peak |name| = V unit at A°`.
-fn peak(text: &str, name: &str) -> (f64, f64) {
+fn peak_of(text: &str, name: &str) -> (f64, f64) {
     let prefix = format!("peak |{name}| = ");
     let line = text
         .lines()
@@ -74,12 +74,12 @@ fn the_peaks_of_a_known_law_match_its_closed_form() {
     let close = |(got, _): (f64, f64), want: f64| {
         assert!((got - want).abs() < 1e-5 * want, "{got} against {want}")
     };
-    close(peak(&text, "Π′"), 2.0 * h / rise);
-    close(peak(&text, "Π″"), 2.0 * PI * h / (rise * rise));
-    close(peak(&text, "Π‴"), 4.0 * PI * PI * h / rise.powi(3));
+    close(peak_of(&text, "Π′"), 2.0 * h / rise);
+    close(peak_of(&text, "Π″"), 2.0 * PI * h / (rise * rise));
+    close(peak_of(&text, "Π‴"), 4.0 * PI * PI * h / rise.powi(3));
     // Where: the phase (30°) plus 45° and 22.5° into the rise.
-    assert_eq!(peak(&text, "Π′").1, 75.0);
-    assert_eq!(peak(&text, "Π″").1, 52.5);
+    assert_eq!(peak_of(&text, "Π′").1, 75.0);
+    assert_eq!(peak_of(&text, "Π″").1, 52.5);
     assert!(
         text.contains(
             "acceleration jumps at segment 3 (return harmonic 120°): infinite jerk there"
@@ -149,4 +149,38 @@ fn bad_arguments_are_one_line_errors() {
         error.ends_with("no_cam.yaml: the model has no cam (no branch has a main mass)\n"),
         "{error}"
     );
+}
+
+#[test]
+fn a_measured_lift_gives_its_fit_and_the_peaks_of_its_report() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/models/measured_lift.yaml"
+    );
+    let output = nbm(&["cams", path]);
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(output.status.success(), "{text}");
+    assert!(text.contains("180 measured lift points, fitted by least squares with a periodic quintic spline on 24 knots"), "{text}");
+    assert!(text.contains("fit to the points: residual "), "{text}");
+    // The same peaks as the fit's own report, found its own way.
+    let folder = std::path::Path::new(path).parent();
+    let model = nbm_runtime::DynamicModel::from_yaml_in(
+        &std::fs::read_to_string(path).unwrap(),
+        folder,
+        None,
+    )
+    .unwrap();
+    let report = model.cams()[0].fit_report().unwrap();
+    for (name, peak) in [
+        ("Π′", report.velocity),
+        ("Π″", report.acceleration),
+        ("Π‴", report.jerk),
+    ] {
+        let (value, _) = peak_of(&text, name);
+        let want = 1e3 * peak.value;
+        assert!(
+            (value - want).abs() < 1e-4 * want,
+            "{name}: {value} against {want}"
+        );
+    }
 }

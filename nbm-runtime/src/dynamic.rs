@@ -6,6 +6,7 @@
 //! sums, in the same order), so the two agree to rounding.
 
 use std::format;
+use std::path::Path;
 use std::string::{String, ToString};
 use std::vec;
 use std::vec::Vec;
@@ -252,6 +253,23 @@ impl DynamicModel {
     /// A model from a whole descriptor whose `params` give every value. Errors are those of the
     /// macro, as values: line and column in the YAML and the rule broken, or the element whose
     /// parameter cannot be used.
+    ///
+    /// ```
+    /// use nbm_runtime::{DynamicModel, System};
+    ///
+    /// let text = std::fs::read_to_string(concat!(
+    ///     env!("CARGO_MANIFEST_DIR"),
+    ///     "/../examples/models/camshaft16.yaml"
+    /// ))?;
+    /// let model = DynamicModel::from_yaml(&text)?;
+    /// assert_eq!(model.dof(), 65);
+    ///
+    /// // A misspelt key is an error at its line and column, listing the keys allowed there.
+    /// let typo = text.replace("closing: { stiffness", "closing: { stifness");
+    /// let error = DynamicModel::from_yaml(&typo).unwrap_err().to_string();
+    /// assert!(error.contains("unknown field `stifness`"), "{error}");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn from_yaml(source: &str) -> Result<DynamicModel, LoadError> {
         Self::from_yaml_with_law(source, None)
     }
@@ -262,7 +280,18 @@ impl DynamicModel {
         source: &str,
         law: Option<ContactLaw>,
     ) -> Result<DynamicModel, LoadError> {
-        let loaded = yaml::load(source).map_err(LoadError::Source)?;
+        Self::from_yaml_in(source, None, law)
+    }
+
+    /// [`DynamicModel::from_yaml_with_law`] for a descriptor whose file is in `folder`, from
+    /// which its lift table files (`table: { file }`) are read; None for a descriptor given as
+    /// text, where naming a lift table file is an error.
+    pub fn from_yaml_in(
+        source: &str,
+        folder: Option<&Path>,
+        law: Option<ContactLaw>,
+    ) -> Result<DynamicModel, LoadError> {
+        let loaded = yaml::load_in(source, folder).map_err(LoadError::Source)?;
         let contacts = law.map_or(loaded.contacts.clone(), |law| loaded.contacts.with_law(law));
         match loaded.params {
             ParamsState::Complete(mut values) => {
