@@ -101,7 +101,6 @@ pub fn run(args: Args) -> Result<(), Failure> {
         cams.len(),
         if cams.len() == 1 { "" } else { "s" }
     );
-    let mut written = Vec::new();
     for (k, (cam, &branch)) in cams.iter().zip(model.cam_branches()).enumerate() {
         let law = laws.get(k).map(|(law, _)| law);
         let described = match laws.get(k) {
@@ -132,13 +131,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
         say!("  {}", jumps(cam, law));
         if let Some(out) = &out {
             let svg = out.join(format!("cam{branch}.svg"));
-            written.extend(figures::publish_figure(&svg, |part| {
-                cam_law_figure(cam, branch, part)
-            })?);
+            for path in figures::publish_figure(&svg, |part| cam_law_figure(cam, branch, part))? {
+                say!("wrote {}", path.display());
+            }
         }
-    }
-    for path in written {
-        say!("wrote {}", path.display());
     }
     Ok(())
 }

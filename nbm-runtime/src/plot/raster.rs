@@ -61,11 +61,12 @@ pub fn write_png(svg: &str, path: impl AsRef<Path>) -> Result<(), PlotError> {
     pixmap.fill(resvg::tiny_skia::Color::WHITE);
     resvg::render(&tree, Transform::default(), &mut pixmap.as_mut());
     let path = path.as_ref();
-    let cannot_write = |e: &dyn std::fmt::Display| {
-        PlotError::Drawing(format!("cannot write {}: {e}", path.display()))
-    };
-    let file = std::fs::File::create(path).map_err(|e| cannot_write(&e))?;
-    encode(&pixmap, std::io::BufWriter::new(file)).map_err(|e| cannot_write(&e))
+    // Encoded in memory and written at once, so that a failed write (a full disk) is an error
+    // rather than lost in a buffer dropped.
+    let mut png = Vec::new();
+    encode(&pixmap, &mut png).map_err(|e| PlotError::Drawing(e.to_string()))?;
+    std::fs::write(path, png)
+        .map_err(|e| PlotError::Drawing(format!("cannot write {}: {e}", path.display())))
 }
 
 /// The picture as an opaque PNG of at most 256 colours, compressed hard: a figure is mostly white
