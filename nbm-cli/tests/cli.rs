@@ -931,6 +931,12 @@ fn svg(path: &Path) -> String {
         "{}",
         path.display()
     );
+    // Every text reads at print size: at least 14 px on the 1500 px page.
+    let document = roxmltree::Document::parse(&text).unwrap();
+    for node in document.descendants().filter(|n| n.has_tag_name("text")) {
+        let size: f64 = node.attribute("font-size").unwrap().parse().unwrap();
+        assert!(size >= 14.0, "{}: a text of {size} px", path.display());
+    }
     text
 }
 
