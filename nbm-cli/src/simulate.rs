@@ -80,9 +80,9 @@ pub struct Args {
     /// --steady, else all]
     #[arg(long, value_name = "WHICH", value_parser = keep)]
     keep: Option<Keep>,
-    /// Also writes the figures: DIR/branch<j>.svg for every branch, DIR/branches.svg (the three
-    /// branches with the largest peaks) and DIR/frequencies.svg (the frequencies against the cam
-    /// angle)
+    /// Also writes the figures, each as SVG with a PNG beside it: DIR/branch<j>.svg for every
+    /// branch, DIR/branches.svg (the three branches with the largest peaks) and
+    /// DIR/frequencies.svg (each mode's frequency against the cam angle, followed by its shape)
     #[arg(long)]
     plot: bool,
     #[arg(long, value_name = "LAW", value_parser = values::contact_law, help = model::CONTACT_DOC)]

@@ -35,11 +35,11 @@ nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
 ///
 /// Each run starts from the rigid rotation and lasts K revolutions or until a steady state. The
 /// sweep writes DIR/sweep.csv (one row per variant), DIR/summary.json (every variant's results,
-/// the options, the model's hash and the version) and DIR/resonance.svg (peaks and smallest
-/// contact forces against the speed or the parameter); over speeds it prints the speed at which
+/// the options, the model's hash and the version) and DIR/resonance.svg with a PNG beside it
+/// (peaks and smallest contact forces against the speed or the parameter); over speeds it prints the speed at which
 /// each follower leaves its cam. Where the contact is bilateral, results past a loss of contact
 /// hold the follower on its cam, which a real one would leave: the figure draws them grey and
-/// dashed. With --poincare, DIR/poincare.csv and DIR/bifurcation.svg as well. Each variant's
+/// dashed. With --poincare, DIR/poincare.csv and DIR/bifurcation.svg (and .png) as well. Each variant's
 /// row is written as it finishes (DIR/sweep.csv.part until the sweep ends); SIGINT or SIGTERM
 /// stops the sweep once the variants under way are done, with sweep.csv of those (exit status
 /// 130).
@@ -89,8 +89,8 @@ pub struct Args {
     /// "Design database")
     #[arg(long, value_name = "FILE.sqlite")]
     db: Option<String>,
-    /// The folder for sweep.csv, summary.json, resonance.svg and with --poincare poincare.csv
-    /// and bifurcation.svg, made if missing
+    /// The folder for sweep.csv, summary.json, resonance.svg/.png and with --poincare
+    /// poincare.csv and bifurcation.svg/.png, made if missing
     #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
 }
@@ -245,7 +245,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         // Nothing to draw: the failures are what to report.
         return all_rows_ran(&sweep, &csv);
     }
-    figures::resonance(&sweep, &svg)?;
+    let resonance = figures::resonance(&sweep, &svg)?;
     if params.is_empty() {
         let top = rpms[rpms.len() - 1];
         for (branch, speed) in sweep.separation_speeds() {
@@ -257,7 +257,8 @@ pub fn run(args: Args) -> Result<(), Failure> {
             }
         }
     }
-    let mut written = vec![csv.clone(), json, svg];
+    let mut written = vec![csv.clone(), json];
+    written.extend(resonance);
     if let Some(db) = db {
         written.push(PathBuf::from(db));
     }
@@ -401,8 +402,9 @@ fn write_section_and_notes<E>(
             sweep.write_poincare_csv(&section.coordinate, out)
         })?;
         let svg = folder.join("bifurcation.svg");
-        figures::bifurcation(sweep, &section.coordinate, &svg)?;
-        written.extend([csv, svg]);
+        let figure = figures::bifurcation(sweep, &section.coordinate, &svg)?;
+        written.push(csv);
+        written.extend(figure);
     }
     if let Some(note) = contact_note(sweep) {
         say!("{note}");

@@ -5,18 +5,19 @@
 use std::f64::consts::TAU;
 use std::path::PathBuf;
 
-use nbm_runtime::analysis::modes_over_revolution;
+use nbm_runtime::analysis::{modes_over_revolution, track_modes};
 use nbm_runtime::integrate::{Dopri5, Dopri5Options};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::plot::{
-    bifurcation_figure, branch_figure, branches_figure, frequencies_figure, resonance_figure,
-    PlotError,
+    bifurcation_figure, branch_figure, branches_figure, cam_law_figure, frequencies_figure,
+    resonance_figure, write_png, PlotError,
 };
 use nbm_runtime::simulate::{
-    coordinates_of, rigid_rotation, Duration, Simulation, SimulationError, SimulationOptions,
+    coordinates_of, rigid_rotation, Duration, Finish, Simulation, SimulationError,
+    SimulationOptions,
 };
 use nbm_runtime::sweep::{speed_sweep, Sweep, SweepOptions, SweepRow, VariantError};
-use nbm_runtime::{ContactLaw, DynamicModel, System};
+use nbm_runtime::{Cam, ContactLaw, DynamicModel, Law, PositionLaw, Segment, System};
 
 /// Three typical branches on a shaft on three bearings, firing 120° apart.
 const THREE_BRANCHES: &str = "
@@ -82,7 +83,7 @@ fn out(name: &str) -> PathBuf {
     dir.join(name)
 }
 
-/// The file, checked to be a whole SVG document.
+/// The file, checked to be a whole SVG document whose every text reads at print size.
 fn svg(path: &PathBuf) -> String {
     let text = std::fs::read_to_string(path).unwrap();
     assert!(text.trim_start().starts_with("<svg"), "{}", &text[..100]);
@@ -91,7 +92,58 @@ fn svg(path: &PathBuf) -> String {
         text.matches("<text").count(),
         text.matches("</text>").count()
     );
+    let sizes = font_sizes(&text);
+    assert_eq!(
+        sizes.len(),
+        text.matches("<text").count(),
+        "a text without a size"
+    );
+    for size in sizes {
+        assert!(size >= 14.0, "{}: a text of {size} px", path.display());
+    }
     text
+}
+
+/// Every font size the SVG gives, as `font-size` attributes or in `style`s (px).
+fn font_sizes(svg: &str) -> Vec<f64> {
+    let document = roxmltree::Document::parse(svg).unwrap();
+    document
+        .descendants()
+        .filter_map(|node| {
+            let attribute = node.attribute("font-size").map(String::from);
+            let style = node.attribute("style").and_then(|style| {
+                style
+                    .split(';')
+                    .find_map(|d| d.trim().strip_prefix("font-size:").map(String::from))
+            });
+            attribute.or(style)
+        })
+        .map(|size| size.trim().trim_end_matches("px").parse::<f64>().unwrap())
+        .collect()
+}
+
+/// The PNG file's width, height and its share of dark pixels.
+fn png_picture(path: &PathBuf) -> (u32, u32, f64) {
+    let mut decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    // The palette's colours, not their indices.
+    decoder.set_transformations(png::Transformations::EXPAND);
+    let mut reader = decoder.read_info().unwrap();
+    assert_eq!(
+        reader.output_color_type(),
+        (png::ColorType::Rgb, png::BitDepth::Eight)
+    );
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut pixels).unwrap();
+    let pixels = &pixels[..frame.buffer_size()];
+    let dark = pixels
+        .chunks_exact(3)
+        .filter(|p| u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2]) < 3 * 100)
+        .count();
+    (
+        frame.width,
+        frame.height,
+        dark as f64 / (pixels.len() / 3) as f64,
+    )
 }
 
 /// The texts of the figure, as a viewer shows them (entities decoded).
@@ -145,6 +197,13 @@ fn the_branch_figure_shows_every_inertial_point_and_the_contact_force() {
         "S3 additional mass: perturbed speed",
         "S4 shaft bending under the cam: dynamic perturbation",
         "Contact force F2 between cam and follower",
+        "S2 main mass: absolute lift (cam of branch 2)",
+        "S2 main mass: absolute acceleration (cam of branch 2)",
+        "y2: P + y",
+        "y2: P̈ + ÿ",
+        "P = Π(φ): ideal lift",
+        "lift (mm)",
+        "acceleration (m/s²)",
         "Motor speed",
         // Axis names with units, both scales of the followers.
         "twist φs − φ0 (mrad)",
@@ -178,10 +237,10 @@ fn the_branch_figure_shows_every_inertial_point_and_the_contact_force() {
             texts(&svg)
         );
     }
-    // Eight panels of one series each (4 subsystems × perturbation and speed) plus the contact
-    // force: nine series in the first colour, each a line and its legend swatch; the motor speed
-    // in grey.
-    assert_eq!(lines_in(&svg, BLUE), 2 * 9, "{}", svg.len());
+    // Eight panels of one series each (4 subsystems × perturbation and speed), the absolute lift
+    // and acceleration, and the contact force: eleven series in the first colour, each a line
+    // and its legend swatch; the motor speed in grey.
+    assert_eq!(lines_in(&svg, BLUE), 2 * 11, "{}", svg.len());
     assert_eq!(lines_in(&svg, "#3C3C3C"), 2);
 }
 
@@ -197,6 +256,32 @@ fn valve_bounce_figure(law: Option<ContactLaw>, name: &str) -> String {
     let path = out(name);
     branch_figure(&simulation, 1, &path).unwrap();
     svg(&path)
+}
+
+#[test]
+fn a_figure_renders_as_a_png_of_its_size_that_shows_it() {
+    let model = model();
+    let start = rigid_rotation(&model, RPM_600);
+    let mut simulation = Simulation::new(&model, dopri(&model), start, options(1.0, 72)).unwrap();
+    simulation.run().unwrap();
+    let path = out("branch1_png.svg");
+    branch_figure(&simulation, 1, &path).unwrap();
+    let svg = svg(&path);
+    let root = roxmltree::Document::parse(&svg).unwrap();
+    let size = |name: &str| -> u32 {
+        root.root_element()
+            .attribute(name)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let png = out("branch1.png");
+    write_png(&svg, &png).unwrap();
+    let (width, height, dark) = png_picture(&png);
+    assert_eq!((width, height), (size("width"), size("height")));
+    assert_eq!(width, 1500);
+    // Text, axes and curves on white: a few per cent of the pixels, neither none nor most.
+    assert!(dark > 0.002 && dark < 0.3, "{dark}");
 }
 
 #[test]
@@ -217,11 +302,12 @@ fn the_branch_figure_of_a_unilateral_contact_shows_its_gaps() {
             texts(&svg)
         );
     }
-    // In the first colour the twist, y1.1 (perturbation and speed), the contact force and the
-    // cam gap, each a line and its legend swatch; in the second y1.2 likewise, and the seat gap
-    // in two parts, the valve's lift between them cut off the chart, and its swatch.
-    assert_eq!(lines_in(&svg, BLUE), 2 * 6);
-    assert_eq!(lines_in(&svg, ORANGE), 2 * 2 + 2 + 1);
+    // In the first colour the twist, y1.1 (perturbation, speed, absolute lift and
+    // acceleration), the contact force and the cam gap, each a line and its legend swatch; in
+    // the second y1.2 likewise, and the seat gap in two parts, the valve's lift between them cut
+    // off the chart, and its swatch.
+    assert_eq!(lines_in(&svg, BLUE), 2 * 8);
+    assert_eq!(lines_in(&svg, ORANGE), 2 * 4 + 2 + 1);
 
     // Held on its cam, the follower has no gap; the seat still has one.
     let held = valve_bounce_figure(Some(ContactLaw::Bilateral), "branch_held.svg");
@@ -293,7 +379,26 @@ fn the_branches_figure_gives_each_branch_its_colour() {
 }
 
 #[test]
-fn the_frequencies_figure_draws_one_line_per_mode_rank() {
+fn the_frequencies_figure_follows_each_mode_in_a_panel_of_its_own() {
+    // One branch: two modes whose frequencies vary with the cam angle, none alike (three alike
+    // branches would have near-degenerate modes, whose shapes mix from one angle to the next).
+    let weak = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let data = modes_over_revolution(&weak, RPM_600, 24).unwrap();
+    // Followed by shape, each mode changes little from one angle to the next.
+    let tracks = track_modes(data.iter().map(|(_, m)| m), 2);
+    assert_eq!(tracks.len(), 2);
+    for track in &tracks {
+        assert!(track.modes.iter().all(Option::is_some));
+        let lowest = track.mac.iter().copied().fold(1.0, f64::min);
+        assert!(lowest > 0.99, "{:?}", track.mac);
+    }
+    let path = out("frequencies_weak.svg");
+    frequencies_figure(&data, 2, &path).unwrap();
+    assert!(has_text(
+        &svg(&path),
+        "lowest MAC between neighbouring angles 0.99"
+    ));
+
     let model = model();
     let data = modes_over_revolution(&model, RPM_600, 24).unwrap();
     let path = out("frequencies.svg");
@@ -301,12 +406,13 @@ fn the_frequencies_figure_draws_one_line_per_mode_rank() {
     let svg = svg(&path);
     for wanted in [
         "Natural frequencies over the cam angle",
-        "natural frequency (Hz)",
+        "frequency (Hz)",
         "frozen cam angle φ0 (°)",
         "the lowest 3 of",
-        "at 24 cam angles",
-        "mode 1: ",
-        "mode 3: ",
+        "at 24 frozen cam angles, each followed by its shape",
+        "lowest MAC between neighbouring angles",
+        "Mode 1: ",
+        "Mode 3: ",
     ] {
         assert!(
             has_text(&svg, wanted),
@@ -314,8 +420,11 @@ fn the_frequencies_figure_draws_one_line_per_mode_rank() {
             texts(&svg)
         );
     }
+    // Each panel in its mode's colour; three alike branches have near-degenerate modes, whose
+    // lines break where their shapes mix (a MAC under 0.8).
+    assert!(has_text(&svg, "(lines break below 0.8)"));
     for color in [BLUE, ORANGE, GREEN] {
-        assert_eq!(lines_in(&svg, color), 2, "{color}");
+        assert!(lines_in(&svg, color) >= 1, "{color}");
     }
     // More modes than there are: every one there is.
     frequencies_figure(&data, 1000, out("frequencies_all.svg")).unwrap();
@@ -331,6 +440,39 @@ fn the_frequencies_figure_draws_one_line_per_mode_rank() {
     let path = out("frequencies_single.svg");
     frequencies_figure(&data[..1], 3, &path).unwrap();
     assert!(self::svg(&path).contains("<circle"));
+}
+
+#[test]
+fn modes_that_cross_keep_their_colour_and_their_range() {
+    use nbm_runtime::analysis::{Mode, ModeKind, Modes};
+    use nbm_runtime::nalgebra::{Complex, DVector};
+    let mode = |f: f64, shape: [f64; 2]| Mode {
+        eigenvalue: Complex::new(-0.01 * TAU * f, TAU * f),
+        kind: ModeKind::Oscillatory,
+        frequency_hz: f,
+        damping_ratio: 0.01,
+        shape: DVector::from_iterator(2, shape.map(|x| Complex::new(x, 0.0))),
+    };
+    // One mode rises from 10 to 30 Hz, the other falls from 30 to 10 Hz, ranked by frequency
+    // at each angle; the rising one has no frequency at one angle.
+    let data: Vec<(f64, Modes)> = (0..=20)
+        .map(|k| {
+            let rising = if k == 7 { f64::NAN } else { 10.0 + k as f64 };
+            let mut modes = vec![mode(rising, [1.0, 0.2]), mode(30.0 - k as f64, [0.2, 1.0])];
+            modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+            (TAU * k as f64 / 24.0, Modes { modes })
+        })
+        .collect();
+    let path = out("frequencies_crossing.svg");
+    frequencies_figure(&data, 2, &path).unwrap();
+    let svg = svg(&path);
+    // Each mode over its whole range, not the lower and upper halves of both.
+    for wanted in ["Mode 1: 10.0 … 30.0 Hz", "Mode 2: 10.0 … 30.0 Hz"] {
+        assert!(has_text(&svg, wanted), "{wanted}: {:?}", texts(&svg));
+    }
+    // The missing frequency breaks the first mode's line in two; the second is whole.
+    assert_eq!(lines_in(&svg, BLUE), 2);
+    assert_eq!(lines_in(&svg, ORANGE), 1);
 }
 
 fn quick_sweep(rpms: &[f64]) -> Sweep {
@@ -362,7 +504,9 @@ fn the_resonance_figure_marks_separation_speeds_and_failed_variants() {
         "min contact force F (N)",
         "motor speed (rpm)",
         "F = 0: the follower leaves the cam below",
-        "3 of 3 variants ran",
+        "3 of 3 variants ran;",
+        "not a steady state: 3 of 3 ran 2 revolutions from the rigid rotation, and their peaks \
+         may still be the transient of the start",
         "branch 1",
         "branch 3",
     ] {
@@ -484,6 +628,41 @@ fn the_resonance_figure_draws_results_held_on_the_cam_grey_and_dashed() {
 }
 
 #[test]
+fn the_resonance_figure_says_whether_its_variants_reached_a_steady_state() {
+    let model = DynamicModel::from_yaml(WEAK_SPRING).unwrap();
+    let at_speed = |rpm: f64| Ok(model.with_drive(model.drive().at_speed(rpm * TAU / 60.0)));
+    let options = SweepOptions {
+        duration: Duration::steady_state(),
+        samples_per_revolution: 90,
+        rtol: 1e-6,
+        threads: Some(2),
+        progress: false,
+        poincare: None,
+    };
+    let mut sweep: Sweep = speed_sweep(&[700.0, 750.0], at_speed, &options).unwrap();
+    let path = out("resonance_steady.svg");
+    resonance_figure(&sweep, &path).unwrap();
+    let figure = svg(&path);
+    assert!(
+        has_text(&figure, "2 of 2 variants ran, each to its steady state"),
+        "{:?}",
+        texts(&figure)
+    );
+    assert!(!has_text(&figure, "not a steady state"));
+    // One that ran out of revolutions first.
+    sweep.rows[1].result.as_mut().unwrap().finish = Finish::NotSteady {
+        revolutions: 40,
+        deviation: 0.1,
+        coordinate: 1,
+    };
+    resonance_figure(&sweep, &path).unwrap();
+    assert!(has_text(
+        &svg(&path),
+        "1 of 2 reached no steady state in 40 revolutions"
+    ));
+}
+
+#[test]
 fn with_unilateral_contact_the_results_past_separation_are_real_and_drawn_so() {
     let model =
         DynamicModel::from_yaml_with_law(WEAK_SPRING, Some(ContactLaw::Unilateral)).unwrap();
@@ -597,32 +776,62 @@ fn degenerate_input_gives_an_error_or_a_valid_figure() {
 }
 
 #[test]
-fn frequencies_over_decades_read_on_a_log_axis() {
-    use nbm_runtime::analysis::{Mode, ModeKind, Modes};
-    use nbm_runtime::nalgebra::{Complex, DVector};
-    let mode = |f: f64| Mode {
-        eigenvalue: Complex::new(-0.01 * TAU * f, TAU * f),
-        kind: ModeKind::Oscillatory,
-        frequency_hz: f,
-        damping_ratio: 0.01,
-        shape: DVector::from_element(1, Complex::new(1.0, 0.0)),
-    };
-    let data: Vec<(f64, Modes)> = (0..36)
-        .map(|k| {
-            let angle = TAU * k as f64 / 36.0;
-            let first = if k == 7 { f64::NAN } else { 5.0 + angle.sin() };
-            let modes = vec![mode(first), mode(800.0), mode(4000.0 + 100.0 * angle.cos())];
-            (angle, Modes { modes })
-        })
-        .collect();
-    let path = out("frequencies_log.svg");
-    frequencies_figure(&data, 3, &path).unwrap();
-    let svg = svg(&path);
-    assert!(has_text(&svg, "logarithmic scale"));
-    for decade in ["1", "10", "100", "1000", "10000"] {
-        assert!(texts(&svg).iter().any(|t| t == decade), "no tick {decade}");
+fn the_cam_law_figure_draws_the_lift_and_its_three_derivatives() {
+    let model = model();
+    let path = out("cam2.svg");
+    cam_law_figure(&model.cams()[1], 2, &path).unwrap();
+    let figure = svg(&path);
+    for wanted in [
+        "Position function of the cam of branch 2 and its derivatives",
+        "lift h = 10.0 mm; derivatives per radian of cam angle, sampled every 0.1°",
+        "no jump in acceleration",
+        "Cam of branch 2: ideal lift Π",
+        "Cam of branch 2: jerk Π‴ = d³Π/dφ³",
+        "Π (mm)",
+        "Π′ (mm/rad)",
+        "Π″ (mm/rad²)",
+        "Π‴ (mm/rad³)",
+        "cam angle φ (°)",
+    ] {
+        assert!(
+            has_text(&figure, wanted),
+            "no text {wanted:?} in {:?}",
+            texts(&figure)
+        );
     }
-    // The NaN breaks the first mode's line in two.
-    assert_eq!(lines_in(&svg, BLUE), 2 + 1);
-    assert_eq!(lines_in(&svg, GREEN), 2);
+    // One line per panel in its own colour, and its legend swatch.
+    for color in [BLUE, ORANGE, GREEN, "#D62728"] {
+        assert_eq!(lines_in(&figure, color), 2, "{color}");
+    }
+
+    // A harmonic rise next to dwells: the subtitle names the segment.
+    let harmonic = PositionLaw::Profile(vec![
+        Segment::Rise {
+            law: Law::Harmonic,
+            angle: 90f64.to_radians(),
+            lift: 0.008,
+        },
+        Segment::Dwell {
+            angle: 90f64.to_radians(),
+        },
+        Segment::Return {
+            law: Law::Cycloidal,
+            angle: 90f64.to_radians(),
+        },
+        Segment::Dwell {
+            angle: 90f64.to_radians(),
+        },
+    ]);
+    let path = out("cam_harmonic.svg");
+    cam_law_figure(&Cam::new(&harmonic, 0.0).unwrap(), 1, &path).unwrap();
+    assert!(has_text(
+        &svg(&path),
+        "the acceleration jumps at segment 1 (infinite jerk)"
+    ));
+
+    let nan = Cam::new(&PositionLaw::Linear { ratio: 0.01 }, f64::NAN).unwrap();
+    assert!(matches!(
+        cam_law_figure(&nan, 1, out("cam_nan.svg")),
+        Err(PlotError::NoData(_))
+    ));
 }

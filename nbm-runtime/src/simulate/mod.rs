@@ -52,8 +52,8 @@ use crate::integrate::{IntegrationError, Integrator, State, StepOutcome};
 use crate::model::System;
 
 pub use coordinates::{
-    coordinates_of, normalized_perturbation, perturbation, valves, NamedCoordinate, Valve,
-    ValveLift,
+    cam_station, coordinates_of, ideal_motion, normalized_perturbation, perturbation, valves,
+    NamedCoordinate, Valve, ValveLift,
 };
 #[cfg(feature = "std")]
 pub use csv::SampleTable;
