@@ -161,8 +161,12 @@ fn main() -> Result<(), Box<dyn Error>> {
     plot::branch_figure(&simulation, 1, out.join("branch1.svg"))?;
     plot::branches_figure(&simulation, &[1, 8, 16], out.join("branches.svg"))?;
     plot::frequencies_figure(&over_revolution, 6, out.join("frequencies.svg"))?;
+    for figure in ["branch1", "branches", "frequencies"] {
+        let svg = std::fs::read_to_string(out.join(format!("{figure}.svg")))?;
+        plot::write_png(&svg, out.join(format!("{figure}.png")))?;
+    }
     println!(
-        "\nwrote states.csv, perturbations.csv, branch1.svg, branches.svg, frequencies.svg to {} in {:.2} s",
+        "\nwrote states.csv, perturbations.csv, and branch1, branches and frequencies as SVG and PNG to {} in {:.2} s",
         out.display(),
         clock.elapsed().as_secs_f64()
     );

@@ -286,11 +286,14 @@ fn simulate<I: Integrator<Dyn>>(
     // What was computed is written whether or not the run gets to its end.
     let outcome = run_written(&mut simulation, &mut csv, request.keep, stop_flag()?)?;
 
+    let cams = match model.cams().len() {
+        1 => "1 cam".to_string(),
+        n => format!("{n} cams"),
+    };
     say!(
-        "{}: {} coordinates, {} cams; from the rigid rotation at {} rpm; {}",
+        "{}: {} coordinates, {cams}; from the rigid rotation at {} rpm; {}",
         request.model_path,
         model.dof(),
-        model.cams().len(),
         request.rpm,
         describe(&request.method)
     );
@@ -316,7 +319,7 @@ fn simulate<I: Integrator<Dyn>>(
             "NOT steady after {revolutions} revolutions: {} still differs by {deviation:.2e} of its range",
             model.coordinates()[coordinate]
         ),
-        Ok(Some(Finish::Stopped { t, .. })) => say!("stopped by an event at t = {t} s"),
+        Ok(Some(Finish::Stopped { t, .. })) => say!("stopped by an event at t = {t:.6} s"),
         Ok(None) | Err(_) => {}
     }
     let summary = simulation.summary();
@@ -399,7 +402,7 @@ fn simulate<I: Integrator<Dyn>>(
             _ => written_samples(&written, request.samples_per_revolution),
         };
         return Err(Failure::Interrupted(format!(
-            "stopped by a signal at t = {} s, {:.3} revolutions in: the files hold {held}",
+            "stopped by a signal at t = {:.6} s, {:.3} revolutions in: the files hold {held}",
             state.t,
             (state.q[0] - simulation.start_angle()) / std::f64::consts::TAU
         )));
