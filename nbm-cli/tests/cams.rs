@@ -2,22 +2,10 @@
 //! functions", and the figures it writes.
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn nbm(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nbm"))
-        .args(args)
-        .output()
-        .expect("the nbm binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nbm-cams-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod common;
+use common::{nbm, scratch};
 
 /// One branch: a cycloidal rise of 8 mm over 90°, a harmonic return over 120° (next to the
 /// dwells: its acceleration jumps), phase 30°.

@@ -2,30 +2,10 @@
 //! files, columns, printed results against closed forms and the CSVs, and exit statuses.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-const CAMSHAFT16: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/models/camshaft16.yaml"
-);
-const WEAK_SPRING: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/models/weak_spring.yaml"
-);
-
-fn nbm(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nbm"))
-        .args(args)
-        .output()
-        .expect("the nbm binary runs")
-}
-
-/// A fresh folder for one test's output.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nbm-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+mod common;
+use common::{nbm, scratch, stderr, stdout, CAMSHAFT16, WEAK_SPRING};
 
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).expect("the CSV exists");
@@ -44,14 +24,6 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
         })
         .collect();
     (header, rows)
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
 #[test]

@@ -2,33 +2,14 @@
 //! SIGKILL) and run again completes with every variant once, and gives the table of a sweep
 //! never interrupted.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use nbm_study::Database;
 
-const CAMSHAFT16: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/models/camshaft16.yaml"
-);
-const WEAK_SPRING: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/models/weak_spring.yaml"
-);
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nbm-db-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn nbm(args: &[&str]) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_nbm"));
-    command.args(args);
-    command
-}
+mod common;
+use common::{command as nbm, scratch, CAMSHAFT16, WEAK_SPRING};
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()

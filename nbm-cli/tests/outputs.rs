@@ -4,28 +4,11 @@
 //! sweep that says it is not steady.
 
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
 
-const CAMSHAFT16: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/models/camshaft16.yaml"
-);
-const WEAK_SPRING: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/models/weak_spring.yaml"
-);
-const VALVE_BOUNCE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/models/valve_bounce.yaml"
-);
-
-fn nbm(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nbm"))
-        .args(args)
-        .output()
-        .expect("the nbm binary runs")
-}
+mod common;
+use common::{nbm, scratch, stderr, stdout, CAMSHAFT16, VALVE_BOUNCE, WEAK_SPRING};
 
 fn spawned(args: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_nbm"))
@@ -34,21 +17,6 @@ fn spawned(args: &[&str]) -> Child {
         .stderr(Stdio::piped())
         .spawn()
         .expect("the nbm binary runs")
-}
-
-/// A fresh folder for one test's output.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nbm-outputs-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
 /// The header and the rows of a CSV, every row as long as the header.
