@@ -218,21 +218,24 @@ def test_equations_as_the_tool_prints_them(nbm_bin, camshaft):
         camshaft.equations("html")
 
 
-def test_two_threads_run_at_once(camshaft):
-    def once():
+def test_a_run_lets_other_threads_go_on(camshaft):
+    # A run that held the GIL would stop every other Python thread until it returned: the main
+    # thread would not tick once while the run is inside nbm.
+    inside = threading.Event()
+
+    def run():
+        inside.set()
         camshaft.simulate(600, revs=6)
 
-    start = time.perf_counter()
-    once()
-    t_one = time.perf_counter() - start
-    threads = [threading.Thread(target=once) for _ in range(2)]
-    start = time.perf_counter()
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
-    t_two = time.perf_counter() - start
-    assert t_two < 1.8 * t_one, (t_one, t_two)
+    thread = threading.Thread(target=run)
+    thread.start()
+    inside.wait()
+    ticks = 0
+    while thread.is_alive():
+        ticks += 1
+        time.sleep(0.001)
+    thread.join()
+    assert ticks >= 20, ticks
 
 
 @pytest.mark.parametrize("call", [lambda m: m.simulate(600, revs=200), lambda m: m.stability(600)],
