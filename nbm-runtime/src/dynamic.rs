@@ -399,6 +399,16 @@ impl DynamicModel {
         })
     }
 
+    /// The IR the model interprets: its rows, forces and terms.
+    pub fn ir(&self) -> &Ir {
+        &self.ir
+    }
+
+    /// The value of a parameter symbol of the IR (a [`Term`]'s `param`, or a `Var::Constant`'s).
+    pub fn parameter(&self, param: Param) -> f64 {
+        self.param(param)
+    }
+
     /// Degrees of freedom, N.
     pub fn dof(&self) -> usize {
         self.ir.dof()

@@ -1,0 +1,599 @@
+//! Lowering the IR to Cranelift: one straight-line function per method of the model.
+//!
+//! Every function walks the IR's forces, rows and terms in the order `DynamicModel` walks them
+//! and does the same floating-point operations in the same order, skipping only products by an
+//! exact 1 (a missing parameter, a plain factor or variable), so that the two agree to rounding.
+//! Each value is loaded or computed once (the code is one basic block, so an SSA value defined
+//! earlier serves every later use).
+
+use std::collections::HashMap;
+
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{
+    types, FuncRef, InstBuilder, MemFlags, StackSlotData, StackSlotKind, Type, Value,
+};
+use cranelift_frontend::FunctionBuilder;
+use nbm_core::ir::{Factor, Force, Inertial, Ir, Param, Row, Term, Var};
+
+/// What the parameter block passed to the code holds at each index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum Slot {
+    Param(Param),
+    /// 1 / the inertia of a coordinate, as `DynamicModel` stores it.
+    InverseInertia(usize),
+}
+
+/// The parameter block's layout, grown as the lowering first uses each slot.
+#[derive(Debug, Default)]
+pub(crate) struct Slots {
+    order: Vec<Slot>,
+    index: HashMap<Slot, usize>,
+}
+
+impl Slots {
+    fn of(&mut self, slot: Slot) -> usize {
+        *self.index.entry(slot).or_insert_with(|| {
+            self.order.push(slot);
+            self.order.len() - 1
+        })
+    }
+
+    pub(crate) fn into_order(self) -> Vec<Slot> {
+        self.order
+    }
+}
+
+/// The kinematics buffer the runtime fills before any term is evaluated: per cam Π, Π′, Π″, Π‴
+/// at its station's angle, then the drive torque and its two partials.
+pub(crate) const LIFT_VALUES: usize = 4;
+pub(crate) const DRIVE_VALUES: usize = 3;
+
+pub(crate) fn kinematics_len(ir: &Ir) -> usize {
+    LIFT_VALUES * ir.layout.cams.len() + DRIVE_VALUES
+}
+
+/// A value read from memory once per call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Load {
+    Slot(usize),
+    Kinematics(usize),
+    Q(usize),
+    Qd(usize),
+    Qdd(usize),
+}
+
+/// The three matrices of the Jacobians, in the order of their output pointers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Jacobian {
+    Q,
+    Qd,
+    Qdd,
+}
+
+/// The pointers a function receives, as values of its entry block.
+pub(crate) struct Pointers {
+    /// The model, passed through to the kinematics callback.
+    pub model: Value,
+    pub params: Value,
+    pub t: Value,
+    pub q: Value,
+    pub qd: Value,
+    /// Given to `residual` and `jacobians`, written by `acceleration`.
+    pub qdd: Option<Value>,
+}
+
+/// Lowers one function of the model into `b`.
+pub(crate) struct Lowerer<'a, 'b> {
+    ir: &'a Ir,
+    b: FunctionBuilder<'b>,
+    slots: &'a mut Slots,
+    pointers: Pointers,
+    kinematics: Value,
+    loads: HashMap<Load, Value>,
+    forces: HashMap<Force, Value>,
+    gates: HashMap<usize, Value>,
+}
+
+const F64: Type = types::F64;
+
+impl<'a, 'b> Lowerer<'a, 'b> {
+    /// Starts the function: calls the kinematics callback `kinematics` on a stack buffer.
+    pub(crate) fn new(
+        ir: &'a Ir,
+        mut b: FunctionBuilder<'b>,
+        slots: &'a mut Slots,
+        pointers: Pointers,
+        kinematics: FuncRef,
+        pointer_type: Type,
+    ) -> Lowerer<'a, 'b> {
+        let bytes = u32::try_from(8 * kinematics_len(ir)).expect("a model of bounded size");
+        let buffer = b.create_sized_stack_slot(StackSlotData::new(
+            StackSlotKind::ExplicitSlot,
+            bytes,
+            3,
+        ));
+        let address = b.ins().stack_addr(pointer_type, buffer, 0);
+        b.ins().call(
+            kinematics,
+            &[
+                pointers.model,
+                pointers.t,
+                pointers.q,
+                pointers.qd,
+                address,
+            ],
+        );
+        Lowerer {
+            ir,
+            b,
+            slots,
+            pointers,
+            kinematics: address,
+            loads: HashMap::new(),
+            forces: HashMap::new(),
+            gates: HashMap::new(),
+        }
+    }
+
+    pub(crate) fn finish(mut self, returns: &[Value]) {
+        self.b.ins().return_(returns);
+        self.b.seal_all_blocks();
+        self.b.finalize();
+    }
+
+    fn load(&mut self, what: Load) -> Value {
+        if let Some(&value) = self.loads.get(&what) {
+            return value;
+        }
+        let (base, index) = match what {
+            Load::Slot(i) => (self.pointers.params, i),
+            Load::Kinematics(i) => (self.kinematics, i),
+            Load::Q(i) => (self.pointers.q, i),
+            Load::Qd(i) => (self.pointers.qd, i),
+            Load::Qdd(i) => (self.pointers.qdd.expect("a function given q̈"), i),
+        };
+        let value = self.b.ins().load(F64, MemFlags::trusted(), base, offset(index));
+        self.loads.insert(what, value);
+        value
+    }
+
+    fn store(&mut self, base: Value, index: usize, value: Value) {
+        self.b
+            .ins()
+            .store(MemFlags::trusted(), value, base, offset(index));
+    }
+
+    fn constant(&mut self, x: f64) -> Value {
+        self.b.ins().f64const(x)
+    }
+
+    fn mul(&mut self, a: Value, b: Value) -> Value {
+        self.b.ins().fmul(a, b)
+    }
+
+    fn add(&mut self, a: Value, b: Value) -> Value {
+        self.b.ins().fadd(a, b)
+    }
+
+    /// `a × b` where a missing factor is an exact 1.
+    fn times(&mut self, a: Option<Value>, b: Option<Value>) -> Option<Value> {
+        match (a, b) {
+            (Some(a), Some(b)) => Some(self.mul(a, b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    fn signed(&mut self, negative: bool, value: Value) -> Value {
+        if negative {
+            self.b.ins().fneg(value)
+        } else {
+            value
+        }
+    }
+
+    /// A left-to-right sum, as an iterator's `sum` is (0 when empty).
+    fn sum(&mut self, values: Vec<Value>) -> Value {
+        let mut values = values.into_iter();
+        match values.next() {
+            Some(first) => values.fold(first, |acc, v| self.add(acc, v)),
+            None => self.constant(0.0),
+        }
+    }
+
+    fn param(&mut self, param: Param) -> Value {
+        let slot = self.slots.of(Slot::Param(param));
+        self.load(Load::Slot(slot))
+    }
+
+    fn inverse_inertia(&mut self, coord: usize) -> Value {
+        let slot = self.slots.of(Slot::InverseInertia(coord));
+        self.load(Load::Slot(slot))
+    }
+
+    fn q(&mut self, i: usize) -> Value {
+        self.load(Load::Q(i))
+    }
+
+    fn qd(&mut self, i: usize) -> Value {
+        self.load(Load::Qd(i))
+    }
+
+    fn qdd(&mut self, i: usize) -> Value {
+        self.load(Load::Qdd(i))
+    }
+
+    /// Derivative `order` (0 for Π) of cam `cam`'s position function at its station.
+    fn lift(&mut self, cam: usize, order: usize) -> Value {
+        self.load(Load::Kinematics(LIFT_VALUES * cam + order))
+    }
+
+    /// The drive torque (0), its partial in the angle (1) and in the speed (2).
+    fn drive(&mut self, which: usize) -> Value {
+        let base = LIFT_VALUES * self.ir.layout.cams.len();
+        self.load(Load::Kinematics(base + which))
+    }
+
+    fn factor(&mut self, factor: Factor) -> Option<Value> {
+        match factor {
+            Factor::One => None,
+            Factor::Lift(c) => Some(self.lift(c, 0)),
+            Factor::Slope(c) => Some(self.lift(c, 1)),
+            Factor::CurvatureRate(c) => {
+                let (d2, rate) = (self.lift(c, 2), self.qd(self.ir.cam_coord(c)));
+                Some(self.mul(d2, rate))
+            }
+            Factor::Drive => Some(self.drive(0)),
+        }
+    }
+
+    /// What a variable is, or None for the exact 1 of a forcing term.
+    fn variable(&mut self, var: Var) -> Option<Value> {
+        match var {
+            Var::Acc(i) => Some(self.qdd(i)),
+            Var::Vel(i) => Some(self.qd(i)),
+            Var::Pos(i) => Some(self.q(i)),
+            Var::One => None,
+            Var::Constant(param) => Some(self.param(param)),
+        }
+    }
+
+    /// A term's coefficient: everything but its variable and its gate, with its sign.
+    fn coefficient(&mut self, term: &Term) -> Value {
+        let param = term.param.map(|p| self.param(p));
+        let factor = self.factor(term.factor);
+        let value = match self.times(param, factor) {
+            Some(value) => value,
+            None => self.constant(1.0),
+        };
+        self.signed(term.negative, value)
+    }
+
+    fn term(&mut self, term: &Term) -> Value {
+        let coefficient = self.coefficient(term);
+        let variable = self.variable(term.var);
+        self.times(Some(coefficient), variable)
+            .expect("a coefficient")
+    }
+
+    fn terms(&mut self, terms: &[Term]) -> Value {
+        let values = terms.iter().map(|t| self.term(t)).collect();
+        self.sum(values)
+    }
+
+    /// The element force of `force` (not the drive) before any law.
+    fn element_force(&mut self, force: Force) -> Value {
+        let terms = self.ir.force_terms(force);
+        self.terms(&terms)
+    }
+
+    /// Unilateral element `switch`'s compression δ and its spring's force `c δ`.
+    fn compression(&mut self, switch: usize) -> (Value, Value) {
+        let terms = self.ir.compression_terms(switch);
+        let compression = self.terms(&terms);
+        let element = self.ir.switches[switch].element;
+        let (stiffness, _) = self.ir.spring(element).expect("a switch is elastic");
+        let c = self.param(stiffness);
+        (compression, self.mul(c, compression))
+    }
+
+    /// Whether a unilateral element with spring force `spring` and element force `force`
+    /// transmits it: both positive.
+    fn engaged(&mut self, spring: Value, force: Value) -> Value {
+        let zero = self.constant(0.0);
+        let pushes = self.b.ins().fcmp(FloatCC::GreaterThan, spring, zero);
+        let compressed = self.b.ins().fcmp(FloatCC::GreaterThan, force, zero);
+        self.b.ins().band(pushes, compressed)
+    }
+
+    /// The engagement (1 or 0) of unilateral element `switch`.
+    fn gate(&mut self, switch: usize) -> Value {
+        if let Some(&gate) = self.gates.get(&switch) {
+            return gate;
+        }
+        let (_, spring) = self.compression(switch);
+        let force = self.element_force(self.ir.switches[switch].element);
+        let engaged = self.engaged(spring, force);
+        let (one, zero) = (self.constant(1.0), self.constant(0.0));
+        let gate = self.b.ins().select(engaged, one, zero);
+        self.gates.insert(switch, gate);
+        gate
+    }
+
+    /// The force `force` transmits: a unilateral element's law decides, any other element
+    /// transmits its element force.
+    fn force(&mut self, force: Force) -> Value {
+        if let Some(&value) = self.forces.get(&force) {
+            return value;
+        }
+        let value = match force {
+            Force::Drive => self.drive(0),
+            _ => {
+                let element = self.element_force(force);
+                match self.ir.switch_of(force) {
+                    Some(switch) => {
+                        let (_, spring) = self.compression(switch);
+                        let engaged = self.engaged(spring, element);
+                        let zero = self.constant(0.0);
+                        self.b.ins().select(engaged, element, zero)
+                    }
+                    None => element,
+                }
+            }
+        };
+        self.forces.insert(force, value);
+        value
+    }
+
+    /// Every force of the model, in the order `DynamicModel` computes them.
+    fn all_forces(&mut self) {
+        for force in self.ir.forces() {
+            self.force(force);
+        }
+    }
+
+    /// `Σ ± force` of a row: the residual without its inertial part.
+    fn row_force_sum(&mut self, row: &Row) -> Value {
+        let values = row
+            .forces
+            .iter()
+            .map(|usage| {
+                let force = self.force(usage.force);
+                let slope = usage.through_cam.map(|c| self.lift(c, 1));
+                let value = self.times(Some(force), slope).expect("a force");
+                self.signed(usage.negative, value)
+            })
+            .collect();
+        self.sum(values)
+    }
+
+    /// `Π′ φ̈ + Π″ φ̇²` of cam `cam`, with φ̈ given.
+    fn lift_acceleration(&mut self, cam: usize, phi_acc: Value) -> Value {
+        let phi = self.ir.cam_coord(cam);
+        let (d1, d2, rate) = (self.lift(cam, 1), self.lift(cam, 2), self.qd(phi));
+        let along = self.mul(d1, phi_acc);
+        let d2_rate = self.mul(d2, rate);
+        let centripetal = self.mul(d2_rate, rate);
+        self.add(along, centripetal)
+    }
+
+    /// `qdd = M⁻¹ (…)` by forward substitution on the lower-triangular Mj: the shaft and bending
+    /// rows first, then the followers, which need their cam station's acceleration.
+    pub(crate) fn acceleration(mut self) {
+        let out = self.pointers.qdd.expect("acceleration writes q̈");
+        self.all_forces();
+        let ir = self.ir;
+        for pass_followers in [false, true] {
+            for (i, row) in ir.rows.iter().enumerate() {
+                let follower = match row.inertial {
+                    Inertial::Plain => None,
+                    Inertial::Follower { cam } => Some(cam),
+                };
+                if follower.is_some() != pass_followers {
+                    continue;
+                }
+                let sum = self.row_force_sum(row);
+                let minus = self.b.ins().fneg(sum);
+                let inverse = self.inverse_inertia(i);
+                let mut value = self.mul(minus, inverse);
+                if let Some(cam) = follower {
+                    let phi_acc = self.qdd(ir.cam_coord(cam));
+                    let lift = self.lift_acceleration(cam, phi_acc);
+                    value = self.b.ins().fsub(value, lift);
+                }
+                self.store(out, i, value);
+                self.loads.insert(Load::Qdd(i), value);
+            }
+        }
+        self.finish(&[]);
+    }
+
+    /// `r = Mj q̈ + … − Feq`, row by row.
+    pub(crate) fn residual(mut self, out: Value) {
+        self.all_forces();
+        let ir = self.ir;
+        for (i, row) in ir.rows.iter().enumerate() {
+            let own = self.qdd(i);
+            let acceleration = match row.inertial {
+                Inertial::Plain => own,
+                Inertial::Follower { cam } => {
+                    let phi_acc = self.qdd(ir.cam_coord(cam));
+                    let lift = self.lift_acceleration(cam, phi_acc);
+                    self.add(lift, own)
+                }
+            };
+            let inertia = self.param(Param::Inertia(i));
+            let inertial = self.mul(inertia, acceleration);
+            let sum = self.row_force_sum(row);
+            let value = self.add(inertial, sum);
+            self.store(out, i, value);
+        }
+        self.finish(&[]);
+    }
+
+    /// The Jacobians' structural nonzeros into `outputs` (∂r/∂q, ∂r/∂q̇, ∂r/∂q̈, column-major
+    /// N × N, zero elsewhere: the caller clears them).
+    pub(crate) fn jacobians(mut self, outputs: [Value; 3]) {
+        let ir = self.ir;
+        let n = ir.dof();
+        let mut entries: Vec<(Jacobian, usize, usize)> = Vec::new();
+        let mut sums: HashMap<(Jacobian, usize, usize), Value> = HashMap::new();
+        let mut accumulate = |this: &mut Self, entry: (Jacobian, usize, usize), value: Value| {
+            let sum = match sums.get(&entry) {
+                Some(&sum) => this.add(sum, value),
+                None => {
+                    entries.push(entry);
+                    value
+                }
+            };
+            sums.insert(entry, sum);
+        };
+        for (i, row) in ir.rows.iter().enumerate() {
+            for term in ir.row_terms(row) {
+                let gate = term.gate.map(|g| self.gate(g));
+                let coefficient = self.coefficient(&term);
+                let c = self.times(gate, Some(coefficient)).expect("a coefficient");
+                match term.var {
+                    Var::Acc(j) => accumulate(&mut self, (Jacobian::Qdd, i, j), c),
+                    Var::Vel(j) => accumulate(&mut self, (Jacobian::Qd, i, j), c),
+                    Var::Pos(j) => accumulate(&mut self, (Jacobian::Q, i, j), c),
+                    Var::One | Var::Constant(_) => {}
+                }
+                if term.factor == Factor::One {
+                    continue;
+                }
+                // The derivative through the kinematic factor: its sign, gate, parameter and
+                // variable times the factor's derivative.
+                let param = term.param.map(|p| self.param(p));
+                let variable = self.variable(term.var);
+                let unsigned = self.times(gate, param);
+                let unsigned = self.times(unsigned, variable);
+                let scale = match unsigned {
+                    Some(value) => self.signed(term.negative, value),
+                    None => self.constant(if term.negative { -1.0 } else { 1.0 }),
+                };
+                match term.factor {
+                    Factor::One => {}
+                    Factor::Lift(cam) | Factor::Slope(cam) => {
+                        let order = if matches!(term.factor, Factor::Lift(_)) { 1 } else { 2 };
+                        let derivative = self.lift(cam, order);
+                        let value = self.mul(scale, derivative);
+                        accumulate(&mut self, (Jacobian::Q, i, ir.cam_coord(cam)), value);
+                    }
+                    Factor::CurvatureRate(cam) => {
+                        let phi = ir.cam_coord(cam);
+                        let (d2, d3, rate) = (self.lift(cam, 2), self.lift(cam, 3), self.qd(phi));
+                        let scaled = self.mul(scale, d3);
+                        let along_angle = self.mul(scaled, rate);
+                        accumulate(&mut self, (Jacobian::Q, i, phi), along_angle);
+                        let along_speed = self.mul(scale, d2);
+                        accumulate(&mut self, (Jacobian::Qd, i, phi), along_speed);
+                    }
+                    Factor::Drive => {
+                        let (d_angle, d_speed) = (self.drive(1), self.drive(2));
+                        let along_angle = self.mul(scale, d_angle);
+                        accumulate(&mut self, (Jacobian::Q, i, 0), along_angle);
+                        let along_speed = self.mul(scale, d_speed);
+                        accumulate(&mut self, (Jacobian::Qd, i, 0), along_speed);
+                    }
+                }
+            }
+        }
+        for entry @ (matrix, i, j) in entries {
+            let out = outputs[matrix as usize];
+            self.store(out, j * n + i, sums[&entry]);
+        }
+        self.finish(&[]);
+    }
+
+    /// The total mechanical energy, returned.
+    pub(crate) fn energy(mut self) {
+        let ir = self.ir;
+        let l = &ir.layout;
+        let half = self.constant(0.5);
+        let mut energy = self.constant(0.0);
+        for (i, row) in ir.rows.iter().enumerate() {
+            let own = self.qd(i);
+            let v = match row.inertial {
+                Inertial::Plain => own,
+                Inertial::Follower { cam } => {
+                    let (d1, rate) = (self.lift(cam, 1), self.qd(ir.cam_coord(cam)));
+                    let along = self.mul(d1, rate);
+                    self.add(along, own)
+                }
+            };
+            let inertia = self.param(Param::Inertia(i));
+            let half_inertia = self.mul(half, inertia);
+            let momentum = self.mul(half_inertia, v);
+            let kinetic = self.mul(momentum, v);
+            energy = self.add(energy, kinetic);
+        }
+        for force in ir.forces() {
+            let potential = if let Some(switch) = ir.switch_of(force) {
+                // A unilateral element stores energy only while compressed.
+                let (compression, spring) = self.compression(switch);
+                let zero = self.constant(0.0);
+                let compressed = self
+                    .b
+                    .ins()
+                    .fcmp(FloatCC::GreaterThan, compression, zero);
+                let positive = self.b.ins().select(compressed, compression, zero);
+                let half_spring = self.mul(half, spring);
+                self.mul(half_spring, positive)
+            } else {
+                match force {
+                    Force::Drive | Force::Seat(_) => continue,
+                    Force::Shaft(_) | Force::Chain(_) | Force::Additional(_) => {
+                        let (Some((stiffness, _)), Some(ends)) = (ir.spring(force), ir.ends(force))
+                        else {
+                            continue;
+                        };
+                        let from = match ends.from {
+                            Some(from) => self.q(from),
+                            None => self.constant(0.0),
+                        };
+                        let to = self.q(ends.to);
+                        let d = self.b.ins().fsub(from, to);
+                        let k = self.param(stiffness);
+                        let half_k = self.mul(half, k);
+                        let half_kd = self.mul(half_k, d);
+                        self.mul(half_kd, d)
+                    }
+                    Force::Closing(i) => {
+                        let main = &l.mains[i];
+                        let (lift, y) = (self.lift(main.cam, 0), self.q(main.coord));
+                        let x = self.add(lift, y);
+                        let c = self.param(Param::ClosingStiffness(i));
+                        let g = self.param(Param::ClosingForce(i));
+                        let half_c = self.mul(half, c);
+                        let half_cx = self.mul(half_c, x);
+                        let sum = self.add(half_cx, g);
+                        self.mul(sum, x)
+                    }
+                    Force::Bending(b) => {
+                        let values = l
+                            .bendings
+                            .iter()
+                            .enumerate()
+                            .map(|(m, other)| {
+                                let k = self.param(Param::BendingStiffness(b, m));
+                                let w = self.q(other.coord);
+                                self.mul(k, w)
+                            })
+                            .collect();
+                        let kw = self.sum(values);
+                        let w = self.q(l.bendings[b].coord);
+                        let half_w = self.mul(half, w);
+                        self.mul(half_w, kw)
+                    }
+                }
+            };
+            energy = self.add(energy, potential);
+        }
+        self.finish(&[energy]);
+    }
+}
+
+/// The byte offset of f64 number `index`.
+fn offset(index: usize) -> i32 {
+    i32::try_from(8 * index).expect("a model of bounded size")
+}
