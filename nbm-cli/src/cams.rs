@@ -72,7 +72,7 @@ fn peaks(cam: &Cam) -> [Peak; 3] {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let path = &args.model;
-    let model = model::Descriptor::read(path)?.model(None)?;
+    let model = model::Descriptor::read(path)?.dynamic(None)?;
     // The model has validated the descriptor (and read its lift tables): its laws are there to
     // be described.
     let folder = Path::new(path).parent();

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use nbm_jit::Engine;
 use nbm_runtime::analysis::modes_over_revolution;
 use nbm_runtime::integrate::Integrator;
 use nbm_runtime::nalgebra::Dyn;
@@ -13,7 +14,6 @@ use nbm_runtime::plot::{
 };
 use nbm_runtime::simulate::{NamedCoordinate, Simulation};
 use nbm_runtime::sweep::Sweep;
-use nbm_runtime::DynamicModel;
 
 use crate::files::{publish, Folder};
 use crate::Failure;
@@ -54,13 +54,13 @@ pub fn bifurcation<E>(
 /// the largest follower peaks, and `frequencies.svg`: the lowest frequencies over the cam angle at
 /// `speed` (rad/s), each with its PNG. Returns the paths written.
 pub fn simulation<I: Integrator<Dyn>>(
-    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
-    model: &DynamicModel,
+    simulation: &Simulation<'_, Dyn, Engine, I>,
+    model: &Engine,
     speed: f64,
     out: &Folder,
 ) -> Result<Vec<PathBuf>, Failure> {
     let mut written = Vec::new();
-    let branches = model.layout().branch_count();
+    let branches = model.dynamic().layout().branch_count();
     for branch in 1..=branches {
         let path = out.join(format!("branch{branch}.svg"));
         written.extend(publish_figure(&path, |part| {
@@ -84,7 +84,7 @@ pub fn simulation<I: Integrator<Dyn>>(
 /// their peak perturbation in the summary's window, relative to the lift where there is one),
 /// in branch order; the first three when no branch has a follower.
 fn compared<I: Integrator<Dyn>>(
-    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    simulation: &Simulation<'_, Dyn, Engine, I>,
     branches: usize,
 ) -> Vec<usize> {
     if branches <= COMPARED {

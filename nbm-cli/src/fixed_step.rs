@@ -2,10 +2,10 @@
 //! mode at the start (`nbm_runtime::analysis::fixed_step_limit`) it is refused, or with `--force`
 //! run with a warning.
 
+use nbm_jit::Engine;
 use nbm_runtime::analysis::fixed_step_limit;
 use nbm_runtime::integrate::{Method, State};
 use nbm_runtime::nalgebra::Dyn;
-use nbm_runtime::DynamicModel;
 
 use crate::output::tell;
 use crate::Failure;
@@ -13,7 +13,7 @@ use crate::Failure;
 /// `Err` (exit 2) when `method` takes a fixed step above the model's limit at `start`, unless
 /// `force`, when it says so on stderr and lets the run go on.
 pub fn check(
-    model: &DynamicModel,
+    model: &Engine,
     start: &State<Dyn>,
     method: &Method,
     force: bool,

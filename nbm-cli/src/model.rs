@@ -7,10 +7,12 @@ use std::path::{Path, PathBuf};
 use nbm_core::file::read_descriptor;
 
 use nbm_core::yaml::SourceError;
+use nbm_jit::Engine;
 use nbm_runtime::simulate::Duration;
 use nbm_runtime::{ContactLaw, DynamicModel, LiftTables, LoadError};
 use nbm_study::{Study, StudyOptions};
 
+use crate::output::tell;
 use crate::Failure;
 
 /// The text of the descriptor at `path` (a regular file of bounded size).
@@ -39,9 +41,9 @@ impl Descriptor {
         })
     }
 
-    /// The whole model (every parameter given), every contact under `contact` when given
-    /// (`--contact`); its errors located in the file.
-    pub fn model(&self, contact: Option<ContactLaw>) -> Result<DynamicModel, Failure> {
+    /// The whole model (every parameter given), interpreted, every contact under `contact` when
+    /// given (`--contact`); its errors located in the file.
+    pub fn dynamic(&self, contact: Option<ContactLaw>) -> Result<DynamicModel, Failure> {
         let tables = LiftTables::Texts {
             folder: folder(&self.path),
             texts: &self.lift_tables,
@@ -50,20 +52,60 @@ impl Descriptor {
             .map_err(|e| load_error(&self.path, e))
     }
 
-    /// The study of the descriptor under `options`, every contact under `contact` when given.
+    /// The whole model (every parameter given), every contact under `contact` when given
+    /// (`--contact`), compiled unless `evaluation` says `--no-jit`; a compilation that fails
+    /// falls back to the interpreter, with a notice.
+    pub fn model(
+        &self,
+        contact: Option<ContactLaw>,
+        evaluation: Evaluation,
+    ) -> Result<Engine, Failure> {
+        let (engine, notice) = Engine::new(self.dynamic(contact)?, evaluation.jit());
+        notify(notice);
+        Ok(engine)
+    }
+
+    /// The study of the descriptor under `options`, every contact under `contact` when given,
+    /// its variants compiled as [`Descriptor::model`] is.
     pub fn study(
         &self,
         contact: Option<ContactLaw>,
         options: StudyOptions,
+        evaluation: Evaluation,
     ) -> Result<Study, Failure> {
         let (folder, tables) = (Some(folder(&self.path)), self.lift_tables.clone());
-        Study::with_lift_tables(&self.text, folder, tables, contact, options)
-            .map_err(|e| load_error(&self.path, e))
+        let study = Study::with_lift_tables(&self.text, folder, tables, contact, options)
+            .map_err(|e| load_error(&self.path, e))?;
+        let (study, notice) = study.with_jit(evaluation.jit());
+        notify(notice);
+        Ok(study)
     }
 
     /// The model's hash, as the design database has it ([`nbm_study::model_hash`]).
     pub fn hash(&self) -> String {
         nbm_study::model_hash(&self.text, &self.lift_tables)
+    }
+}
+
+/// How a command evaluates the model: `--no-jit`, the same for every command that runs one.
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub struct Evaluation {
+    /// Interprets the model instead of compiling it to machine code first: the same results
+    /// (to rounding), several times slower; for a machine where the JIT cannot run
+    #[arg(long)]
+    no_jit: bool,
+}
+
+impl Evaluation {
+    fn jit(self) -> bool {
+        !self.no_jit
+    }
+}
+
+/// The JIT's fallback notice, when there is one, on stderr.
+fn notify(notice: Option<String>) {
+    if let Some(notice) = notice {
+        tell!("nbm: note: {notice}");
     }
 }
 

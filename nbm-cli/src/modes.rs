@@ -42,6 +42,8 @@ pub struct Args {
     /// kind, frequency, damping ratio, eigenvalue, time constant and largest entries
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    evaluation: model::Evaluation,
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {
@@ -51,9 +53,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
         angle_deg,
         csv,
         json,
+        evaluation,
     } = args;
     let descriptor = model::Descriptor::read(&path)?;
-    let model = descriptor.model(None)?.at_rpm(rpm);
+    let model = descriptor.model(None, evaluation)?.at_rpm(rpm);
     let state = frozen_state(&model, angle_deg.to_radians(), model::rad_per_s(rpm));
     let found = modes(&model, 0.0, &state.q, &state.qd)
         .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;
@@ -107,7 +110,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     say!(
         "{path}: {} coordinates, linearized at {angle_deg}° and {rpm} rpm (shaft stations at the \
          angle, every deflection 0)",
-        model.dof()
+        model.dynamic().dof()
     );
     say!(
         "{:>4}  {:>14}  {:>8}  {:<23}  {:<13}  {:<13}  eigenvalue [1/s]",

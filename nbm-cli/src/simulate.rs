@@ -3,13 +3,14 @@
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use nbm_jit::Engine;
 use nbm_runtime::integrate::{self, Integrator, Method, MethodError, Stepping};
 use nbm_runtime::nalgebra::Dyn;
 use nbm_runtime::simulate::{
     degrees_in_revolution, rigid_rotation, Crossing, Duration, EventSource, Finish, Simulation,
     SimulationError, SimulationOptions, Summary, MAX_SAMPLES_PER_REVOLUTION,
 };
-use nbm_runtime::{ContactLaw, DynamicModel, System};
+use nbm_runtime::{ContactLaw, System};
 
 use crate::files::{stop_flag, Folder, PartFile};
 use crate::output::say;
@@ -91,6 +92,8 @@ pub struct Args {
     /// missing
     #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
+    #[command(flatten)]
+    evaluation: model::Evaluation,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -109,6 +112,7 @@ struct Request {
     /// The command line's values, as summary.json records them.
     options: serde_json::Value,
     contact: Option<ContactLaw>,
+    evaluation: model::Evaluation,
     rpm: f64,
     duration: Duration,
     method: Method,
@@ -191,7 +195,9 @@ fn describe(method: &Method) -> String {
 pub fn run(args: Args) -> Result<(), Failure> {
     let request = request(args)?;
     let descriptor = model::Descriptor::read(&request.model_path)?;
-    let model = descriptor.model(request.contact)?.at_rpm(request.rpm);
+    let model = descriptor
+        .model(request.contact, request.evaluation)?
+        .at_rpm(request.rpm);
     let start = rigid_rotation(&model, model::rad_per_s(request.rpm));
     fixed_step::check(&model, &start, &request.method, request.force)?;
     let integrator = request
@@ -255,6 +261,7 @@ fn request(args: Args) -> Result<Request, Failure> {
         model_path: args.model,
         options,
         contact: args.contact,
+        evaluation: args.evaluation,
         rpm: args.rpm,
         duration: model::duration(args.revs, args.steady),
         method,
@@ -267,7 +274,7 @@ fn request(args: Args) -> Result<Request, Failure> {
 }
 
 fn simulate<I: Integrator<Dyn>>(
-    model: &DynamicModel,
+    model: &Engine,
     descriptor: &model::Descriptor,
     integrator: I,
     request: &Request,
@@ -293,7 +300,7 @@ fn simulate<I: Integrator<Dyn>>(
     say!(
         "{}: {} coordinates, {cams}; from the rigid rotation at {} rpm; {}",
         request.model_path,
-        model.dof(),
+        model.dynamic().dof(),
         request.rpm,
         describe(&request.method)
     );
@@ -317,7 +324,7 @@ fn simulate<I: Integrator<Dyn>>(
             coordinate,
         })) => say!(
             "NOT steady after {revolutions} revolutions: {} still differs by {deviation:.2e} of its range",
-            model.coordinates()[coordinate]
+            model.dynamic().coordinates()[coordinate]
         ),
         Ok(Some(Finish::Stopped { t, .. })) => say!("stopped by an event at t = {t:.6} s"),
         Ok(None) | Err(_) => {}
@@ -419,7 +426,7 @@ fn simulate<I: Integrator<Dyn>>(
 /// summary.json of a run (docs/model.md, "summary.json"): the head, the options, how the run
 /// ended, the summary, every event and impact and the integrator's counts.
 fn summary_document<I: Integrator<Dyn>>(
-    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    simulation: &Simulation<'_, Dyn, Engine, I>,
     descriptor: &model::Descriptor,
     request: &Request,
     outcome: &Result<Option<Finish>, SimulationError>,
@@ -478,7 +485,7 @@ fn written_samples(samples: &Range<usize>, s: usize) -> String {
 /// revolutions it keeps, and writes those once the run has ended. Either way memory stays flat.
 /// `Ok(None)`: SIGINT or SIGTERM stopped the run at a revolution's end.
 fn run_written<I: Integrator<Dyn>>(
-    simulation: &mut Simulation<'_, Dyn, DynamicModel, I>,
+    simulation: &mut Simulation<'_, Dyn, Engine, I>,
     csv: &mut Csv,
     keep: Keep,
     stop: &AtomicBool,
@@ -520,7 +527,7 @@ fn run_written<I: Integrator<Dyn>>(
 /// The run's samples of its last `k` whole revolutions, and after a failure (`failed`) those of
 /// the revolution it failed in as well.
 fn kept_samples<I: Integrator<Dyn>>(
-    simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+    simulation: &Simulation<'_, Dyn, Engine, I>,
     k: usize,
     failed: bool,
 ) -> Range<usize> {
@@ -557,7 +564,7 @@ impl Csv {
     /// The run's samples `samples`, which follow those written before (the header first).
     fn append<I: Integrator<Dyn>>(
         &mut self,
-        simulation: &Simulation<'_, Dyn, DynamicModel, I>,
+        simulation: &Simulation<'_, Dyn, Engine, I>,
         samples: Range<usize>,
     ) -> Result<(), Failure> {
         let first = self.next == 0 && self.written.is_empty();

@@ -58,6 +58,8 @@ pub struct Args {
     /// period, every multiplier, the spectral radius and the verdict
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    evaluation: model::Evaluation,
 }
 
 /// A tolerance as the help shows its default: `1e-8`, not `0.00000001`.
@@ -74,6 +76,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         max_revolutions,
         contact,
         json,
+        evaluation,
     } = args;
     let options = FloquetOptions {
         rtol,
@@ -82,7 +85,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         ..Default::default()
     };
     let descriptor = model::Descriptor::read(&path)?;
-    let model = descriptor.model(contact)?.at_rpm(rpm);
+    let model = descriptor.model(contact, evaluation)?.at_rpm(rpm);
     let failed = |e: AnalysisError| {
         let hint = match &e {
             AnalysisError::NotSteady { .. } => {
@@ -145,7 +148,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     say!(
         "{path}: {} coordinates, steady motion from {rpm} rpm: one revolution from t = {:.6} s, \
          period {:.6} s (mean speed {:.2} rpm), {} RK4 steps of the variational equations",
-        model.dof(),
+        model.dynamic().dof(),
         result.start,
         result.period,
         60.0 / result.period,

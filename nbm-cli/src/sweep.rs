@@ -93,6 +93,8 @@ pub struct Args {
     /// poincare.csv and bifurcation.svg/.png, made if missing
     #[arg(long, value_name = "DIR", value_parser = values::folder)]
     out: String,
+    #[command(flatten)]
+    evaluation: model::Evaluation,
 }
 
 /// The speeds of a sweep, in rpm, ascending.
@@ -119,19 +121,20 @@ pub fn run(args: Args) -> Result<(), Failure> {
         contact,
         db,
         out,
+        evaluation,
     } = args;
     let duration = model::duration(revs.unwrap_or(DEFAULT_REVOLUTIONS), steady);
     let descriptor = model::Descriptor::read(&path)?;
-    let base = descriptor.study(contact, StudyOptions::default())?;
+    let base = descriptor.dynamic(contact)?;
     let section = poincare
-        .map(|name| section(base.model(), &path, &name, keep_revs, duration))
+        .map(|name| section(&base, &path, &name, keep_revs, duration))
         .transpose()?;
     let options = StudyOptions {
         duration,
         poincare: section.as_ref().map(|s| s.section),
         ..StudyOptions::default()
     };
-    let study = descriptor.study(contact, options)?;
+    let study = descriptor.study(contact, options, evaluation)?;
     let model = study.model();
     let (parameter, params) = match (param, &rpms[..]) {
         (Some(Parameter { path, values }), &[_]) => (path.clone(), vec![(path, values)]),

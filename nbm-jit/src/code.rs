@@ -39,7 +39,8 @@ type JacobiansFn = unsafe extern "C" fn(
     *mut f64,
     *mut f64,
 );
-type EnergyFn = unsafe extern "C" fn(*const DynamicModel, *const f64, *const f64, *const f64) -> f64;
+type EnergyFn =
+    unsafe extern "C" fn(*const DynamicModel, *const f64, *const f64, *const f64) -> f64;
 
 /// The compiled methods of every model with one IR (its structure; the parameter values are
 /// read at each call from the block laid out by `slots`).
@@ -182,8 +183,17 @@ impl Code {
             return Err(JitError::Compile("a failure injected by a test".into()));
         }
         let mut flags = settings::builder();
+        // No optimisation passes: the lowering already computes each value once, and they
+        // would double the compile time (measured on the 16-BM) for no faster code. The IR
+        // verifier runs in debug builds, which the tests use.
+        let verify = if cfg!(debug_assertions) {
+            "true"
+        } else {
+            "false"
+        };
         for (flag, value) in [
-            ("opt_level", "speed"),
+            ("opt_level", "none"),
+            ("enable_verifier", verify),
             ("use_colocated_libcalls", "false"),
             ("is_pic", "false"),
         ] {
@@ -384,7 +394,13 @@ impl Code {
         }
     }
 
-    pub(crate) fn energy(&self, model: &DynamicModel, params: &[f64], q: &[f64], qd: &[f64]) -> f64 {
+    pub(crate) fn energy(
+        &self,
+        model: &DynamicModel,
+        params: &[f64],
+        q: &[f64],
+        qd: &[f64],
+    ) -> f64 {
         self.check(model, params, &[q, qd]);
         // SAFETY: as in `acceleration`.
         unsafe { (self.energy)(model, params.as_ptr(), q.as_ptr(), qd.as_ptr()) }

@@ -35,7 +35,9 @@ impl Engine {
                 Ok(model) => (Engine::Jit(model), None),
                 Err(e) => (
                     Engine::Interpreter(dynamic),
-                    Some(format!("{e}; running the interpreter (the same results, slower)")),
+                    Some(format!(
+                        "{e}; running the interpreter (the same results, slower)"
+                    )),
                 ),
             };
         }

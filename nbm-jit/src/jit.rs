@@ -29,7 +29,10 @@ impl JitModel {
         Self::compile_with(dynamic, Faults::default())
     }
 
-    pub(crate) fn compile_with(dynamic: DynamicModel, faults: Faults) -> Result<JitModel, JitError> {
+    pub(crate) fn compile_with(
+        dynamic: DynamicModel,
+        faults: Faults,
+    ) -> Result<JitModel, JitError> {
         let code = Arc::new(Code::compile(dynamic.ir(), faults)?);
         Ok(Self::on(code, dynamic))
     }

@@ -107,21 +107,12 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         pointer_type: Type,
     ) -> Lowerer<'a, 'b> {
         let bytes = u32::try_from(8 * kinematics_len(ir)).expect("a model of bounded size");
-        let buffer = b.create_sized_stack_slot(StackSlotData::new(
-            StackSlotKind::ExplicitSlot,
-            bytes,
-            3,
-        ));
+        let buffer =
+            b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 3));
         let address = b.ins().stack_addr(pointer_type, buffer, 0);
         b.ins().call(
             kinematics,
-            &[
-                pointers.model,
-                pointers.t,
-                pointers.q,
-                pointers.qd,
-                address,
-            ],
+            &[pointers.model, pointers.t, pointers.q, pointers.qd, address],
         );
         Lowerer {
             ir,
@@ -152,7 +143,10 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             Load::Qd(i) => (self.pointers.qd, i),
             Load::Qdd(i) => (self.pointers.qdd.expect("a function given q̈"), i),
         };
-        let value = self.b.ins().load(F64, MemFlags::trusted(), base, offset(index));
+        let value = self
+            .b
+            .ins()
+            .load(F64, MemFlags::trusted(), base, offset(index));
         self.loads.insert(what, value);
         value
     }
@@ -474,7 +468,11 @@ impl<'a, 'b> Lowerer<'a, 'b> {
                 match term.factor {
                     Factor::One => {}
                     Factor::Lift(cam) | Factor::Slope(cam) => {
-                        let order = if matches!(term.factor, Factor::Lift(_)) { 1 } else { 2 };
+                        let order = if matches!(term.factor, Factor::Lift(_)) {
+                            1
+                        } else {
+                            2
+                        };
                         let derivative = self.lift(cam, order);
                         let value = self.mul(scale, derivative);
                         accumulate(&mut self, (Jacobian::Q, i, ir.cam_coord(cam)), value);
@@ -532,10 +530,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
                 // A unilateral element stores energy only while compressed.
                 let (compression, spring) = self.compression(switch);
                 let zero = self.constant(0.0);
-                let compressed = self
-                    .b
-                    .ins()
-                    .fcmp(FloatCC::GreaterThan, compression, zero);
+                let compressed = self.b.ins().fcmp(FloatCC::GreaterThan, compression, zero);
                 let positive = self.b.ins().select(compressed, compression, zero);
                 let half_spring = self.mul(half, spring);
                 self.mul(half_spring, positive)

@@ -5,9 +5,7 @@
 
 use nbm_jit::{JitError, JitModel};
 use nbm_runtime::nalgebra::{DVector, Dyn};
-use nbm_runtime::{
-    ContactLaw, Coordinate, DynamicModel, JacobiansOf, MatricesOf, System,
-};
+use nbm_runtime::{ContactLaw, Coordinate, DynamicModel, JacobiansOf, MatricesOf, System};
 use nbm_testkit::descriptors::{random_descriptor, random_params, Regime, Structure};
 use nbm_testkit::oracle::{self, Evaluate, State};
 use proptest::prelude::*;
@@ -77,7 +75,11 @@ fn agrees(dynamic: &DynamicModel, seed: u64) -> Result<(), String> {
 
 fn with_random_params(structure: &Structure, regime: Regime, seed: u64) -> DynamicModel {
     let mut rng = StdRng::seed_from_u64(seed);
-    let text = format!("{}{}", structure.yaml(), random_params(&mut rng, structure, regime));
+    let text = format!(
+        "{}{}",
+        structure.yaml(),
+        random_params(&mut rng, structure, regime)
+    );
     DynamicModel::from_yaml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"))
 }
 
@@ -106,7 +108,10 @@ fn table_1_and_the_irregular_shapes() {
             Some(&[&[0, 0, 0], &[0, 0, 0], &[0, 2, 0]]),
         ),
         structure(&[&[1, 2, 1, 1], &[0, 0, 1, 1], &[0, 0, 1, 0]], None),
-        structure(&[&[1, 1, 1, 1], &[0, 1, 2, 1], &[0, 1, 0, 2], &[0, 1, 1, 1]], None),
+        structure(
+            &[&[1, 1, 1, 1], &[0, 1, 2, 1], &[0, 1, 0, 2], &[0, 1, 1, 1]],
+            None,
+        ),
     ];
     for (seed, shape) in shapes.iter().enumerate() {
         for regime in [Regime::Forced, Regime::Conservative] {
@@ -119,16 +124,32 @@ fn table_1_and_the_irregular_shapes() {
 #[test]
 fn the_example_models_under_either_contact_law() {
     for (name, text) in [
-        ("camshaft16", include_str!("../../examples/models/camshaft16.yaml")),
-        ("valve_bounce", include_str!("../../examples/models/valve_bounce.yaml")),
+        (
+            "camshaft16",
+            include_str!("../../examples/models/camshaft16.yaml"),
+        ),
+        (
+            "valve_bounce",
+            include_str!("../../examples/models/valve_bounce.yaml"),
+        ),
         (
             "bouncing_follower",
             include_str!("../../examples/models/bouncing_follower.yaml"),
         ),
-        ("valve_train", include_str!("../../examples/models/valve_train.yaml")),
-        ("weak_spring", include_str!("../../examples/models/weak_spring.yaml")),
+        (
+            "valve_train",
+            include_str!("../../examples/models/valve_train.yaml"),
+        ),
+        (
+            "weak_spring",
+            include_str!("../../examples/models/weak_spring.yaml"),
+        ),
     ] {
-        for law in [None, Some(ContactLaw::Unilateral), Some(ContactLaw::Bilateral)] {
+        for law in [
+            None,
+            Some(ContactLaw::Unilateral),
+            Some(ContactLaw::Bilateral),
+        ] {
             let model = DynamicModel::from_yaml_with_law(text, law).unwrap();
             agrees(&model, 7).unwrap_or_else(|e| panic!("{name} under {law:?}: {e}"));
         }
@@ -182,7 +203,11 @@ fn the_16_bm_compiles_in_milliseconds_and_the_code_is_shared_across_threads() {
     let dynamic = DynamicModel::from_yaml(text).unwrap();
     let jit = JitModel::compile(dynamic.clone()).unwrap();
     // A bound far above the benchmark's figure: a failure means compiling went wrong, not slow.
-    assert!(jit.compile_time().as_secs_f64() < 5.0, "{:?}", jit.compile_time());
+    assert!(
+        jit.compile_time().as_secs_f64() < 5.0,
+        "{:?}",
+        jit.compile_time()
+    );
     let n = dynamic.dof();
     let results: Vec<DVector<f64>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..4)

@@ -26,16 +26,16 @@ pub fn modes_of<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let rpm = errors::non_negative("rpm", rpm)?;
     let angle_deg = errors::finite("angle_deg", angle_deg)?;
-    let dynamic = model.model.at_rpm(rpm);
+    let engine = model.model.at_rpm(rpm);
     let found = py
         .detach(|| {
             guarded(|| {
-                let state = frozen_state(&dynamic, angle_deg.to_radians(), drive::rad_per_s(rpm));
-                modes(&dynamic, 0.0, &state.q, &state.qd)
+                let state = frozen_state(&engine, angle_deg.to_radians(), drive::rad_per_s(rpm));
+                modes(&engine, 0.0, &state.q, &state.qd)
             })
         })?
         .map_err(|e| SimulationError::new_err(format!("no modes at this state: {e}")))?;
-    let n = dynamic.dof();
+    let n = engine.dynamic().dof();
     let dict = PyDict::new(py);
     let frequencies: Vec<f64> = found.modes.iter().map(|m| m.frequency_hz).collect();
     let damping: Vec<f64> = found.modes.iter().map(|m| m.damping_ratio).collect();
@@ -59,7 +59,7 @@ pub fn modes_of<'py>(
     dict.set_item("eigenvalue", PyArray1::from_vec(py, eigenvalues))?;
     dict.set_item("shapes", shapes.into_pyarray(py))?;
     dict.set_item("main_frequency", found.main_frequency())?;
-    dict.set_item("coordinates", dynamic.coordinates().to_vec())?;
+    dict.set_item("coordinates", engine.dynamic().coordinates().to_vec())?;
     Ok(dict)
 }
 
@@ -114,11 +114,11 @@ pub fn stability_of<'py>(
         ..Default::default()
     };
     let base = model.under_contact(request.contact.as_deref())?;
-    let dynamic = base.at_rpm(rpm);
+    let engine = base.at_rpm(rpm);
     // floquet(), with its run to the steady motion interruptible by Ctrl-C.
     let analysed = py.detach(|| {
         guarded(|| -> Result<Floquet, Analysis> {
-            let mut simulation = steady_simulation(&dynamic, drive::rad_per_s(rpm), &options)?;
+            let mut simulation = steady_simulation(&engine, drive::rad_per_s(rpm), &options)?;
             run_to_end(&mut simulation)?;
             Ok(floquet_of_steady(&simulation, options)?)
         })

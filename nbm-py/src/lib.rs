@@ -1,5 +1,5 @@
 //! `nbm._nbm`, the native part of the Python package `nbm`: models known at run time
-//! ([`nbm_runtime::DynamicModel`]), their simulation, modes and Floquet stability, on NumPy
+//! ([`nbm_runtime::DynamicModel`], compiled by `nbm_jit`), their simulation, modes and Floquet stability, on NumPy
 //! arrays. The package's Python modules re-export it (python/nbm/__init__.py).
 
 mod analysis;

@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use nbm_core::file::read_descriptor;
 use nbm_core::ir::Ir;
 use nbm_core::symbolic::{self, Format};
+use nbm_jit::Engine;
 use nbm_runtime::nalgebra::{DVector, Dyn};
-use nbm_runtime::{ContactLaw, DynamicModel, JacobiansOf, MatricesOf};
+use nbm_runtime::{ContactLaw, DynamicModel, JacobiansOf, MatricesOf, System};
 use numpy::PyArray1;
-use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::exceptions::{PyOSError, PyRuntimeWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -22,54 +23,68 @@ use crate::run::{self, Request, SimulationResult};
 ///
 /// Build one with `Model.from_yaml(text)` or `Model.load(path)`; `contact="bilateral"` or
 /// `"unilateral"` overrides the contact law of every branch with a cam, as `nbm --contact` does.
-/// States are 1-D float64 arrays of length `dof`, in the order of `coordinates`.
+/// The model is compiled to machine code (a JIT) unless `jit=False` asks for the interpreter, as
+/// `nbm --no-jit` does; the results are the same. States are 1-D float64 arrays of length `dof`, in the order of `coordinates`.
 #[pyclass(module = "nbm", frozen)]
 pub struct Model {
-    pub(crate) model: DynamicModel,
+    pub(crate) model: Engine,
     /// The descriptor as YAML, which `with_params` edits and a sweep ships to its workers.
     pub(crate) text: String,
     pub(crate) contact: Option<ContactLaw>,
     /// The folder of the descriptor's file (`Model.load`), from which its lift table files are
     /// read; None for text.
     pub(crate) folder: Option<PathBuf>,
+    /// Whether the JIT was asked for (`jit=`), which the models derived from this one keep.
+    pub(crate) jit: bool,
 }
 
 impl Model {
+    /// The model of `text`, compiled when `jit`; a compilation that fails warns
+    /// (RuntimeWarning) and leaves it interpreted.
     fn build(
         text: String,
         contact: Option<ContactLaw>,
         origin: Option<&str>,
         folder: Option<PathBuf>,
+        jit: bool,
     ) -> PyResult<Model> {
-        let model = guarded(|| DynamicModel::from_yaml_in(&text, folder.as_deref(), contact))?
+        let dynamic = guarded(|| DynamicModel::from_yaml_in(&text, folder.as_deref(), contact))?
             .map_err(|e| load_error(origin, e))?;
+        let (model, notice) = guarded(|| Engine::new(dynamic, jit))?;
+        if let Some(notice) = notice {
+            let message = std::ffi::CString::new(notice).unwrap_or_default();
+            Python::attach(|py| {
+                PyErr::warn(py, py.get_type::<PyRuntimeWarning>().as_any(), &message, 1)
+            })?;
+        }
         Ok(Model {
             model,
             text,
             contact,
             folder,
+            jit,
         })
     }
 
     /// The model under the contact law `contact` (by name) where it differs from this one's.
-    pub(crate) fn under_contact(&self, contact: Option<&str>) -> PyResult<Cow<'_, DynamicModel>> {
+    pub(crate) fn under_contact(&self, contact: Option<&str>) -> PyResult<Cow<'_, Engine>> {
         let law = errors::contact_law(contact)?;
         if law.is_none() || law == self.contact {
             return Ok(Cow::Borrowed(&self.model));
         }
         Ok(Cow::Owned(
-            Model::build(self.text.clone(), law, None, self.folder.clone())?.model,
+            Model::build(self.text.clone(), law, None, self.folder.clone(), self.jit)?.model,
         ))
     }
 
     /// A state argument checked against the model's dimension.
     fn state(&self, value: &Bound<'_, PyAny>, name: &str) -> PyResult<DVector<f64>> {
-        vector(value, name, self.model.dof())
+        vector(value, name, self.dof())
     }
 }
 
 /// What `Model.from_yaml` takes: the descriptor text and the contact override.
-type FromYamlArguments = (String, Option<&'static str>);
+type FromYamlArguments = (String, Option<&'static str>, bool);
 
 #[pymethods]
 impl Model {
@@ -77,9 +92,9 @@ impl Model {
     ///
     /// A malformed descriptor raises ValueError listing every error as `line:column: message`.
     #[staticmethod]
-    #[pyo3(signature = (text, contact = None))]
-    fn from_yaml(text: String, contact: Option<&str>) -> PyResult<Model> {
-        Model::build(text, errors::contact_law(contact)?, None, None)
+    #[pyo3(signature = (text, contact = None, jit = true))]
+    fn from_yaml(text: String, contact: Option<&str>, jit: bool) -> PyResult<Model> {
+        Model::build(text, errors::contact_law(contact)?, None, None, jit)
     }
 
     /// The model of the descriptor file at `path`.
@@ -87,12 +102,18 @@ impl Model {
     /// A malformed descriptor raises ValueError with `path:line:column: message` for each error;
     /// a file that cannot be read, OSError.
     #[staticmethod]
-    #[pyo3(signature = (path, contact = None))]
-    fn load(path: PathBuf, contact: Option<&str>) -> PyResult<Model> {
+    #[pyo3(signature = (path, contact = None, jit = true))]
+    fn load(path: PathBuf, contact: Option<&str>, jit: bool) -> PyResult<Model> {
         let shown = path.display().to_string();
         let text = read_descriptor(&path).map_err(|e| PyOSError::new_err(e.to_string()))?;
         let folder = path.parent().map(PathBuf::from);
-        Model::build(text, errors::contact_law(contact)?, Some(&shown), folder)
+        Model::build(
+            text,
+            errors::contact_law(contact)?,
+            Some(&shown),
+            folder,
+            jit,
+        )
     }
 
     /// A new model: this one with parameters set by their paths under `params`, e.g.
@@ -112,7 +133,7 @@ impl Model {
             text = guarded(|| nbm_core::yaml::with_param(&text, &path, value))?
                 .map_err(|e| PyValueError::new_err(e.to_string()))?;
         }
-        Model::build(text, self.contact, None, self.folder.clone())
+        Model::build(text, self.contact, None, self.folder.clone(), self.jit)
     }
 
     /// The descriptor as YAML text (with the overrides of `with_params` written in).
@@ -128,17 +149,24 @@ impl Model {
         self.contact.map(ContactLaw::as_str)
     }
 
+    /// Whether the model runs as machine code compiled by the JIT: False with `jit=False`, in a
+    /// build without the JIT, or where compiling failed (with a RuntimeWarning).
+    #[getter]
+    fn jit(&self) -> bool {
+        self.model.is_compiled()
+    }
+
     /// The number of coordinates (degrees of freedom).
     #[getter]
     fn dof(&self) -> usize {
-        self.model.dof()
+        self.model.dynamic().dof()
     }
 
     /// The coordinates' names in the model's order, as in states.csv: `phi0`, stations
     /// `phi{j}`, main masses `y{j}`, additional masses `z{j}`, bending `w{j}`.
     #[getter]
     fn coordinates(&self) -> Vec<String> {
-        self.model.coordinates().to_vec()
+        self.model.dynamic().coordinates().to_vec()
     }
 
     /// q̈ at a state: the accelerations that make the residual vanish (docs/model.md).
@@ -150,7 +178,7 @@ impl Model {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.state(q, "q")?, self.state(qd, "qd")?);
-        let mut qdd = DVector::zeros(self.model.dof());
+        let mut qdd = DVector::zeros(self.model.dynamic().dof());
         guarded(|| self.model.acceleration(t, &q, &qd, &mut qdd))?;
         Ok(vector_out(py, &qdd))
     }
@@ -169,7 +197,7 @@ impl Model {
             self.state(qd, "qd")?,
             self.state(qdd, "qdd")?,
         );
-        let mut r = DVector::zeros(self.model.dof());
+        let mut r = DVector::zeros(self.model.dynamic().dof());
         guarded(|| self.model.residual(t, &q, &qd, &qdd, &mut r))?;
         Ok(vector_out(py, &r))
     }
@@ -184,7 +212,7 @@ impl Model {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (q, qd) = (self.state(q, "q")?, self.state(qd, "qd")?);
-        let mut out = MatricesOf::<Dyn>::zeros(self.model.dof());
+        let mut out = MatricesOf::<Dyn>::zeros(self.model.dynamic().dof());
         guarded(|| self.model.matrices(t, &q, &qd, &mut out))?;
         let dict = PyDict::new(py);
         dict.set_item("Mj", matrix_out(py, &out.mj))?;
@@ -209,7 +237,7 @@ impl Model {
             self.state(qd, "qd")?,
             self.state(qdd, "qdd")?,
         );
-        let n = self.model.dof();
+        let n = self.model.dynamic().dof();
         let mut out = JacobiansOf::<Dyn>::zeros(n);
         guarded(|| self.model.jacobians(t, &q, &qd, &qdd, &mut out))?;
         let dict = PyDict::new(py);
@@ -351,20 +379,20 @@ impl Model {
         analysis::stability_of(py, self, request)
     }
 
-    /// Pickles as its descriptor text and contact override, so that a model can be sent to
+    /// Pickles as its descriptor text, contact override and JIT choice, so that a model can be sent to
     /// another process (multiprocessing, a cluster's workers).
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, FromYamlArguments)> {
         let model = slf.get();
         Ok((
             slf.get_type().getattr("from_yaml")?,
-            (model.text.clone(), model.contact()),
+            (model.text.clone(), model.contact(), model.jit),
         ))
     }
 
     fn __repr__(&self) -> String {
         format!(
             "<nbm.Model: {} coordinates, {} cams>",
-            self.model.dof(),
+            self.model.dynamic().dof(),
             self.model.cams().len()
         )
     }

@@ -3,6 +3,7 @@
 
 use std::ffi::CString;
 
+use nbm_jit::Engine;
 use nbm_runtime::analysis::fixed_step_limit;
 use nbm_runtime::integrate::{AnyIntegrator, Integrator, Method, MethodError, MethodName, Stats};
 use nbm_runtime::nalgebra::Dyn;
@@ -11,7 +12,7 @@ use nbm_runtime::simulate::{
     Finish, Impact, SampleTable, Simulation, SimulationOptions, Summary,
     MAX_SAMPLES_PER_REVOLUTION,
 };
-use nbm_runtime::{drive, DynamicModel, Switch, System};
+use nbm_runtime::{drive, Switch, System};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyImportError, PyRuntimeError, PyRuntimeWarning, PyValueError};
 use pyo3::prelude::*;
@@ -129,7 +130,7 @@ pub enum Stop {
 /// Runs `simulation` to its end a revolution at a time, between revolutions taking the GIL
 /// for a moment to run the signal handlers, so that Ctrl-C stops a long run.
 pub fn run_to_end<I: Integrator<Dyn>>(
-    simulation: &mut Simulation<'_, Dyn, DynamicModel, I>,
+    simulation: &mut Simulation<'_, Dyn, Engine, I>,
 ) -> Result<Finish, Stop> {
     loop {
         match simulation.run_revolutions(1) {
@@ -143,21 +144,21 @@ pub fn run_to_end<I: Integrator<Dyn>>(
 pub fn simulate(py: Python<'_>, model: &Model, request: Request) -> PyResult<SimulationResult> {
     let checked = check(&request)?;
     let base = model.under_contact(request.contact.as_deref())?;
-    let dynamic = base.at_rpm(checked.rpm);
+    let engine = base.at_rpm(checked.rpm);
     let integrator = checked
         .method
-        .integrator(dynamic.dim())
+        .integrator(engine.dim())
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
-    let start = rigid_rotation(&dynamic, drive::rad_per_s(checked.rpm));
-    check_fixed_step(py, &dynamic, &start, &checked.method, request.force)?;
+    let start = rigid_rotation(&engine, drive::rad_per_s(checked.rpm));
+    check_fixed_step(py, &engine, &start, &checked.method, request.force)?;
     let options = checked.options;
-    let ran = py.detach(|| guarded(|| run(&dynamic, integrator, start, options)))?;
+    let ran = py.detach(|| guarded(|| run(&engine, integrator, start, options)))?;
     let (recorded, finish) = match ran {
         Ok(ran) => ran,
         Err(e) => return Err(SimulationError::new_err(e.to_string())),
     };
     let result = SimulationResult {
-        coordinates: dynamic.coordinates().to_vec(),
+        coordinates: engine.dynamic().coordinates().to_vec(),
         recorded,
         finish: finish.as_ref().ok().copied(),
     };
@@ -178,7 +179,7 @@ pub fn simulate(py: Python<'_>, model: &Model, request: Request) -> PyResult<Sim
 /// checks it): ValueError, or with `force` a RuntimeWarning.
 fn check_fixed_step(
     py: Python<'_>,
-    model: &DynamicModel,
+    model: &Engine,
     start: &nbm_runtime::integrate::State<Dyn>,
     method: &Method,
     force: bool,
@@ -205,7 +206,7 @@ fn check_fixed_step(
 type Ran = (Recorded, Result<Finish, Stop>);
 
 fn run(
-    model: &DynamicModel,
+    model: &Engine,
     integrator: AnyIntegrator<Dyn>,
     start: nbm_runtime::integrate::State<Dyn>,
     options: SimulationOptions,

@@ -27,7 +27,7 @@ type IndexedRecord<'py> = (usize, Bound<'py, PyBytes>);
 /// Everything a worker needs to rebuild a study: the descriptor's text, the contact override,
 /// how each variant runs (revolutions, steady, samples per revolution, rtol), and the
 /// descriptor's folder with the texts of the lift table files it names, by path (so that a
-/// worker needs none of the files).
+/// worker needs none of the files), and whether its models are compiled by the JIT.
 type Spec = (
     String,
     Option<String>,
@@ -37,6 +37,7 @@ type Spec = (
     f64,
     Option<PathBuf>,
     Vec<(PathBuf, String)>,
+    bool,
 );
 
 /// A design study: one descriptor, how each of its variants runs, and the grid's variants.
@@ -74,7 +75,7 @@ fn encoded<'py>(py: Python<'py>, records: &[Record]) -> Vec<Bound<'py, PyBytes>>
 
 impl Study {
     fn build(spec: Spec) -> PyResult<Study> {
-        let (text, contact, revs, steady, samples_per_rev, rtol, folder, lift_tables) = &spec;
+        let (text, contact, revs, steady, samples_per_rev, rtol, folder, lift_tables, jit) = &spec;
         let duration = if *steady {
             Duration::steady_state()
         } else {
@@ -104,6 +105,8 @@ impl Study {
             )
         })?
         .map_err(|e| load_error(None, e))?;
+        // A model that failed to compile warned when it was built; its study runs interpreted.
+        let (study, _) = guarded(|| study.with_jit(*jit))?;
         Ok(Study { study, spec })
     }
 }
@@ -139,6 +142,7 @@ impl Study {
             rtol,
             model.folder.clone(),
             lift_tables,
+            model.model.is_compiled(),
         ))
     }
 

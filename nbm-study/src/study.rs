@@ -7,6 +7,7 @@ use std::sync::Mutex;
 
 use nbm_core::file::read_lift_table;
 use nbm_core::yaml::{self, with_param};
+use nbm_jit::Engine;
 use nbm_runtime::simulate::Duration;
 use nbm_runtime::sweep::{parallel, run_variant, PoincareSection, SweepError, SweepOptions};
 use nbm_runtime::sweep::{Sweep, SweepRow, VariantError, VariantMetrics, VariantResult};
@@ -81,7 +82,9 @@ pub struct Study {
     lift_tables: BTreeMap<PathBuf, String>,
     contact: Option<ContactLaw>,
     options: StudyOptions,
-    model: DynamicModel,
+    /// The descriptor's model, interpreted or compiled ([`Study::with_jit`]): every variant's
+    /// model runs on it.
+    engine: Engine,
 }
 
 /// What one variant gave: its result, or why it has none (a bad override, a descriptor the
@@ -222,8 +225,21 @@ impl Study {
             lift_tables,
             contact,
             options,
-            model,
+            engine: Engine::new(model, false).0,
         })
+    }
+
+    /// The study with its model compiled by the JIT when `jit` is asked for and built in: every
+    /// variant then runs on the one compiled module, on every thread (the results are the
+    /// same). A compilation that fails leaves the study interpreted, with the notice returned.
+    pub fn with_jit(self, jit: bool) -> (Study, Option<String>) {
+        let (engine, notice) = Engine::new(self.engine.dynamic().clone(), jit);
+        (Study { engine, ..self }, notice)
+    }
+
+    /// Whether the study's models run as compiled code ([`Study::with_jit`]).
+    pub fn is_compiled(&self) -> bool {
+        self.engine.is_compiled()
     }
 
     pub fn text(&self) -> &str {
@@ -250,7 +266,7 @@ impl Study {
 
     /// The descriptor's model, without overrides.
     pub fn model(&self) -> &DynamicModel {
-        &self.model
+        self.engine.dynamic()
     }
 
     /// [`model_hash`] of the descriptor and its lift tables.
@@ -274,10 +290,11 @@ impl Study {
         .expect("the options are plain data")
     }
 
-    /// The variant's model: the descriptor with its overrides, run at its speed.
-    pub fn model_of(&self, variant: &Variant) -> Result<DynamicModel, String> {
+    /// The variant's model: the descriptor with its overrides, run at its speed, evaluated as
+    /// the study's own model is (on its compiled code, when it has some).
+    pub fn model_of(&self, variant: &Variant) -> Result<Engine, String> {
         if variant.overrides.is_empty() {
-            return Ok(self.model.at_rpm(variant.rpm));
+            return Ok(self.engine.at_rpm(variant.rpm));
         }
         let mut text = self.text.clone();
         for (path, value) in &variant.overrides {
@@ -290,7 +307,7 @@ impl Study {
                 variant.overrides_json()
             )
         })?;
-        Ok(model.at_rpm(variant.rpm))
+        Ok(self.engine.with_model(model.at_rpm(variant.rpm)))
     }
 
     /// Runs one variant from the rigid rotation at its speed, as a sweep runs each.
