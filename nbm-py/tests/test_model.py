@@ -285,3 +285,27 @@ def test_a_model_pickles_as_its_descriptor():
     assert copy.text == model.text and copy.contact == "unilateral"
     q, qd = np.zeros(model.dof), np.full(model.dof, 60.0)
     assert np.array_equal(copy.acceleration(0.0, q, qd), model.acceleration(0.0, q, qd))
+
+
+def test_the_jit_and_the_interpreter_give_the_same_model(camshaft):
+    interpreted = nbm.Model.load(model_path("camshaft16"), jit=False)
+    assert camshaft.jit and not interpreted.jit
+    rng = np.random.default_rng(12)
+    for _ in range(10):
+        q = rng.uniform(-1e-4, 1e-4, camshaft.dof)
+        q[:17] = rng.uniform(0, 2 * np.pi)
+        qd = np.full(camshaft.dof, 60.0) + rng.uniform(-1, 1, camshaft.dof)
+        qdd = rng.uniform(-100, 100, camshaft.dof)
+        a, b = camshaft.acceleration(0.1, q, qd), interpreted.acceleration(0.1, q, qd)
+        assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(b))
+        r, s = camshaft.residual(0.1, q, qd, qdd), interpreted.residual(0.1, q, qd, qdd)
+        assert np.max(np.abs(r - s)) <= 1e-12 * np.max(np.abs(s))
+        j, k = camshaft.jacobians(0.1, q, qd, qdd), interpreted.jacobians(0.1, q, qd, qdd)
+        for name in j:
+            assert np.max(np.abs(j[name] - k[name])) <= 1e-12 * np.max(np.abs(k[name]))
+        assert camshaft.energy(q, qd) == pytest.approx(interpreted.energy(q, qd), rel=1e-12)
+    # The choice survives the models made from this one.
+    assert not interpreted.with_params({"branch.main.mass": 0.35}).jit
+    import pickle
+
+    assert not pickle.loads(pickle.dumps(interpreted)).jit

@@ -49,14 +49,18 @@ class Model:
     """A model of an n-BM loaded from its descriptor, every parameter given."""
 
     @staticmethod
-    def from_yaml(text: str, contact: Optional[_ContactLaw] = None) -> "Model": ...
+    def from_yaml(text: str, contact: Optional[_ContactLaw] = None, jit: bool = True) -> "Model": ...
     @staticmethod
-    def load(path: Union[str, "PathLike[str]"], contact: Optional[_ContactLaw] = None) -> "Model": ...
+    def load(
+        path: Union[str, "PathLike[str]"], contact: Optional[_ContactLaw] = None, jit: bool = True
+    ) -> "Model": ...
     def with_params(self, values: Mapping[str, float]) -> "Model": ...
     @property
     def text(self) -> str: ...
     @property
     def contact(self) -> Optional[_ContactLaw]: ...
+    @property
+    def jit(self) -> bool: ...
     @property
     def dof(self) -> int: ...
     @property
@@ -100,9 +104,9 @@ class Model:
 # A variant as a sweep ships it: its index in the grid, its speed (rpm), its overrides by path.
 _Variant: TypeAlias = tuple[int, float, list[tuple[str, float]]]
 # What a worker needs to rebuild a study: descriptor text, contact override, revs, steady,
-# samples per revolution, rtol.
+# samples per revolution, rtol, the descriptor's folder, its lift tables, and the JIT's choice.
 _Spec: TypeAlias = tuple[
-    str, Optional[str], float, bool, int, float, Optional[Path], list[tuple[Path, str]]
+    str, Optional[str], float, bool, int, float, Optional[Path], list[tuple[Path, str]], bool
 ]
 
 @final
