@@ -1,4 +1,5 @@
-//! The JIT on the 16-BM (65 DOF): how long compiling takes, and `acceleration`, `residual` and
+//! The JIT on the 16-BM (65 DOF): how long compiling takes (`acceleration`, compiled with the
+//! model, and all four methods), and `acceleration`, `residual` and
 //! `jacobians` of the compiled model against the generated code and `DynamicModel`, measured in
 //! the same run at the same state.
 //!
@@ -30,6 +31,13 @@ fn jit(c: &mut Criterion) {
     let mut group = c.benchmark_group("jit");
     group.bench_function("compile/camshaft16", |b| {
         b.iter(|| JitModel::compile(black_box(dynamic.clone())).expect("compiles"))
+    });
+    group.bench_function("compile_all/camshaft16", |b| {
+        b.iter(|| {
+            let model = JitModel::compile(black_box(dynamic.clone())).expect("compiles");
+            model.compile_all().expect("compiles");
+            model
+        })
     });
     group.bench_function("acceleration/generated", |b| {
         b.iter(|| {

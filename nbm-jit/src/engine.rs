@@ -30,6 +30,7 @@ impl Engine {
         if jit {
             let faults = crate::code::Faults {
                 fail_to_compile: std::env::var_os(INJECT_FAILURE).is_some(),
+                ..Default::default()
             };
             return match JitModel::compile_with(dynamic.clone(), faults) {
                 Ok(model) => (Engine::Jit(model), None),

@@ -12,9 +12,13 @@ use nbm_runtime::{ContactLaw, DynamicModel, Engagement, JacobiansOf, MatricesOf,
 use crate::code::{Code, Faults};
 use crate::JitError;
 
-/// A [`DynamicModel`] compiled to machine code: `residual`, `acceleration`, `jacobians` and
-/// `energy` run the compiled functions; everything else (names, cams, contact forces, the
-/// matrices) is the interpreter's. Cloning shares the compiled code.
+/// A [`DynamicModel`] compiled to machine code: `residual`, `acceleration`, `jacobians`,
+/// `energy`, the contact forces and the engagements run compiled functions; the rest (names,
+/// cams, the matrices) is the interpreter's. Cloning shares the compiled code.
+///
+/// `acceleration` is compiled with the model, each other method the first time it is called.
+/// Should one of them fail to compile (never seen: the same lowering compiled `acceleration`),
+/// that method is interpreted.
 #[derive(Clone, Debug)]
 pub struct JitModel {
     dynamic: DynamicModel,
@@ -24,7 +28,7 @@ pub struct JitModel {
 }
 
 impl JitModel {
-    /// Compiles `dynamic`'s equations.
+    /// Compiles `dynamic`'s equations (`acceleration` now, the others on first use).
     pub fn compile(dynamic: DynamicModel) -> Result<JitModel, JitError> {
         Self::compile_with(dynamic, Faults::default())
     }
@@ -33,7 +37,7 @@ impl JitModel {
         dynamic: DynamicModel,
         faults: Faults,
     ) -> Result<JitModel, JitError> {
-        let code = Arc::new(Code::compile(dynamic.ir(), faults)?);
+        let code = Arc::new(Code::new(dynamic.ir(), faults)?);
         Ok(Self::on(code, dynamic))
     }
 
@@ -69,9 +73,15 @@ impl JitModel {
         Self::on(Arc::clone(&self.code), self.dynamic.at_rpm(rpm))
     }
 
-    /// How long compiling took.
+    /// Compiles every method not compiled yet, rather than on first use.
+    pub fn compile_all(&self) -> Result<(), JitError> {
+        self.code.compile_all()
+    }
+
+    /// How long compiling has taken so far, every method compiled together (shared by all the
+    /// models on this code).
     pub fn compile_time(&self) -> Duration {
-        self.code.compile_time
+        self.code.compile_time()
     }
 
     /// Whether `other` runs on the very same compiled code.
@@ -98,25 +108,24 @@ impl System<Dyn> for JitModel {
         qdd: &DVector<f64>,
         r: &mut DVector<f64>,
     ) {
-        self.code.residual(
-            &self.dynamic,
-            &self.params,
-            t,
-            q.as_slice(),
-            qd.as_slice(),
-            qdd.as_slice(),
-            r.as_mut_slice(),
-        )
+        let (vq, vqd, vqdd) = (q.as_slice(), qd.as_slice(), qdd.as_slice());
+        let model = &self.dynamic;
+        if !self
+            .code
+            .residual(model, &self.params, t, vq, vqd, vqdd, r.as_mut_slice())
+        {
+            model.residual(t, q, qd, qdd, r)
+        }
     }
     fn acceleration(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, qdd: &mut DVector<f64>) {
-        self.code.acceleration(
-            &self.dynamic,
-            &self.params,
-            t,
-            q.as_slice(),
-            qd.as_slice(),
-            qdd.as_mut_slice(),
-        )
+        let (vq, vqd) = (q.as_slice(), qd.as_slice());
+        let model = &self.dynamic;
+        if !self
+            .code
+            .acceleration(model, &self.params, t, vq, vqd, qdd.as_mut_slice())
+        {
+            model.acceleration(t, q, qd, qdd)
+        }
     }
     fn matrices(&self, t: f64, q: &DVector<f64>, qd: &DVector<f64>, out: &mut MatricesOf<Dyn>) {
         self.dynamic.matrices(t, q, qd, out)
@@ -132,23 +141,25 @@ impl System<Dyn> for JitModel {
         out.dr_dq.fill(0.0);
         out.dr_dqd.fill(0.0);
         out.dr_dqdd.fill(0.0);
-        self.code.jacobians(
-            &self.dynamic,
-            &self.params,
-            t,
-            q.as_slice(),
-            qd.as_slice(),
-            qdd.as_slice(),
-            [
-                out.dr_dq.as_mut_slice(),
-                out.dr_dqd.as_mut_slice(),
-                out.dr_dqdd.as_mut_slice(),
-            ],
-        )
+        let outputs = [
+            out.dr_dq.as_mut_slice(),
+            out.dr_dqd.as_mut_slice(),
+            out.dr_dqdd.as_mut_slice(),
+        ];
+        let (vq, vqd, vqdd) = (q.as_slice(), qd.as_slice(), qdd.as_slice());
+        let model = &self.dynamic;
+        if !self
+            .code
+            .jacobians(model, &self.params, t, vq, vqd, vqdd, outputs)
+        {
+            model.jacobians(t, q, qd, qdd, out)
+        }
     }
     fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+        let model = &self.dynamic;
         self.code
-            .energy(&self.dynamic, &self.params, q.as_slice(), qd.as_slice())
+            .energy(model, &self.params, q.as_slice(), qd.as_slice())
+            .unwrap_or_else(|| model.energy(q, qd))
     }
     fn cams(&self) -> &[Cam] {
         self.dynamic.cams()
@@ -160,12 +171,56 @@ impl System<Dyn> for JitModel {
         self.dynamic.contact_laws()
     }
     fn contact_force(&self, cam: usize, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
-        self.dynamic.contact_force(cam, q, qd)
+        let model = &self.dynamic;
+        self.code
+            .contact_force(model, &self.params, cam, q.as_slice(), qd.as_slice())
+            .unwrap_or_else(|| model.contact_force(cam, q, qd))
     }
     fn switches(&self) -> &[Switch] {
         self.dynamic.switches()
     }
     fn engagement(&self, k: usize, q: &DVector<f64>, qd: &DVector<f64>) -> Engagement {
-        self.dynamic.engagement(k, q, qd)
+        let model = &self.dynamic;
+        self.code
+            .engagement(model, &self.params, k, q.as_slice(), qd.as_slice())
+            .unwrap_or_else(|| model.engagement(k, q, qd))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_method_that_fails_to_compile_on_first_use_is_interpreted() {
+        let text = include_str!("../../examples/models/valve_bounce.yaml");
+        let dynamic = DynamicModel::from_yaml(text).unwrap();
+        let faults = Faults {
+            fail_on_first_use: true,
+            ..Faults::default()
+        };
+        let jit = JitModel::compile_with(dynamic.clone(), faults).unwrap();
+        assert!(jit.compile_all().is_err());
+        let n = dynamic.dof();
+        let q = DVector::from_fn(n, |i, _| if i < n - 2 { 0.3 } else { -1e-4 });
+        let qd = DVector::from_element(n, 50.0);
+        let qdd = DVector::from_element(n, 10.0);
+        let (mut a, mut b) = (DVector::zeros(n), DVector::zeros(n));
+        System::residual(&jit, 0.0, &q, &qd, &qdd, &mut a);
+        dynamic.residual(0.0, &q, &qd, &qdd, &mut b);
+        assert_eq!(a, b);
+        let (mut ja, mut jb) = (JacobiansOf::<Dyn>::zeros(n), JacobiansOf::<Dyn>::zeros(n));
+        System::jacobians(&jit, 0.0, &q, &qd, &qdd, &mut ja);
+        dynamic.jacobians(0.0, &q, &qd, &qdd, &mut jb);
+        assert_eq!(ja, jb);
+        assert_eq!(System::energy(&jit, &q, &qd), dynamic.energy(&q, &qd));
+        assert_eq!(
+            System::contact_force(&jit, 0, &q, &qd),
+            dynamic.contact_force(0, &q, &qd)
+        );
+        assert_eq!(
+            System::engagement(&jit, 0, &q, &qd),
+            dynamic.engagement(0, &q, &qd)
+        );
     }
 }

@@ -23,40 +23,86 @@ pub(crate) enum Slot {
     InverseInertia(usize),
 }
 
-/// The parameter block's layout, grown as the lowering first uses each slot.
-#[derive(Debug, Default)]
+/// The parameter block's layout: every parameter the IR's terms use, and the inverse of every
+/// inertia, in a fixed order, so that each method can be compiled on its own.
+#[derive(Debug)]
 pub(crate) struct Slots {
     order: Vec<Slot>,
     index: HashMap<Slot, usize>,
 }
 
 impl Slots {
-    fn of(&mut self, slot: Slot) -> usize {
-        *self.index.entry(slot).or_insert_with(|| {
-            self.order.push(slot);
-            self.order.len() - 1
-        })
+    pub(crate) fn of_ir(ir: &Ir) -> Slots {
+        let mut slots = Slots {
+            order: Vec::new(),
+            index: HashMap::new(),
+        };
+        let mut add = |slot: Slot| {
+            if !slots.index.contains_key(&slot) {
+                slots.index.insert(slot, slots.order.len());
+                slots.order.push(slot);
+            }
+        };
+        for coord in 0..ir.dof() {
+            add(Slot::Param(Param::Inertia(coord)));
+            add(Slot::InverseInertia(coord));
+        }
+        let switch_terms = (0..ir.switches.len()).flat_map(|k| ir.compression_terms(k));
+        let terms = ir
+            .rows
+            .iter()
+            .flat_map(|row| ir.row_terms(row))
+            .chain(ir.forces().into_iter().flat_map(|f| ir.force_terms(f)))
+            .chain(switch_terms);
+        for term in terms {
+            if let Some(param) = term.param {
+                add(Slot::Param(param));
+            }
+            if let Var::Constant(param) = term.var {
+                add(Slot::Param(param));
+            }
+        }
+        for force in ir.forces() {
+            if let Some((stiffness, damping)) = ir.spring(force) {
+                add(Slot::Param(stiffness));
+                add(Slot::Param(damping));
+            }
+        }
+        slots
     }
 
-    pub(crate) fn into_order(self) -> Vec<Slot> {
-        self.order
+    pub(crate) fn order(&self) -> &[Slot] {
+        &self.order
+    }
+
+    fn of(&self, slot: Slot) -> usize {
+        self.index[&slot]
     }
 }
 
-/// The kinematics buffer the runtime fills before any term is evaluated: per cam Π, Π′, Π″, Π‴
-/// at its station's angle, then the drive torque and its two partials.
+/// What the lift callback writes for a cam: Π, Π′, Π″, Π‴ at its station's angle.
 pub(crate) const LIFT_VALUES: usize = 4;
+/// What the drive callback writes: the drive torque and its partials in the angle and the speed.
 pub(crate) const DRIVE_VALUES: usize = 3;
 
-pub(crate) fn kinematics_len(ir: &Ir) -> usize {
-    LIFT_VALUES * ir.layout.cams.len() + DRIVE_VALUES
+/// The runtime functions the code calls, as the function being lowered refers to them.
+pub(crate) struct Callbacks {
+    /// `(model, cam, angle, out)`: cam `cam`'s position function and its derivatives.
+    pub lift: FuncRef,
+    /// `(model, t, angle, speed, out)`: the drive torque and its partials.
+    pub drive: FuncRef,
 }
 
-/// A value read from memory once per call.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// A value read from memory where it is used (values kept in registers across the whole
+/// function would cost the register allocator far more than the loads).
+#[derive(Clone, Copy, Debug)]
 enum Load {
     Slot(usize),
-    Kinematics(usize),
+    /// Value `index` written by a callback at `address`.
+    Callback {
+        address: Value,
+        index: usize,
+    },
     Q(usize),
     Qd(usize),
     Qdd(usize),
@@ -72,7 +118,7 @@ enum Jacobian {
 
 /// The pointers a function receives, as values of its entry block.
 pub(crate) struct Pointers {
-    /// The model, passed through to the kinematics callback.
+    /// The model, passed through to the callbacks.
     pub model: Value,
     pub params: Value,
     pub t: Value,
@@ -86,10 +132,15 @@ pub(crate) struct Pointers {
 pub(crate) struct Lowerer<'a, 'b> {
     ir: &'a Ir,
     b: FunctionBuilder<'b>,
-    slots: &'a mut Slots,
+    slots: &'a Slots,
     pointers: Pointers,
-    kinematics: Value,
-    loads: HashMap<Load, Value>,
+    callbacks: Callbacks,
+    pointer_type: Type,
+    /// Per cam, where its lift callback wrote, once called where the cam is first needed: a
+    /// function evaluates only the cams it uses.
+    lifts: HashMap<usize, Value>,
+    drive: Option<Value>,
+    /// Each force once, computed where a row first needs it.
     forces: HashMap<Force, Value>,
     gates: HashMap<usize, Value>,
 }
@@ -97,33 +148,37 @@ pub(crate) struct Lowerer<'a, 'b> {
 const F64: Type = types::F64;
 
 impl<'a, 'b> Lowerer<'a, 'b> {
-    /// Starts the function: calls the kinematics callback `kinematics` on a stack buffer.
     pub(crate) fn new(
         ir: &'a Ir,
-        mut b: FunctionBuilder<'b>,
-        slots: &'a mut Slots,
+        b: FunctionBuilder<'b>,
+        slots: &'a Slots,
         pointers: Pointers,
-        kinematics: FuncRef,
+        callbacks: Callbacks,
         pointer_type: Type,
     ) -> Lowerer<'a, 'b> {
-        let bytes = u32::try_from(8 * kinematics_len(ir)).expect("a model of bounded size");
-        let buffer =
-            b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 3));
-        let address = b.ins().stack_addr(pointer_type, buffer, 0);
-        b.ins().call(
-            kinematics,
-            &[pointers.model, pointers.t, pointers.q, pointers.qd, address],
-        );
         Lowerer {
             ir,
             b,
             slots,
             pointers,
-            kinematics: address,
-            loads: HashMap::new(),
+            callbacks,
+            pointer_type,
+            lifts: HashMap::new(),
+            drive: None,
             forces: HashMap::new(),
             gates: HashMap::new(),
         }
+    }
+
+    /// A stack buffer of `values` numbers, and its address.
+    fn buffer(&mut self, values: usize) -> Value {
+        let bytes = u32::try_from(8 * values).expect("a small buffer");
+        let slot = self.b.create_sized_stack_slot(StackSlotData::new(
+            StackSlotKind::ExplicitSlot,
+            bytes,
+            3,
+        ));
+        self.b.ins().stack_addr(self.pointer_type, slot, 0)
     }
 
     pub(crate) fn finish(mut self, returns: &[Value]) {
@@ -133,22 +188,17 @@ impl<'a, 'b> Lowerer<'a, 'b> {
     }
 
     fn load(&mut self, what: Load) -> Value {
-        if let Some(&value) = self.loads.get(&what) {
-            return value;
-        }
         let (base, index) = match what {
             Load::Slot(i) => (self.pointers.params, i),
-            Load::Kinematics(i) => (self.kinematics, i),
+            Load::Callback { address, index } => (address, index),
             Load::Q(i) => (self.pointers.q, i),
             Load::Qd(i) => (self.pointers.qd, i),
+            // In `acceleration`, q̈ is the output: a follower reads its station's, written before.
             Load::Qdd(i) => (self.pointers.qdd.expect("a function given q̈"), i),
         };
-        let value = self
-            .b
+        self.b
             .ins()
-            .load(F64, MemFlags::trusted(), base, offset(index));
-        self.loads.insert(what, value);
-        value
+            .load(F64, MemFlags::trusted(), base, offset(index))
     }
 
     fn store(&mut self, base: Value, index: usize, value: Value) {
@@ -218,13 +268,45 @@ impl<'a, 'b> Lowerer<'a, 'b> {
 
     /// Derivative `order` (0 for Π) of cam `cam`'s position function at its station.
     fn lift(&mut self, cam: usize, order: usize) -> Value {
-        self.load(Load::Kinematics(LIFT_VALUES * cam + order))
+        let address = match self.lifts.get(&cam) {
+            Some(&address) => address,
+            None => {
+                let address = self.buffer(LIFT_VALUES);
+                let index = self.b.ins().iconst(self.pointer_type, cam as i64);
+                let angle = self.q(self.ir.cam_coord(cam));
+                let model = self.pointers.model;
+                self.b
+                    .ins()
+                    .call(self.callbacks.lift, &[model, index, angle, address]);
+                self.lifts.insert(cam, address);
+                address
+            }
+        };
+        self.load(Load::Callback {
+            address,
+            index: order,
+        })
     }
 
     /// The drive torque (0), its partial in the angle (1) and in the speed (2).
     fn drive(&mut self, which: usize) -> Value {
-        let base = LIFT_VALUES * self.ir.layout.cams.len();
-        self.load(Load::Kinematics(base + which))
+        let address = match self.drive {
+            Some(address) => address,
+            None => {
+                let address = self.buffer(DRIVE_VALUES);
+                let (angle, speed) = (self.q(0), self.qd(0));
+                let (model, t) = (self.pointers.model, self.pointers.t);
+                self.b
+                    .ins()
+                    .call(self.callbacks.drive, &[model, t, angle, speed, address]);
+                self.drive = Some(address);
+                address
+            }
+        };
+        self.load(Load::Callback {
+            address,
+            index: which,
+        })
     }
 
     fn factor(&mut self, factor: Factor) -> Option<Value> {
@@ -338,13 +420,6 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         value
     }
 
-    /// Every force of the model, in the order `DynamicModel` computes them.
-    fn all_forces(&mut self) {
-        for force in self.ir.forces() {
-            self.force(force);
-        }
-    }
-
     /// `Σ ± force` of a row: the residual without its inertial part.
     fn row_force_sum(&mut self, row: &Row) -> Value {
         let values = row
@@ -374,7 +449,6 @@ impl<'a, 'b> Lowerer<'a, 'b> {
     /// rows first, then the followers, which need their cam station's acceleration.
     pub(crate) fn acceleration(mut self) {
         let out = self.pointers.qdd.expect("acceleration writes q̈");
-        self.all_forces();
         let ir = self.ir;
         for pass_followers in [false, true] {
             for (i, row) in ir.rows.iter().enumerate() {
@@ -395,7 +469,6 @@ impl<'a, 'b> Lowerer<'a, 'b> {
                     value = self.b.ins().fsub(value, lift);
                 }
                 self.store(out, i, value);
-                self.loads.insert(Load::Qdd(i), value);
             }
         }
         self.finish(&[]);
@@ -403,7 +476,6 @@ impl<'a, 'b> Lowerer<'a, 'b> {
 
     /// `r = Mj q̈ + … − Feq`, row by row.
     pub(crate) fn residual(mut self, out: Value) {
-        self.all_forces();
         let ir = self.ir;
         for (i, row) in ir.rows.iter().enumerate() {
             let own = self.qdd(i);
@@ -585,6 +657,27 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             energy = self.add(energy, potential);
         }
         self.finish(&[energy]);
+    }
+}
+
+impl Lowerer<'_, '_> {
+    /// The contact force of cam `cam`: what its law transmits of the element's force, returned.
+    pub(crate) fn contact_force(mut self, cam: usize) {
+        let force = self.force(self.ir.contacts[cam].element);
+        self.finish(&[force]);
+    }
+
+    /// The state of unilateral element `switch` into `out`: its compression, the compression's
+    /// rate, its spring's force, and its element force before the law.
+    pub(crate) fn engagement(mut self, switch: usize, out: Value) {
+        let (compression, spring) = self.compression(switch);
+        let rate_terms = self.ir.compression_rate_terms(switch);
+        let rate = self.terms(&rate_terms);
+        let force = self.element_force(self.ir.switches[switch].element);
+        for (index, value) in [compression, rate, spring, force].into_iter().enumerate() {
+            self.store(out, index, value);
+        }
+        self.finish(&[]);
     }
 }
 

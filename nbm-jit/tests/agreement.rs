@@ -5,7 +5,9 @@
 
 use nbm_jit::{JitError, JitModel};
 use nbm_runtime::nalgebra::{DVector, Dyn};
-use nbm_runtime::{ContactLaw, Coordinate, DynamicModel, JacobiansOf, MatricesOf, System};
+use nbm_runtime::{
+    ContactLaw, Coordinate, DynamicModel, Engagement, JacobiansOf, MatricesOf, System,
+};
 use nbm_testkit::descriptors::{random_descriptor, random_params, Regime, Structure};
 use nbm_testkit::oracle::{self, Evaluate, State};
 use proptest::prelude::*;
@@ -69,6 +71,26 @@ fn agrees(dynamic: &DynamicModel, seed: u64) -> Result<(), String> {
     for _ in 0..STATES {
         let s = nbm_testkit::random::state(&mut rng, &dynamic.layout().coordinate_layout);
         oracle::agree(&Jit(&jit), dynamic, &s, 1e-12).map_err(|e| format!("{e}\nat {s:?}"))?;
+        engagements_agree(&jit, dynamic, &s)?;
+    }
+    Ok(())
+}
+
+/// Every unilateral element's state, and NaN for one out of range, as the interpreter has it.
+fn engagements_agree(jit: &JitModel, dynamic: &DynamicModel, s: &State) -> Result<(), String> {
+    let fields = |e: Engagement| [e.compression, e.rate, e.spring, e.force];
+    for k in 0..dynamic.switches().len() {
+        let a = fields(System::engagement(jit, k, &s.q, &s.qd));
+        let b = fields(dynamic.engagement(k, &s.q, &s.qd));
+        for (x, y) in a.iter().zip(&b) {
+            if (x - y).abs() > 1e-12 * y.abs().max(1e-9) {
+                return Err(format!("engagement {k}: {a:?} vs {b:?}"));
+            }
+        }
+    }
+    let beyond = System::engagement(jit, dynamic.switches().len(), &s.q, &s.qd);
+    if !fields(beyond).iter().all(|x| x.is_nan()) {
+        return Err(format!("engagement out of range: {beyond:?}"));
     }
     Ok(())
 }
@@ -202,6 +224,7 @@ fn the_16_bm_compiles_in_milliseconds_and_the_code_is_shared_across_threads() {
     let text = include_str!("../../examples/models/camshaft16.yaml");
     let dynamic = DynamicModel::from_yaml(text).unwrap();
     let jit = JitModel::compile(dynamic.clone()).unwrap();
+    jit.compile_all().unwrap();
     // A bound far above the benchmark's figure: a failure means compiling went wrong, not slow.
     assert!(
         jit.compile_time().as_secs_f64() < 5.0,
