@@ -8,7 +8,8 @@ use serde_json::json;
 use crate::output::say;
 use crate::{model, summary_json, values, Failure};
 
-pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv | --json]";
+pub const USAGE: &str =
+    "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv | --json] [--no-jit]";
 
 /// Prints the modes of the model linearized at a frozen cam angle.
 ///

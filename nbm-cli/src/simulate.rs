@@ -20,7 +20,8 @@ use crate::{figures, fixed_step, model, summary_json, values, Failure};
 pub const USAGE: &str = "\
 nbm simulate MODEL.yaml --rpm R [--revs K | --steady] [--method dopri5|gen-alpha|rk4]
                     [--rtol X] [--atol X] [--step H [--force]] [--rho-inf P] [--samples-per-rev S]
-                    [--keep all|steady|last:K] [--plot] [--contact bilateral|unilateral] --out DIR";
+                    [--keep all|steady|last:K] [--plot] [--contact bilateral|unilateral] [--no-jit]
+                    --out DIR";
 
 /// Runs the model from the rigid rotation at R rpm and writes the states and perturbations.
 ///

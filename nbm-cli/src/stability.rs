@@ -19,7 +19,7 @@ use crate::{model, summary_json, values, Failure};
 /// How many multipliers are listed.
 const LISTED: usize = 6;
 
-pub const USAGE: &str = "nbm stability MODEL.yaml --rpm R [--rtol X] [--steady-tol X] [--max-revs K] [--contact LAW] [--json]";
+pub const USAGE: &str = "nbm stability MODEL.yaml --rpm R [--rtol X] [--steady-tol X] [--max-revs K] [--contact LAW] [--json] [--no-jit]";
 
 /// Prints the Floquet multipliers of the steady motion at a speed.
 ///

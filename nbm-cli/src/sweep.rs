@@ -27,7 +27,7 @@ const MAX_VARIANTS: usize = 100_000;
 pub const USAGE: &str = "\
 nbm sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP
                  [--revs K | --steady] [--poincare COORD [--keep-revs K]] [--threads T]
-                 [--contact bilateral|unilateral] [--db FILE.sqlite]
+                 [--contact bilateral|unilateral] [--db FILE.sqlite] [--no-jit]
                  --out DIR";
 
 /// Runs the model at every speed of a range, or at one speed for every value of a parameter, in

@@ -226,9 +226,9 @@ fn compile(ir: &Ir, slots: &Slots, method: Method, faults: Faults) -> Result<Fun
         return Err(JitError::Compile("a failure injected by a test".into()));
     }
     let mut flags = settings::builder();
-    // No optimisation passes: the lowering already computes each value once, and they would
-    // double the compile time (measured on the 16-BM) for no faster code. The IR verifier runs
-    // in debug builds, which the tests use.
+    // No optimisation passes: the lowering already computes each value once, and on the 16-BM
+    // they made compiling 1.6× dearer and the code slower (6.2k instructions an acceleration
+    // against 4.3k, by callgrind). The IR verifier runs in debug builds, which the tests use.
     let verify = if cfg!(debug_assertions) {
         "true"
     } else {

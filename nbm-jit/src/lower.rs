@@ -93,9 +93,10 @@ pub(crate) struct Callbacks {
     pub drive: FuncRef,
 }
 
-/// A value read from memory where it is used (values kept in registers across the whole
-/// function would cost the register allocator far more than the loads).
-#[derive(Clone, Copy, Debug)]
+/// A value read from memory, once per row of the equations that uses it: values kept in
+/// registers across the whole function would cost the register allocator far more than loading
+/// them again.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Load {
     Slot(usize),
     /// Value `index` written by a callback at `address`.
@@ -140,6 +141,8 @@ pub(crate) struct Lowerer<'a, 'b> {
     /// function evaluates only the cams it uses.
     lifts: HashMap<usize, Value>,
     drive: Option<Value>,
+    /// The values loaded for the current row ([`Lowerer::next_row`]).
+    loaded: HashMap<Load, Value>,
     /// Each force once, computed where a row first needs it.
     forces: HashMap<Force, Value>,
     gates: HashMap<usize, Value>,
@@ -165,6 +168,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             pointer_type,
             lifts: HashMap::new(),
             drive: None,
+            loaded: HashMap::new(),
             forces: HashMap::new(),
             gates: HashMap::new(),
         }
@@ -187,7 +191,15 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         self.b.finalize();
     }
 
+    /// Starts a row: what it loads is loaded anew.
+    fn next_row(&mut self) {
+        self.loaded.clear();
+    }
+
     fn load(&mut self, what: Load) -> Value {
+        if let Some(&value) = self.loaded.get(&what) {
+            return value;
+        }
         let (base, index) = match what {
             Load::Slot(i) => (self.pointers.params, i),
             Load::Callback { address, index } => (address, index),
@@ -196,9 +208,12 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             // In `acceleration`, q̈ is the output: a follower reads its station's, written before.
             Load::Qdd(i) => (self.pointers.qdd.expect("a function given q̈"), i),
         };
-        self.b
+        let value = self
+            .b
             .ins()
-            .load(F64, MemFlags::trusted(), base, offset(index))
+            .load(F64, MemFlags::trusted(), base, offset(index));
+        self.loaded.insert(what, value);
+        value
     }
 
     fn store(&mut self, base: Value, index: usize, value: Value) {
@@ -452,6 +467,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         let ir = self.ir;
         for pass_followers in [false, true] {
             for (i, row) in ir.rows.iter().enumerate() {
+                self.next_row();
                 let follower = match row.inertial {
                     Inertial::Plain => None,
                     Inertial::Follower { cam } => Some(cam),
@@ -478,6 +494,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
     pub(crate) fn residual(mut self, out: Value) {
         let ir = self.ir;
         for (i, row) in ir.rows.iter().enumerate() {
+            self.next_row();
             let own = self.qdd(i);
             let acceleration = match row.inertial {
                 Inertial::Plain => own,
@@ -514,6 +531,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             sums.insert(entry, sum);
         };
         for (i, row) in ir.rows.iter().enumerate() {
+            self.next_row();
             for term in ir.row_terms(row) {
                 let gate = term.gate.map(|g| self.gate(g));
                 let coefficient = self.coefficient(&term);
@@ -582,6 +600,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         let half = self.constant(0.5);
         let mut energy = self.constant(0.0);
         for (i, row) in ir.rows.iter().enumerate() {
+            self.next_row();
             let own = self.qd(i);
             let v = match row.inertial {
                 Inertial::Plain => own,
@@ -598,6 +617,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             energy = self.add(energy, kinetic);
         }
         for force in ir.forces() {
+            self.next_row();
             let potential = if let Some(switch) = ir.switch_of(force) {
                 // A unilateral element stores energy only while compressed.
                 let (compression, spring) = self.compression(switch);
