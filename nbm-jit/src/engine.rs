@@ -10,7 +10,7 @@ use nbm_runtime::{ContactLaw, DynamicModel, Engagement, JacobiansOf, MatricesOf,
 use crate::JitModel;
 
 /// Set to any value, makes every compilation fail: how the tests see the fallback at work.
-pub const INJECT_FAILURE: &str = "NBM_JIT_INJECT_FAILURE";
+const INJECT_FAILURE: &str = "NBM_JIT_INJECT_FAILURE";
 
 /// How a tool evaluates a model known at run time.
 #[derive(Clone, Debug)]
