@@ -7,14 +7,16 @@
 //!    contact events included) to rtol 1e-6, atol 1e-9 with Dormand–Prince and adaptive
 //!    generalized-α (ρ∞ = 0.9), each with the generated model and with `DynamicModel`; one run
 //!    of each outside the timing loop prints its `Stats`.
-//! 2. The largest RK4 step of the grid 1e-4 s / 2^k whose revolution stays within 1e-4 of the
-//!    reference (Dormand–Prince at rtol 1e-10): the largest difference, over the 360 samples, of
-//!    every coordinate's perturbation (φ_s − φ0, y, z, w), relative to the range that
-//!    perturbation sweeps in the reference run.
-//! 3. At that step, a real-time loop: one `Rk4::step` per call (t_end = t + h) of the generated
-//!    model over 10 revolutions, every step timed with `Instant`, the first ones included; it
-//!    prints the real-time factor and the step-time percentiles, and criterion then times the
-//!    mean step.
+//! 2. Every built-in scheme (RK4, DOPRI5 at a fixed step and adaptive, generalized-α at a fixed
+//!    step and adaptive) at the largest step, or relative tolerance, whose revolution stays
+//!    within 1e-4 of the reference (Dormand–Prince at rtol 1e-10): the largest difference, over
+//!    the 360 samples, of every coordinate's perturbation (φ_s − φ0, y, z, w), relative to the
+//!    range that perturbation sweeps in the reference run. Each is searched down its range by
+//!    halves, then bisected to 1 %.
+//! 3. At what the search found, a real-time loop of each scheme over 10 revolutions from a cold
+//!    start: at a fixed step one `step` per call (t_end the next tick), adaptive one call per
+//!    step; every call timed with `Instant`, the first ones included. It prints the real-time
+//!    factor and the call-time percentiles; criterion then times the mean RK4 step.
 //!
 //! Everything printed goes to stdout before criterion's own output.
 
@@ -24,8 +26,8 @@ use std::time::{Duration as WallTime, Instant};
 
 use criterion::Criterion;
 use nbm_runtime::integrate::{
-    AlphaCoefficients, Dopri5, Dopri5Options, GeneralizedAlpha, GeneralizedAlphaOptions,
-    Integrator, Rk4, State, Stats, StepOutcome,
+    AlphaCoefficients, AnyIntegrator, Dopri5, Dopri5Options, GeneralizedAlpha,
+    GeneralizedAlphaOptions, Integrator, Method, MethodName, Rk4, State, Stats, StepOutcome,
 };
 use nbm_runtime::nalgebra::allocator::Allocator;
 use nbm_runtime::nalgebra::{Const, DefaultAllocator, Dim};
@@ -45,10 +47,10 @@ const RTOL: f64 = 1e-6;
 const ATOL: f64 = 1e-9;
 /// The reference run's tolerance.
 const REFERENCE_RTOL: f64 = 1e-10;
-/// The bound RK4 must keep, and the grid it is searched on: `LARGEST_STEP / 2^k`.
-const RK4_BOUND: f64 = 1e-4;
-const LARGEST_STEP: f64 = 1e-4;
-const GRID: usize = 12;
+/// The bound every scheme is held to.
+const BOUND: f64 = 1e-4;
+/// RK4's step where the search finds none (and when listing).
+const RK4_STEP_GUESS: f64 = 2e-5;
 /// Revolutions of the real-time loop.
 const REAL_TIME_REVOLUTIONS: f64 = 10.0;
 /// Runs of each contender outside criterion, for its `Stats` and times.
@@ -238,9 +240,156 @@ fn print_stats(generated: &Camshaft16, dynamic: &DynamicModel) {
     });
 }
 
-/// The RK4 step search: returns the largest step of the grid within the bound, and the grid's
-/// `(h, error)` as far as it was searched (an infinite error where the run failed).
-fn choose_rk4_step(generated: &Camshaft16) -> (f64, Vec<(f64, f64)>) {
+/// The built-in schemes, each with the parameter the search varies: a fixed step (s) or a
+/// relative tolerance (with `atol = default_atol(rtol)`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Scheme {
+    Rk4,
+    Dopri5Fixed,
+    Dopri5Adaptive,
+    GenAlphaFixed,
+    GenAlphaAdaptive,
+}
+
+impl Scheme {
+    const ALL: [Scheme; 5] = [
+        Scheme::Rk4,
+        Scheme::Dopri5Fixed,
+        Scheme::Dopri5Adaptive,
+        Scheme::GenAlphaFixed,
+        Scheme::GenAlphaAdaptive,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            Scheme::Rk4 => "RK4, fixed step",
+            Scheme::Dopri5Fixed => "DOPRI5, fixed step",
+            Scheme::Dopri5Adaptive => "DOPRI5, adaptive",
+            Scheme::GenAlphaFixed => "gen-α (ρ∞ 0.9), fixed step",
+            Scheme::GenAlphaAdaptive => "gen-α (ρ∞ 0.9), adaptive",
+        }
+    }
+
+    fn fixed(self) -> bool {
+        matches!(
+            self,
+            Scheme::Rk4 | Scheme::Dopri5Fixed | Scheme::GenAlphaFixed
+        )
+    }
+
+    /// The range searched, largest first: steps from 2e-4 s down to the driver's floor of
+    /// 1e-6 s at 600 rpm (100 000 steps a revolution), tolerances from 1e-2 to 1e-11.
+    fn range(self) -> (f64, f64) {
+        if self.fixed() {
+            (2e-4, 1e-6)
+        } else {
+            (1e-2, 1e-11)
+        }
+    }
+
+    fn method(self, parameter: f64) -> Method {
+        let (name, step) = match self {
+            Scheme::Rk4 => (MethodName::Rk4, Some(parameter)),
+            Scheme::Dopri5Fixed => (MethodName::Dopri5, Some(parameter)),
+            Scheme::Dopri5Adaptive => (MethodName::Dopri5, None),
+            Scheme::GenAlphaFixed => (MethodName::GenAlpha, Some(parameter)),
+            Scheme::GenAlphaAdaptive => (MethodName::GenAlpha, None),
+        };
+        let rtol = if self.fixed() { RTOL } else { parameter };
+        let rho = (name == MethodName::GenAlpha).then_some(0.9);
+        Method::new(name, rtol, None, step, rho).expect("valid options")
+    }
+
+    fn integrator(self, parameter: f64) -> AnyIntegrator<Const<65>> {
+        self.method(parameter)
+            .integrator(Const)
+            .expect("valid options")
+    }
+}
+
+/// One run of the search: a scheme's parameter, its error against the reference (infinite if
+/// the run failed) with the coordinate where it is largest, and its work.
+#[derive(Clone, Copy)]
+struct Trial {
+    parameter: f64,
+    error: f64,
+    worst: usize,
+    stats: Stats,
+}
+
+/// The search's end: the scheme, the largest parameter within the bound (if any in the range)
+/// and the smallest beyond it, and how many revolutions it took.
+struct Found {
+    scheme: Scheme,
+    within: Option<Trial>,
+    beyond: Option<Trial>,
+    trials: usize,
+}
+
+/// Relative width the bisection narrows the bracket to.
+const SEARCH_WIDTH: f64 = 1.01;
+
+/// The largest parameter of `scheme` whose revolution stays within `BOUND` of the
+/// reference: down its range by halves to the first within the bound, then bisecting (on a
+/// log scale) between that and the one above to 1 %. The error grows with the step and the
+/// tolerance, not always monotonically; the bracket found is what is reported.
+fn search(
+    generated: &Camshaft16,
+    coordinates: &[NamedCoordinate],
+    reference: &[Sample<Const<65>>],
+    scheme: Scheme,
+) -> Found {
+    let mut trials = 0;
+    let mut trial = |parameter: f64| {
+        trials += 1;
+        let (error, worst, stats) = match simulate(generated, scheme.integrator(parameter), 1.0) {
+            Ok(run) => {
+                let (error, worst) = difference(coordinates, reference, run.samples(), false);
+                (error, worst, run.integrator().stats())
+            }
+            Err(_) => (f64::INFINITY, 0, Stats::default()),
+        };
+        Trial {
+            parameter,
+            error,
+            worst,
+            stats,
+        }
+    };
+    let (largest, smallest) = scheme.range();
+    let (mut within, mut beyond) = (None, None);
+    let mut parameter = largest;
+    while parameter >= smallest {
+        let t = trial(parameter);
+        if t.error <= BOUND {
+            within = Some(t);
+            break;
+        }
+        beyond = Some(t);
+        parameter *= 0.5;
+    }
+    if let Some(mut inside) = within {
+        while let Some(outside) = beyond.filter(|o| o.parameter > SEARCH_WIDTH * inside.parameter) {
+            let t = trial(libm::sqrt(inside.parameter * outside.parameter));
+            if t.error <= BOUND {
+                inside = t;
+            } else {
+                beyond = Some(t);
+            }
+        }
+        within = Some(inside);
+    }
+    drop(trial);
+    Found {
+        scheme,
+        within,
+        beyond,
+        trials,
+    }
+}
+
+/// The search for every scheme, printed; returns what it found.
+fn search_schemes(generated: &Camshaft16) -> Vec<Found> {
     let coordinates = coordinates_of(generated);
     let start = Instant::now();
     let reference = simulate(
@@ -251,72 +400,49 @@ fn choose_rk4_step(generated: &Camshaft16) -> (f64, Vec<(f64, f64)>) {
     .expect("the reference runs");
     let reference_stats = reference.integrator().stats();
     println!(
-        "\n## RK4 step search: one revolution against Dormand–Prince at rtol {REFERENCE_RTOL:e} \
-         ({} steps, {:.0} ms)\n",
+        "\n## Every scheme at the {BOUND:e} bound: one revolution against Dormand–Prince at \
+         rtol {REFERENCE_RTOL:e} ({} steps, {:.0} ms)\n",
         reference_stats.steps,
         start.elapsed().as_secs_f64() * 1e3
     );
     println!(
         "Error: the largest difference over the {} samples of a coordinate's perturbation \
          (φ_s − φ0, y, z, w), relative to the range it sweeps in the reference; the largest \
-         over the coordinates. Rates likewise, for information.\n",
-        reference.samples().len()
+         over the coordinates. Each scheme's step (or rtol, with atol = rtol / 1000) is searched \
+         down its range by halves, then bisected to {:.0} %.\n",
+        reference.samples().len(),
+        (SEARCH_WIDTH - 1.0) * 100.0
     );
     println!(
-        "| method | step h (s) | steps | perturbation error | worst coordinate | rate error |"
+        "| scheme | largest within | error | worst coordinate | steps | evaluations | LU \
+         | smallest beyond | its error | revolutions searched |"
     );
-    println!("|---|---:|---:|---:|---|---:|");
-    let row = |name: &str, h: &str, steps: usize, samples: &[Sample<Const<65>>]| {
-        let (error, i) = difference(&coordinates, reference.samples(), samples, false);
-        let (rate_error, _) = difference(&coordinates, reference.samples(), samples, true);
+    println!("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|");
+    let mut found = Vec::new();
+    for scheme in Scheme::ALL {
+        let f = search(generated, &coordinates, reference.samples(), scheme);
+        let cell =
+            |t: Option<Trial>| t.map_or("—".to_string(), |t| format!("{:.4e}", t.parameter));
+        let error = |t: Option<Trial>| t.map_or("—".to_string(), |t| format!("{:.2e}", t.error));
+        let (worst, steps, evaluations, lu) = f.within.map_or(("—".to_string(), 0, 0, 0), |t| {
+            (
+                coordinates[t.worst].name.clone(),
+                t.stats.steps,
+                t.stats.evaluations,
+                t.stats.factorizations,
+            )
+        });
         println!(
-            "| {name} | {h} | {steps} | {error:.2e} | {} | {rate_error:.2e} |",
-            coordinates[i].name
+            "| {} | {} | {} | {worst} | {steps} | {evaluations} | {lu} | {} | {} | {} |",
+            scheme.name(),
+            cell(f.within),
+            error(f.within),
+            cell(f.beyond),
+            error(f.beyond),
+            f.trials
         );
-        error
-    };
-    let adaptive = simulate(generated, dopri5(Const, RTOL, ATOL), 1.0).expect("runs");
-    row(
-        "dopri5, rtol 1e-6",
-        "adaptive",
-        adaptive.integrator().stats().steps,
-        adaptive.samples(),
-    );
-    let alpha = simulate(generated, generalized_alpha(Const), 1.0).expect("runs");
-    row(
-        "gen-α, rtol 1e-6",
-        "adaptive",
-        alpha.integrator().stats().steps,
-        alpha.samples(),
-    );
-    let mut chosen = None;
-    let mut grid = Vec::new();
-    for k in 0..GRID {
-        let h = LARGEST_STEP / f64::powi(2.0, k as i32);
-        let rk4 = Rk4::new(Const, h).expect("a valid step");
-        match simulate(generated, rk4, 1.0) {
-            Ok(run) => {
-                let error = row(
-                    "rk4",
-                    &format!("{h:.4e}"),
-                    run.integrator().stats().steps,
-                    run.samples(),
-                );
-                grid.push((h, error));
-                if error <= RK4_BOUND && chosen.is_none() {
-                    chosen = Some(h);
-                } else if chosen.is_some() {
-                    break; // one step past the chosen one, to show the convergence
-                }
-            }
-            Err(error) => {
-                grid.push((h, f64::INFINITY));
-                println!("| rk4 | {h:.4e} | — | fails: {error} | | |");
-            }
-        }
+        found.push(f);
     }
-    let h = chosen.expect("a step of the grid meets the bound");
-    println!("\nChosen RK4 step: h = {h:.4e} s (the largest of the grid within {RK4_BOUND:e}).");
 
     // The same measure over the real-time loop's revolutions, as a check.
     let reference = simulate(
@@ -325,20 +451,27 @@ fn choose_rk4_step(generated: &Camshaft16) -> (f64, Vec<(f64, f64)>) {
         REAL_TIME_REVOLUTIONS,
     )
     .expect("the reference runs");
-    let run = simulate(
-        generated,
-        Rk4::new(Const, h).expect("a valid step"),
-        REAL_TIME_REVOLUTIONS,
-    )
-    .expect("runs");
-    let (error, i) = difference(&coordinates, reference.samples(), run.samples(), false);
-    println!(
-        "Over {REAL_TIME_REVOLUTIONS} revolutions ({} samples) at this step: perturbation error \
-         {error:.2e} (in {}).",
-        run.samples().len(),
-        coordinates[i].name
-    );
-    (h, grid)
+    println!("\nOver {REAL_TIME_REVOLUTIONS} revolutions at the parameter found:\n");
+    println!("| scheme | parameter | error | worst coordinate |");
+    println!("|---|---:|---:|---|");
+    for f in &found {
+        let Some(within) = f.within else { continue };
+        let run = simulate(
+            generated,
+            f.scheme.integrator(within.parameter),
+            REAL_TIME_REVOLUTIONS,
+        );
+        let (error, i) = run.map_or((f64::INFINITY, 0), |run| {
+            difference(&coordinates, reference.samples(), run.samples(), false)
+        });
+        println!(
+            "| {} | {:.4e} | {error:.2e} | {} |",
+            f.scheme.name(),
+            within.parameter,
+            coordinates[i].name
+        );
+    }
+    found
 }
 
 struct RealTime {
@@ -346,24 +479,44 @@ struct RealTime {
     wall: WallTime,
     /// Time on the CPU and waiting for it (s), where known.
     cpu: Option<(f64, f64)>,
-    /// Every step's wall time (ns), in order.
+    /// Every call's wall time (ns), in order.
     steps: Vec<u64>,
 }
 
-/// The real-time loop: one step per call, each timed, from a cold start.
-fn real_time_loop(model: &Camshaft16, h: f64, revolutions: f64) -> RealTime {
-    let n = (revolutions * TAU / SPEED / h).round() as usize;
+/// The real-time loop from a cold start: at a fixed step, one step per call (a tick); adaptive,
+/// one call per step to the end. Every call is timed.
+fn real_time_loop(
+    model: &Camshaft16,
+    scheme: Scheme,
+    parameter: f64,
+    revolutions: f64,
+) -> RealTime {
+    let end = revolutions * TAU / SPEED;
+    let calls = if scheme.fixed() {
+        (end / parameter).round() as usize
+    } else {
+        MAX_ADAPTIVE_CALLS
+    };
     // Written before the loop, so that the loop does not time the first touch of its pages.
-    let mut steps = vec![u64::MAX; n];
-    let mut rk4 = Rk4::new(Const, h).expect("a valid step");
+    let mut steps = vec![u64::MAX; calls];
+    let mut integrator = scheme.integrator(parameter);
     let mut state: State<Const<65>> = rigid_rotation(model, SPEED);
     let before = schedstat();
     let start = Instant::now();
-    for step in steps.iter_mut() {
+    let mut taken = 0;
+    for (k, step) in steps.iter_mut().enumerate() {
         let tick = Instant::now();
-        let t_end = state.t + h;
-        rk4.step(model, &mut state, t_end).expect("a step");
+        let t_end = if scheme.fixed() {
+            (k + 1) as f64 * parameter
+        } else {
+            end
+        };
+        let outcome = integrator.step(model, &mut state, t_end).expect("a step");
         *step = tick.elapsed().as_nanos() as u64;
+        taken += 1;
+        if !scheme.fixed() && outcome == StepOutcome::ReachedEnd {
+            break;
+        }
     }
     let wall = start.elapsed();
     let cpu = before
@@ -372,6 +525,7 @@ fn real_time_loop(model: &Camshaft16, h: f64, revolutions: f64) -> RealTime {
             ((cpu1 - cpu0) as f64 * 1e-9, (wait1 - wait0) as f64 * 1e-9)
         });
     black_box(&state);
+    steps.truncate(taken);
     RealTime {
         simulated: state.t,
         wall,
@@ -380,73 +534,66 @@ fn real_time_loop(model: &Camshaft16, h: f64, revolutions: f64) -> RealTime {
     }
 }
 
+/// More calls than any adaptive run of the real-time loop's revolutions takes.
+const MAX_ADAPTIVE_CALLS: usize = 1_000_000;
+
 fn percentile(sorted: &[u64], p: f64) -> u64 {
     let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
     sorted[rank - 1]
 }
 
-fn print_real_time(model: &Camshaft16, h: f64, grid: &[(f64, f64)]) {
+/// The real-time loop of every scheme at the parameter the search found, `REAL_TIME_RUNS` times
+/// each.
+fn print_real_time(model: &Camshaft16, found: &[Found]) {
     println!(
-        "\n## RK4 real-time loop: h = {h:.4e} s, {REAL_TIME_REVOLUTIONS} revolutions, one \
-         `Rk4::step` per call, each timed (first steps included)\n"
+        "\n## Real-time loops at the {BOUND:e} bound: {REAL_TIME_REVOLUTIONS} revolutions \
+         (1 s) from a cold start, every call timed; fixed steps one step per call (the tick), \
+         adaptive one call per step. Best of {REAL_TIME_RUNS} runs by wall time\n"
     );
     println!(
-        "| run | steps | simulated (s) | wall (ms) | real-time factor | on CPU (ms) | waiting (ms) \
-         | factor on CPU | median (µs) | p99 (µs) | p99.9 (µs) | worst (µs) | worst step # \
-         | first step (µs) |"
+        "| scheme | parameter | calls | wall (ms) | real-time factor | on CPU (ms) | waiting (ms) \
+         | factor on CPU | median call (µs) | p99 (µs) | p99.9 (µs) | worst (µs) |"
     );
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
-    let mut best_step = f64::INFINITY;
-    for run in 1..=REAL_TIME_RUNS {
-        let RealTime {
-            simulated,
-            wall,
-            cpu,
-            steps,
-        } = real_time_loop(model, h, REAL_TIME_REVOLUTIONS);
-        let (worst_index, &worst) = steps
-            .iter()
-            .enumerate()
-            .max_by_key(|&(_, ns)| *ns)
-            .expect("steps");
-        let mut sorted = steps.clone();
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for f in found {
+        let Some(within) = f.within else {
+            println!(
+                "| {} | none within the bound | | | | | | | | | | |",
+                f.scheme.name()
+            );
+            continue;
+        };
+        let best = (0..REAL_TIME_RUNS)
+            .map(|_| real_time_loop(model, f.scheme, within.parameter, REAL_TIME_REVOLUTIONS))
+            .min_by_key(|run| run.wall)
+            .expect("runs");
+        let mut sorted = best.steps.clone();
         sorted.sort_unstable();
         let us = |ns: u64| ns as f64 / 1e3;
-        best_step = best_step.min(wall.as_secs_f64() / steps.len() as f64);
-        let (on_cpu, waiting) = cpu.unwrap_or((f64::NAN, f64::NAN));
+        let (on_cpu, waiting) = best.cpu.unwrap_or((f64::NAN, f64::NAN));
+        let wall = best.wall.as_secs_f64();
         println!(
-            "| {run} | {} | {simulated:.4} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} \
-             | {:.2} | {:.1} | {} | {:.2} |",
-            steps.len(),
-            wall.as_secs_f64() * 1e3,
-            simulated / wall.as_secs_f64(),
+            "| {} | {:.4e} | {} | {:.1} | **{:.1}** | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.2} \
+             | {:.1} |",
+            f.scheme.name(),
+            within.parameter,
+            best.steps.len(),
+            wall * 1e3,
+            best.simulated / wall,
             on_cpu * 1e3,
             waiting * 1e3,
-            simulated / on_cpu,
+            best.simulated / on_cpu,
             us(percentile(&sorted, 0.5)),
             us(percentile(&sorted, 0.99)),
             us(percentile(&sorted, 0.999)),
-            us(worst),
-            worst_index + 1,
-            us(steps[0]),
+            us(sorted[sorted.len() - 1]),
         );
     }
     println!(
         "\nReal-time factor: simulated time over the loop's wall time (timing calls included); \
          on CPU: over the thread's time on a CPU (schedstat), without the time it waited for one \
-         behind other processes. A real-time loop needs every step under h = {:.2} µs.",
-        h * 1e6
+         behind other processes."
     );
-    println!(
-        "\nThe cost of a step does not depend on h: at the best run's {:.2} µs a step, the \
-         grid's steps would give\n",
-        best_step * 1e6
-    );
-    println!("| step h (s) | perturbation error | real-time factor |");
-    println!("|---:|---:|---:|");
-    for &(h, error) in grid {
-        println!("| {h:.4e} | {error:.2e} | {:.1} |", h / best_step);
-    }
 }
 
 fn revolutions(c: &mut Criterion, generated: &Camshaft16, dynamic: &DynamicModel) {
@@ -522,14 +669,19 @@ fn main() {
     let dynamic = DynamicModel::from_yaml(CAMSHAFT16).expect("valid descriptor");
     let mut criterion = Criterion::default().configure_from_args();
     let listing = std::env::args().any(|argument| argument == "--list");
+    // Criterion times the RK4 step the search chose (with `--list`, which runs nothing, any).
     let h = if listing {
-        LARGEST_STEP
+        RK4_STEP_GUESS
     } else {
         print_stats(&generated, &dynamic);
-        let (h, grid) = choose_rk4_step(&generated);
-        print_real_time(&generated, h, &grid);
+        let found = search_schemes(&generated);
+        print_real_time(&generated, &found);
         println!();
-        h
+        found
+            .iter()
+            .find(|f| f.scheme == Scheme::Rk4)
+            .and_then(|f| f.within)
+            .map_or(RK4_STEP_GUESS, |t| t.parameter)
     };
     revolutions(&mut criterion, &generated, &dynamic);
     rk4_steps(&mut criterion, &generated, &dynamic, h);

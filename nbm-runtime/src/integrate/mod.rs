@@ -344,6 +344,22 @@ where
     }
 }
 
+/// One counted call of `acceleration`, its output unchecked: the caller tests it where it reads
+/// it anyway.
+fn evaluate<M: System<D> + ?Sized, D: Dim>(
+    model: &M,
+    stats: &mut Stats,
+    t: f64,
+    q: &OVector<f64, D>,
+    qd: &OVector<f64, D>,
+    qdd: &mut OVector<f64, D>,
+) where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    stats.evaluations += 1;
+    model.acceleration(t, q, qd, qdd);
+}
+
 /// One counted call of `acceleration`; `Err` names the first non-finite component.
 fn accelerate<M: System<D> + ?Sized, D: Dim>(
     model: &M,
@@ -356,9 +372,53 @@ fn accelerate<M: System<D> + ?Sized, D: Dim>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    stats.evaluations += 1;
-    model.acceleration(t, q, qd, qdd);
+    evaluate(model, stats, t, q, qd, qdd);
     first_non_finite(qdd).map_or(Ok(()), Err)
+}
+
+/// The bits of `x − x`: those of `+0` for a finite `x`, a NaN's otherwise. OR-ed over the
+/// components a pass writes, they tell after the pass whether any is not finite, without a
+/// branch per component that would keep the pass from vectorizing.
+#[inline(always)]
+fn non_finite_bits(x: f64) -> u64 {
+    (x - x).to_bits()
+}
+
+/// Where a stage whose position `q` or velocity `v` (at `t`) came out not finite failed: at the
+/// acceleration `a` (of time `t_a`) its sums weigh, when that is not finite (every weight is
+/// non-zero, so it reaches the sums), else at the sums themselves, which overflowed.
+fn stage_failure<D: Dim>(
+    t_a: f64,
+    a: &OVector<f64, D>,
+    t: f64,
+    q: &OVector<f64, D>,
+    v: &OVector<f64, D>,
+) -> (f64, usize)
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    match first_non_finite(a) {
+        Some(i) => (t_a, i),
+        None => (
+            t,
+            first_non_finite(q)
+                .or_else(|| first_non_finite(v))
+                .unwrap_or_default(),
+        ),
+    }
+}
+
+/// Whether two vectors hold the same values to the bit: the XOR of every pair, OR-ed over the
+/// components, which vectorizes where a comparison that stops at the first difference does not.
+fn same_bits<D: Dim>(a: &OVector<f64, D>, b: &OVector<f64, D>) -> bool
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    a.as_slice()
+        .iter()
+        .zip(b.as_slice())
+        .fold(0, |bits, (x, y)| bits | (x.to_bits() ^ y.to_bits()))
+        == 0
 }
 
 /// The acceleration at the start of an integration, from a state already checked.
@@ -504,9 +564,23 @@ impl<D: Dim> StepEnds<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
+    fn zeros(dim: D) -> Self {
+        let zero = || OVector::zeros_generic(dim, U1);
+        StepEnds {
+            t0: 0.0,
+            q0: zero(),
+            v0: zero(),
+            a0: zero(),
+            t1: 0.0,
+            q1: zero(),
+            v1: zero(),
+            a1: zero(),
+        }
+    }
+
     /// Whether `state` is exactly where this step ended (so `a1` is its acceleration).
     fn ends_at(&self, state: &State<D>) -> bool {
-        state.t == self.t1 && state.q == self.q1 && state.qd == self.v1
+        state.t == self.t1 && same_bits(&state.q, &self.q1) && same_bits(&state.qd, &self.v1)
     }
 
     fn hermite(&self, t: f64) -> Option<(OVector<f64, D>, OVector<f64, D>)> {

@@ -4,8 +4,8 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector, U1};
 
 use super::{
-    accelerate, begin, clamp, first_non_finite, positive, step_start, IntegrationError, Integrator,
-    State, Stats, StepEnds, StepOutcome, FIXED_STRETCH,
+    accelerate, begin, check_state, clamp, evaluate, non_finite_bits, positive, stage_failure,
+    IntegrationError, Integrator, State, Stats, StepEnds, StepOutcome, FIXED_STRETCH,
 };
 use crate::model::System;
 
@@ -14,6 +14,10 @@ use crate::model::System;
 /// Each step evaluates the acceleration at its end as well, for the cubic Hermite dense output;
 /// that value is the next step's first stage, so a run costs four evaluations a step (plus one
 /// at the start, and one more whenever the caller changes the state).
+///
+/// A step makes one pass over the state per stage, summing the stage's position and velocity
+/// (and the running sums of the stage derivatives) and testing them for finiteness in the same
+/// pass. Its storage is inside the integrator: the step's ends and four stage vectors.
 #[derive(Clone, Debug)]
 pub struct Rk4<D: Dim>
 where
@@ -21,7 +25,18 @@ where
 {
     h: f64,
     stats: Stats,
-    last: Option<StepEnds<D>>,
+    /// The last step, valid while `valid`.
+    ends: StepEnds<D>,
+    valid: bool,
+    /// A stage's position and velocity.
+    q: OVector<f64, D>,
+    v: OVector<f64, D>,
+    /// Stage 2's velocity, then the sum of stages 2 and 3's.
+    v23: OVector<f64, D>,
+    /// Stage 2's acceleration, then the sum of stages 2 and 3's.
+    a23: OVector<f64, D>,
+    /// Stage 3's acceleration, then stage 4's.
+    a: OVector<f64, D>,
 }
 
 impl<D: Dim> Rk4<D>
@@ -31,11 +46,17 @@ where
     /// An integrator for models of dimension `dim` (a model's `dim()`), taking steps of size
     /// `step` (s).
     pub fn new(dim: D, step: f64) -> Result<Self, IntegrationError> {
-        let _ = dim;
+        let zero = || OVector::zeros_generic(dim, U1);
         Ok(Rk4 {
             h: positive(step, "the RK4 step must be positive and finite")?,
             stats: Stats::default(),
-            last: None,
+            ends: StepEnds::zeros(dim),
+            valid: false,
+            q: zero(),
+            v: zero(),
+            v23: zero(),
+            a23: zero(),
+            a: zero(),
         })
     }
 
@@ -58,53 +79,135 @@ where
         if !begin(state, t_end)? {
             return Ok(StepOutcome::ReachedEnd);
         }
-        let (a0, _) = step_start(self.last.take(), model, &mut self.stats, state)?;
-        self.stats.steps += 1;
+        let resumed = self.valid && self.ends.ends_at(state);
+        self.valid = false;
+        let Rk4 {
+            ends,
+            q,
+            v,
+            v23,
+            a23,
+            a,
+            stats,
+            ..
+        } = self;
         let t0 = state.t;
-        let (q0, v0) = (&state.q, &state.qd);
+        if resumed {
+            ends.a0.copy_from(&ends.a1);
+        } else {
+            check_state(state)?;
+            accelerate(model, stats, t0, &state.q, &state.qd, &mut ends.a0)
+                .map_err(|coordinate| IntegrationError::NonFinite { t: t0, coordinate })?;
+        }
+        stats.steps += 1;
         let (h, last) = clamp(t0, self.h, t_end, FIXED_STRETCH);
         let t1 = if last { t_end } else { t0 + h };
         let half = 0.5 * h;
-        let stats = &mut self.stats;
-        let mut stage = |t: f64, q: &OVector<f64, D>, v: &OVector<f64, D>| {
-            let mut a = OVector::zeros_generic(q.shape_generic().0, U1);
-            accelerate(model, stats, t, q, v, &mut a)
-                .map(|()| a)
-                .map_err(|coordinate| IntegrationError::NonFinite { t, coordinate })
-        };
+        let sixth = h / 6.0;
+        let n = state.q.len();
+        let failed = |(t, coordinate)| IntegrationError::NonFinite { t, coordinate };
+        // Each pass reads its inputs and writes its outputs as slices of one length, which
+        // frees it of bounds checks to vectorize.
+        let mut bits = 0;
 
-        let (q2, v2) = (q0 + v0 * half, v0 + &a0 * half);
-        let a2 = stage(t0 + half, &q2, &v2)?;
-        let (q3, v3) = (q0 + &v2 * half, v0 + &a2 * half);
-        let a3 = stage(t0 + half, &q3, &v3)?;
-        let (q4, v4) = (q0 + &v3 * h, v0 + &a3 * h);
-        let a4 = stage(t1, &q4, &v4)?;
-        let q1 = q0 + (v0 + (v2 + v3) * 2.0 + v4) * (h / 6.0);
-        let v1 = v0 + (&a0 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
-        if let Some(coordinate) = first_non_finite(&q1).or_else(|| first_non_finite(&v1)) {
-            return Err(IntegrationError::NonFinite { t: t1, coordinate });
+        // Stage 2, and the step's start stored as it is read.
+        {
+            let (q0, v0, a0) = (
+                &mut ends.q0.as_mut_slice()[..n],
+                &mut ends.v0.as_mut_slice()[..n],
+                &ends.a0.as_slice()[..n],
+            );
+            let (qs, vs) = (&state.q.as_slice()[..n], &state.qd.as_slice()[..n]);
+            let (q, v) = (&mut q.as_mut_slice()[..n], &mut v.as_mut_slice()[..n]);
+            for i in 0..n {
+                (q0[i], v0[i]) = (qs[i], vs[i]);
+                q[i] = q0[i] + v0[i] * half;
+                v[i] = v0[i] + a0[i] * half;
+                bits |= non_finite_bits(q[i]) | non_finite_bits(v[i]);
+            }
         }
-        let a1 = stage(t1, &q1, &v1)?;
+        if bits != 0 {
+            return Err(failed(stage_failure(t0, &ends.a0, t0 + half, q, v)));
+        }
+        evaluate(model, stats, t0 + half, q, v, a23);
 
-        self.stats.accepted += 1;
-        let previous = core::mem::replace(
-            state,
-            State {
-                t: t1,
-                q: q1.clone(),
-                qd: v1.clone(),
-            },
-        );
-        self.last = Some(StepEnds {
-            t0,
-            q0: previous.q,
-            v0: previous.qd,
-            a0,
-            t1,
-            q1,
-            v1,
-            a1,
-        });
+        // Stage 3.
+        {
+            let (q0, v0) = (&ends.q0.as_slice()[..n], &ends.v0.as_slice()[..n]);
+            let (q, v) = (&mut q.as_mut_slice()[..n], &mut v.as_mut_slice()[..n]);
+            let (v23, a2) = (&mut v23.as_mut_slice()[..n], &a23.as_slice()[..n]);
+            for i in 0..n {
+                let v2 = v[i];
+                q[i] = q0[i] + v2 * half;
+                v23[i] = v2;
+                v[i] = v0[i] + a2[i] * half;
+                bits |= non_finite_bits(q[i]) | non_finite_bits(v[i]);
+            }
+        }
+        if bits != 0 {
+            return Err(failed(stage_failure(t0 + half, a23, t0 + half, q, v)));
+        }
+        evaluate(model, stats, t0 + half, q, v, a);
+
+        // Stage 4, and the running sums.
+        {
+            let (q0, v0) = (&ends.q0.as_slice()[..n], &ends.v0.as_slice()[..n]);
+            let (q, v) = (&mut q.as_mut_slice()[..n], &mut v.as_mut_slice()[..n]);
+            let (v23, a23, a3) = (
+                &mut v23.as_mut_slice()[..n],
+                &mut a23.as_mut_slice()[..n],
+                &a.as_slice()[..n],
+            );
+            for i in 0..n {
+                let v3 = v[i];
+                q[i] = q0[i] + v3 * h;
+                v23[i] += v3;
+                v[i] = v0[i] + a3[i] * h;
+                a23[i] += a3[i];
+                bits |= non_finite_bits(q[i]) | non_finite_bits(v[i]);
+            }
+        }
+        if bits != 0 {
+            return Err(failed(stage_failure(t0 + half, a, t1, q, v)));
+        }
+        evaluate(model, stats, t1, q, v, a);
+
+        // The step's end, summed as `q0 + (v0 + 2 (v2 + v3) + v4) h / 6`.
+        {
+            let (q0, v0, a0) = (
+                &ends.q0.as_slice()[..n],
+                &ends.v0.as_slice()[..n],
+                &ends.a0.as_slice()[..n],
+            );
+            let (q1, v1) = (
+                &mut ends.q1.as_mut_slice()[..n],
+                &mut ends.v1.as_mut_slice()[..n],
+            );
+            let (v4, v23, a23, a4) = (
+                &v.as_slice()[..n],
+                &v23.as_slice()[..n],
+                &a23.as_slice()[..n],
+                &a.as_slice()[..n],
+            );
+            for i in 0..n {
+                q1[i] = q0[i] + (v0[i] + v23[i] * 2.0 + v4[i]) * sixth;
+                v1[i] = v0[i] + (a0[i] + a23[i] * 2.0 + a4[i]) * sixth;
+                bits |= non_finite_bits(q1[i]) | non_finite_bits(v1[i]);
+            }
+        }
+        if bits != 0 {
+            return Err(failed(stage_failure(t1, a, t1, &ends.q1, &ends.v1)));
+        }
+        // The end's acceleration enters no sum of this step: tested here.
+        accelerate(model, stats, t1, &ends.q1, &ends.v1, &mut ends.a1)
+            .map_err(|coordinate| IntegrationError::NonFinite { t: t1, coordinate })?;
+
+        stats.accepted += 1;
+        (ends.t0, ends.t1) = (t0, t1);
+        state.t = t1;
+        state.q.copy_from(&ends.q1);
+        state.qd.copy_from(&ends.v1);
+        self.valid = true;
         Ok(if last {
             StepOutcome::ReachedEnd
         } else {
@@ -113,7 +216,7 @@ where
     }
 
     fn dense(&self, t: f64) -> Option<(OVector<f64, D>, OVector<f64, D>)> {
-        self.last.as_ref()?.hermite(t)
+        self.valid.then(|| self.ends.hermite(t)).flatten()
     }
 
     fn stats(&self) -> Stats {
