@@ -370,7 +370,7 @@ fn search(
     }
     if let Some(mut inside) = within {
         while let Some(outside) = beyond.filter(|o| o.parameter > SEARCH_WIDTH * inside.parameter) {
-            let t = trial(libm::sqrt(inside.parameter * outside.parameter));
+            let t = trial((inside.parameter * outside.parameter).sqrt());
             if t.error <= BOUND {
                 inside = t;
             } else {
