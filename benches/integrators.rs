@@ -154,7 +154,10 @@ fn ode_solvers_rk4(model: &Camshaft16) -> Run {
     }
 }
 
-const CONTENDERS: [(&str, fn(&Camshaft16) -> Run); 4] = [
+/// A contender: one run from the rigid rotation.
+type Contender = fn(&Camshaft16) -> Run;
+
+const CONTENDERS: [(&str, Contender); 4] = [
     ("nbm_dopri5", nbm_dopri5),
     ("ode_solvers_dopri5", ode_solvers_dopri5),
     ("nbm_rk4", nbm_rk4),

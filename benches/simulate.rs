@@ -339,9 +339,9 @@ fn search(
     reference: &[Sample<Const<65>>],
     scheme: Scheme,
 ) -> Found {
-    let mut trials = 0;
-    let mut trial = |parameter: f64| {
-        trials += 1;
+    let trials = std::cell::Cell::new(0);
+    let trial = |parameter: f64| {
+        trials.set(trials.get() + 1);
         let (error, worst, stats) = match simulate(generated, scheme.integrator(parameter), 1.0) {
             Ok(run) => {
                 let (error, worst) = difference(coordinates, reference, run.samples(), false);
@@ -359,14 +359,18 @@ fn search(
     let (largest, smallest) = scheme.range();
     let (mut within, mut beyond) = (None, None);
     let mut parameter = largest;
-    while parameter >= smallest {
+    loop {
         let t = trial(parameter);
         if t.error <= BOUND {
             within = Some(t);
             break;
         }
         beyond = Some(t);
-        parameter *= 0.5;
+        if parameter <= smallest {
+            break;
+        }
+        // Halves, and the range's end itself last.
+        parameter = (0.5 * parameter).max(smallest);
     }
     if let Some(mut inside) = within {
         while let Some(outside) = beyond.filter(|o| o.parameter > SEARCH_WIDTH * inside.parameter) {
@@ -379,12 +383,11 @@ fn search(
         }
         within = Some(inside);
     }
-    drop(trial);
     Found {
         scheme,
         within,
         beyond,
-        trials,
+        trials: trials.get(),
     }
 }
 

@@ -127,10 +127,11 @@ impl Dopri5Options {
 /// control and initial step, and the fourth-order continuous extension; or at a fixed step.
 ///
 /// A step makes one pass over the state per stage, summing the stage's positions and velocities
-/// and testing them for finiteness in the same pass, and one more for the error estimate; the
-/// sums are taken in the order of Hairer's code. The stage velocities are kept where they are
-/// computed, and the solution is where its stage left it, so that nothing is copied but the
-/// state itself.
+/// and testing the velocities for finiteness in the same pass (see `stage_sums`); the solution's
+/// pass also sums the error estimate of the positions, and one more pass that of the
+/// velocities. The sums are taken in the order of Hairer's code, so that the arithmetic is
+/// dopri5.f's. The stage velocities are kept where they are computed, and the solution where
+/// its stage left it, so that nothing is copied but the state itself.
 #[derive(Clone, Debug)]
 pub struct Dopri5<D: Dim>
 where

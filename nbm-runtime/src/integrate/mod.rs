@@ -380,6 +380,7 @@ where
 /// components a pass writes, they tell after the pass whether any is not finite, without a
 /// branch per component that would keep the pass from vectorizing.
 #[inline(always)]
+#[allow(clippy::eq_op)] // `x − x` is the test itself: 0 but for infinities and NaN
 fn non_finite_bits(x: f64) -> u64 {
     (x - x).to_bits()
 }

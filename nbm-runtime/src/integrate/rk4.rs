@@ -16,8 +16,10 @@ use crate::model::System;
 /// at the start, and one more whenever the caller changes the state).
 ///
 /// A step makes one pass over the state per stage, summing the stage's position and velocity
-/// (and the running sums of the stage derivatives) and testing them for finiteness in the same
-/// pass. Its storage is inside the integrator: the step's ends and four stage vectors.
+/// (and the running sums of the stage derivatives) and testing the velocity for finiteness in
+/// the same pass: it carries the acceleration before it, with a non-zero weight, while a
+/// position can only overflow (the step's end is tested whole). Its storage is inside the
+/// integrator: the step's ends and five stage vectors.
 #[derive(Clone, Debug)]
 pub struct Rk4<D: Dim>
 where
@@ -123,7 +125,7 @@ where
                 (q0[i], v0[i]) = (qs[i], vs[i]);
                 q[i] = q0[i] + v0[i] * half;
                 v[i] = v0[i] + a0[i] * half;
-                bits |= non_finite_bits(q[i]) | non_finite_bits(v[i]);
+                bits |= non_finite_bits(v[i]);
             }
         }
         if bits != 0 {
@@ -141,7 +143,7 @@ where
                 q[i] = q0[i] + v2 * half;
                 v23[i] = v2;
                 v[i] = v0[i] + a2[i] * half;
-                bits |= non_finite_bits(q[i]) | non_finite_bits(v[i]);
+                bits |= non_finite_bits(v[i]);
             }
         }
         if bits != 0 {
@@ -164,7 +166,7 @@ where
                 v23[i] += v3;
                 v[i] = v0[i] + a3[i] * h;
                 a23[i] += a3[i];
-                bits |= non_finite_bits(q[i]) | non_finite_bits(v[i]);
+                bits |= non_finite_bits(v[i]);
             }
         }
         if bits != 0 {
