@@ -5,13 +5,15 @@
 #
 #   sh benches/callgrind.sh [contender ...]
 #
-# Contenders: nbm_dopri5 ode_solvers_dopri5 nbm_rk4 ode_solvers_rk4 (all by default).
+# Contenders: nbm_dopri5 ode_solvers_dopri5 nbm_rk4 ode_solvers_rk4 realtime_rk4
+# realtime_dopri5_fixed realtime_dopri5_adaptive (all by default).
 # Extra cargo flags (a target directory, RUSTFLAGS for `-C target-cpu=native`) come from the
 # environment as for any cargo build.
 set -eu
 
 if [ $# -eq 0 ]; then
-    set -- nbm_dopri5 ode_solvers_dopri5 nbm_rk4 ode_solvers_rk4
+    set -- nbm_dopri5 ode_solvers_dopri5 nbm_rk4 ode_solvers_rk4 realtime_rk4 \
+        realtime_dopri5_fixed realtime_dopri5_adaptive
 fi
 binary=$(cargo bench --bench integrators --no-run --message-format=json 2>/dev/null \
     | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)

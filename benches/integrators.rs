@@ -6,8 +6,12 @@
 //! system `(q, q̇)′ = (q̇, q̈)` with its leanest output (`OutputType::Sparse`: the state after
 //! every step).
 //!
+//! RK4 against `ode_solvers`' `Rk4` likewise, for 1000 steps of 2e-5 s; and, for the exact cost
+//! of real time, a revolution of each real-time scheme of `benches/simulate.rs` at the largest
+//! step (or rtol) its search finds within 1e-4 of the reference.
+//!
 //! `cargo bench --bench integrators` prints each contender's steps and evaluations, then
-//! criterion times them (and one RK4 step of each integrator for scale).
+//! criterion times them.
 //! `sh benches/callgrind.sh` runs the same binary under callgrind (`-- --count NAME`, below) for
 //! the exact instruction counts, which do not depend on the machine's load.
 
@@ -15,7 +19,9 @@ use std::f64::consts::TAU;
 use std::hint::black_box;
 
 use criterion::Criterion;
-use nbm_runtime::integrate::{Dopri5, Dopri5Options, Integrator, Rk4, State, StepOutcome};
+use nbm_runtime::integrate::{
+    default_atol, Dopri5, Dopri5Options, Integrator, Rk4, State, StepOutcome, Stepping,
+};
 use nbm_runtime::nalgebra::{Const, SVector};
 use nbm_runtime::simulate::rigid_rotation;
 use nbm_runtime::Model;
@@ -154,14 +160,82 @@ fn ode_solvers_rk4(model: &Camshaft16) -> Run {
     }
 }
 
+/// One revolution of `integrator`, one call a step; at a fixed step `tick` each call aims at the
+/// next tick, as a real-time loop would.
+fn revolution<I: Integrator<Const<N>>>(
+    model: &Camshaft16,
+    mut integrator: I,
+    tick: Option<f64>,
+) -> Run {
+    let mut state: State<Const<N>> = rigid_rotation(model, SPEED);
+    let mut k = 0;
+    loop {
+        k += 1;
+        let t_end = tick.map_or(T_END, |h| (k as f64 * h).min(T_END));
+        if integrator.step(model, &mut state, t_end).expect("a step") == StepOutcome::ReachedEnd
+            && t_end == T_END
+        {
+            break;
+        }
+    }
+    let stats = integrator.stats();
+    Run {
+        steps: stats.steps,
+        rejected: stats.rejected,
+        evaluations: stats.evaluations,
+        motor_speed: state.qd[0],
+    }
+}
+
+/// The real-time schemes of `benches/simulate.rs` at the largest step (or rtol) it finds within
+/// 1e-4 of the reference, over one revolution.
+#[inline(never)]
+fn realtime_rk4(model: &Camshaft16) -> Run {
+    let h = 2.1953e-5;
+    revolution(model, Rk4::new(Const, h).expect("a valid step"), Some(h))
+}
+
+#[inline(never)]
+fn realtime_dopri5_fixed(model: &Camshaft16) -> Run {
+    let h = 5.6939e-5;
+    let options = Dopri5Options {
+        stepping: Stepping::Fixed(h),
+        ..Default::default()
+    };
+    revolution(
+        model,
+        Dopri5::new(Const, options).expect("valid options"),
+        Some(h),
+    )
+}
+
+#[inline(never)]
+fn realtime_dopri5_adaptive(model: &Camshaft16) -> Run {
+    let rtol = 2.2606e-5;
+    let options = Dopri5Options {
+        rtol,
+        atol: default_atol(rtol),
+        max_steps: usize::MAX,
+        ..Default::default()
+    };
+    revolution(
+        model,
+        Dopri5::new(Const, options).expect("valid options"),
+        None,
+    )
+}
+
 /// A contender: one run from the rigid rotation.
 type Contender = fn(&Camshaft16) -> Run;
 
-const CONTENDERS: [(&str, Contender); 4] = [
+const CONTENDERS: [(&str, Contender); 7] = [
     ("nbm_dopri5", nbm_dopri5),
     ("ode_solvers_dopri5", ode_solvers_dopri5),
     ("nbm_rk4", nbm_rk4),
     ("ode_solvers_rk4", ode_solvers_rk4),
+    ("realtime_rk4", realtime_rk4),
+    ("realtime_dopri5_fixed", realtime_dopri5_fixed),
+    ("realtime_dopri5_adaptive", realtime_dopri5_adaptive),
 ];
 
 fn main() {
