@@ -241,14 +241,20 @@ const CONTENDERS: [(&str, Contender); 7] = [
 fn main() {
     let model = Camshaft16::from_yaml(CAMSHAFT16).expect("valid descriptor");
     let args: Vec<String> = std::env::args().collect();
-    // Under callgrind: one contender, once (benches/callgrind.sh).
+    // Under callgrind: one contender, once (benches/callgrind.sh); or as often as asked.
     if let Some(at) = args.iter().position(|a| a == "--count") {
         let name = args.get(at + 1).expect("--count NAME");
-        let (_, run) = CONTENDERS
+        let &(_, contender) = CONTENDERS
             .iter()
             .find(|(n, _)| n == name)
             .expect("a contender's name");
-        let run = run(black_box(&model));
+        // Repeated, for a time taken with the process's CPU time (`-C target-cpu=native`
+        // builds run instructions callgrind does not know).
+        let repeats: usize = args.get(at + 2).map_or(1, |r| r.parse().expect("a count"));
+        let mut run = contender(black_box(&model));
+        for _ in 1..repeats {
+            run = contender(black_box(&model));
+        }
         println!(
             "{name}: {} steps, {} rejected, {} evaluations, motor at {:.9} rad/s",
             run.steps, run.rejected, run.evaluations, run.motor_speed
