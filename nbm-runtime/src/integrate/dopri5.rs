@@ -215,7 +215,8 @@ where
         let [v1, v2, v3, v4, v5, v6] = &mut self.kq;
         let [a0, a1, a2, a3, a4, a5, a6] = &mut self.kv;
         let (v0, q, stats) = (&state.qd, &mut self.q, &mut self.stats);
-        let t = |s: usize| (state.t + C[s - 1] * h, state.t + C[s] * h, h);
+        // A stage's time and its predecessor's.
+        let t = |s: usize| (state.t + C[s - 1] * h, state.t + C[s] * h);
         // Each stage's outputs are read by the later ones only.
         let a0 = &*a0;
         stage(model, stats, t(1), [a0], q, v1, a1, |q, v| {
@@ -314,7 +315,7 @@ where
 fn stage<M: System<D> + ?Sized, D: Dim, const S: usize>(
     model: &M,
     stats: &mut Stats,
-    (t_prev, t, _): (f64, f64, f64),
+    (t_prev, t): (f64, f64),
     kv: [&OVector<f64, D>; S],
     q: &mut OVector<f64, D>,
     v: &mut OVector<f64, D>,
