@@ -4,6 +4,13 @@
 //! Everything is validated and precomputed in [`Cam::new`]; [`Cam::eval`] then only reads, so it
 //! never allocates and never panics (a non-finite angle gives a NaN lift); user functions are
 //! called as they are.
+//!
+//! A cam has two paths. [`Cam::eval`] is the reference: the laws' formulas as nbm-core states
+//! them, a search from the first segment, libm's sine. [`Cam::eval_to`] is the fast path the
+//! compiled models take: it computes only the derivatives its [`Order`] asks for, finds the
+//! segment in O(1), reduces the angle with one turn in mind and evaluates the laws from
+//! precomputed tables with a sine specialised to their arguments. The two agree to about 1e-15
+//! of each derivative's peak.
 
 use alloc::sync::Arc;
 use alloc::vec;
@@ -11,13 +18,18 @@ use alloc::vec::Vec;
 use core::f64::consts::TAU;
 use core::fmt;
 
+mod breakpoints;
+mod formula;
 mod quintic;
+mod sincos;
 
 pub use nbm_core::law::Law;
 pub use nbm_core::lift::{LiftPoints, PointsError, PointsProblem, Smoothing};
 pub use nbm_core::values::{Lift, PositionFunction, PositionLaw, Segment};
 pub use quintic::{FitReport, Peak};
 
+use breakpoints::Breakpoints;
+use formula::Formula;
 use quintic::QuinticSpline;
 
 const NAN_LIFT: Lift = Lift {
@@ -26,6 +38,30 @@ const NAN_LIFT: Lift = Lift {
     d2: f64::NAN,
     d3: f64::NAN,
 };
+
+/// How many derivatives of Π an evaluation by [`Cam::eval_to`] computes; the [`Lift`] fields
+/// above them are NaN.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Π and Π′: the lifts and their rates in forces and energies.
+    Velocity,
+    /// Π, Π′ and Π″: what `acceleration`, `residual` and the matrices need.
+    Acceleration,
+    /// Π to Π‴: Π‴ enters only the Jacobians.
+    Jerk,
+}
+
+/// `values` (Π, Π′, Π″, Π‴) with the derivatives above the `D`-th NaN.
+#[inline]
+fn lift_to<const D: usize>(values: [f64; 4]) -> Lift {
+    let [value, d1, d2, d3] = values;
+    Lift {
+        value,
+        d1: if D >= 1 { d1 } else { f64::NAN },
+        d2: if D >= 2 { d2 } else { f64::NAN },
+        d3: if D >= 3 { d3 } else { f64::NAN },
+    }
+}
 
 /// Why a position law cannot be used. Segment and sample fields are 0-based indices; the
 /// messages count segments from 1, as a person reading the parameter list does.
@@ -89,6 +125,9 @@ struct Piece {
     /// Lift change over the segment.
     step: f64,
     law: Option<Law>,
+    /// The fast path's: step/angleᵈ for d = 0 … 3, and the law's formulas (none for a dwell).
+    scales: [f64; 4],
+    formulas: &'static [Formula],
 }
 
 impl Piece {
@@ -114,6 +153,20 @@ impl Piece {
         }
     }
 
+    /// As [`Piece::eval`] to the `D`-th derivative, from the law's tables.
+    #[inline]
+    fn eval_to<const D: usize>(&self, w: f64) -> Lift {
+        if self.formulas.is_empty() {
+            return lift_to::<D>([self.base, 0.0, 0.0, 0.0]);
+        }
+        // The reference's u to the bit: where a law's derivatives cancel to zero at the ends
+        // (Poly4567's Π′ falls as (1 − u)³), an ulp of u changes what its rounding leaves.
+        let u = ((w - self.start) / self.angle).clamp(0.0, 1.0);
+        let [s0, s1, s2, s3] = formula::eval::<D>(self.formulas, u);
+        let [k0, k1, k2, k3] = self.scales;
+        lift_to::<D>([self.base + k0 * s0, k1 * s1, k2 * s2, k3 * s3])
+    }
+
     /// Π'' at the start and at the end of the segment.
     fn end_accelerations(&self) -> [f64; 2] {
         match self.law {
@@ -130,6 +183,8 @@ impl Piece {
 #[derive(Clone, Debug)]
 struct Profile {
     pieces: Vec<Piece>,
+    /// The pieces' ends, for the fast path.
+    ends: Breakpoints,
 }
 
 impl Profile {
@@ -158,6 +213,7 @@ impl Profile {
             if angle <= 0.0 {
                 return Err(ProfileError::NonPositiveAngle { segment: index });
             }
+            let inv_angle = 1.0 / angle;
             pieces.push(Piece {
                 start,
                 end: start + angle,
@@ -165,6 +221,13 @@ impl Profile {
                 base: lift,
                 step,
                 law,
+                scales: [
+                    step,
+                    step * inv_angle,
+                    step * inv_angle * inv_angle,
+                    step * inv_angle * inv_angle * inv_angle,
+                ],
+                formulas: law.map_or(&[], formula::formulas),
             });
             start += angle;
             // A return lands on exactly 0 rather than on lift − lift's rounding.
@@ -181,7 +244,8 @@ impl Profile {
         if libm::fabs(lift) > 1e-12 * max_lift {
             return Err(ProfileError::LiftDoesNotReturn { final_lift: lift });
         }
-        Ok(Profile { pieces })
+        let ends = Breakpoints::new(pieces.iter().map(|piece| piece.end).collect());
+        Ok(Profile { pieces, ends })
     }
 
     fn eval(&self, w: f64) -> Lift {
@@ -194,6 +258,19 @@ impl Profile {
             Some(piece) => piece.eval(w),
             None => NAN_LIFT,
         }
+    }
+
+    /// As [`Profile::eval`] to the `D`-th derivative: the first piece ending after `w` (or the
+    /// last) found in O(1).
+    #[inline]
+    fn eval_to<const D: usize>(&self, w: f64) -> Lift {
+        let k = self
+            .ends
+            .count_to(w)
+            .min(self.pieces.len().saturating_sub(1));
+        self.pieces
+            .get(k)
+            .map_or(NAN_LIFT, |piece| piece.eval_to::<D>(w))
     }
 
     fn max_lift(&self) -> f64 {
@@ -265,7 +342,9 @@ impl Spline {
         })
     }
 
-    fn eval(&self, w: f64) -> Lift {
+    /// Π and its first `D` derivatives at `w`.
+    #[inline]
+    fn eval<const D: usize>(&self, w: f64) -> Lift {
         let last = self.coefficients.len().saturating_sub(1);
         // `as usize` saturates, and the clamp keeps w = 2π (a rounding result) in the last interval.
         let k = (libm::floor(w / self.spacing) as usize).min(last);
@@ -273,12 +352,12 @@ impl Spline {
             return NAN_LIFT;
         };
         let t = w - k as f64 * self.spacing;
-        Lift {
-            value: a + t * (b + t * (c + t * d)),
-            d1: b + t * (2.0 * c + t * 3.0 * d),
-            d2: 2.0 * c + t * 6.0 * d,
-            d3: 6.0 * d,
-        }
+        lift_to::<D>([
+            a + t * (b + t * (c + t * d)),
+            b + t * (2.0 * c + t * 3.0 * d),
+            2.0 * c + t * 6.0 * d,
+            6.0 * d,
+        ])
     }
 
     fn max_lift(&self) -> f64 {
@@ -376,22 +455,28 @@ impl Fourier {
         Ok(Fourier { a0, terms })
     }
 
-    fn eval(&self, w: f64) -> Lift {
-        let mut lift = Lift {
-            value: self.a0,
-            ..Lift::default()
-        };
+    /// Π and its first `D` derivatives at `w`, each harmonic's sine and cosine from `sincos`:
+    /// libm's on the reference path.
+    #[inline]
+    fn eval<const D: usize>(&self, w: f64, sincos: impl Fn(f64) -> (f64, f64)) -> Lift {
+        let mut lift = [self.a0, 0.0, 0.0, 0.0];
         for (index, &(a, b)) in self.terms.iter().enumerate() {
             let k = (index + 1) as f64;
-            let (s, c) = libm::sincos(k * w);
+            let (s, c) = sincos(k * w);
             let even = a * c + b * s;
             let odd = b * c - a * s;
-            lift.value += even;
-            lift.d1 += k * odd;
-            lift.d2 -= k * k * even;
-            lift.d3 -= k * k * k * odd;
+            lift[0] += even;
+            if D >= 1 {
+                lift[1] += k * odd;
+            }
+            if D >= 2 {
+                lift[2] -= k * k * even;
+            }
+            if D >= 3 {
+                lift[3] -= k * k * k * odd;
+            }
         }
-        lift
+        lift_to::<D>(lift)
     }
 
     /// The peak of |Π|: the best of a sampling fine enough to land in the peak's basin (16 points
@@ -402,7 +487,7 @@ impl Fourier {
         let (best_angle, best) = (0..samples)
             .map(|k| {
                 let angle = k as f64 * spacing;
-                (angle, libm::fabs(self.eval(angle).value))
+                (angle, libm::fabs(self.eval::<0>(angle, libm::sincos).value))
             })
             .fold((0.0, 0.0), |best, candidate| {
                 if candidate.1 > best.1 {
@@ -413,7 +498,7 @@ impl Fourier {
             });
         let mut angle = best_angle;
         for _ in 0..20 {
-            let lift = self.eval(angle);
+            let lift = self.eval::<2>(angle, libm::sincos);
             if lift.d2 == 0.0 {
                 break;
             }
@@ -423,7 +508,7 @@ impl Fourier {
                 break;
             }
         }
-        best.max(libm::fabs(self.eval(angle).value))
+        best.max(libm::fabs(self.eval::<0>(angle, libm::sincos).value))
     }
 }
 
@@ -453,13 +538,24 @@ impl fmt::Debug for Kind {
 }
 
 /// `x` reduced to [0, 2π], or None where it is not finite (which would make the reduction NaN
-/// anyway, but a dwell would then hide it behind its constant lift). The clamp catches x/2π
-/// rounding up to the next integer (a tiny negative remainder) and, past 2⁵³, a reduction that
-/// has lost every digit.
+/// anyway, but a dwell would then hide it behind its constant lift). Within a turn of [0, 2π),
+/// where a simulation's angles mostly are, the number of turns is known without dividing, and
+/// the same as floor(x/2π) would give. The clamp catches x/2π rounding up to the next integer
+/// (a tiny negative remainder) and, past 2⁵³, a reduction that has lost every digit.
 #[inline]
 fn reduce(x: f64) -> Option<f64> {
-    x.is_finite()
-        .then(|| (x - TAU * libm::floor(x / TAU)).clamp(0.0, TAU))
+    let turns = if (0.0..TAU).contains(&x) {
+        return Some(x);
+    } else if (TAU..2.0 * TAU).contains(&x) {
+        1.0
+    } else if (-TAU..0.0).contains(&x) {
+        -1.0
+    } else if x.is_finite() {
+        libm::floor(x / TAU)
+    } else {
+        return None;
+    };
+    Some((x - TAU * turns).clamp(0.0, TAU))
 }
 
 /// Samples for the peak of a user function, which is known only through its values.
@@ -528,9 +624,11 @@ impl Cam {
         let x = angle - self.phase;
         match &self.kind {
             Kind::Profile(profile) => reduce(x).map_or(NAN_LIFT, |w| profile.eval(w)),
-            Kind::Table(spline) => reduce(x).map_or(NAN_LIFT, |w| spline.eval(w)),
+            Kind::Table(spline) => reduce(x).map_or(NAN_LIFT, |w| spline.eval::<3>(w)),
             Kind::Points(spline, _) => reduce(x).map_or(NAN_LIFT, |w| spline.eval(w)),
-            Kind::Fourier(fourier) => reduce(x).map_or(NAN_LIFT, |w| fourier.eval(w)),
+            Kind::Fourier(fourier) => {
+                reduce(x).map_or(NAN_LIFT, |w| fourier.eval::<3>(w, libm::sincos))
+            }
             Kind::Linear(ratio) if x.is_finite() => Lift {
                 value: ratio * x,
                 d1: *ratio,
@@ -539,6 +637,34 @@ impl Cam {
             },
             Kind::Linear(_) => NAN_LIFT,
             Kind::User(function) => function.eval(x),
+        }
+    }
+
+    /// Π and its derivatives up to `order` at cam-shaft angle `angle`, as [`Cam::eval`] gives
+    /// them to about 1e-15 of each derivative's peak, but at the cost of what is asked: the
+    /// fields above `order` are NaN. The compiled models' path.
+    #[inline]
+    pub fn eval_to(&self, angle: f64, order: Order) -> Lift {
+        match order {
+            Order::Velocity => self.fast::<1>(angle),
+            Order::Acceleration => self.fast::<2>(angle),
+            Order::Jerk => self.fast::<3>(angle),
+        }
+    }
+
+    fn fast<const D: usize>(&self, angle: f64) -> Lift {
+        let x = angle - self.phase;
+        match &self.kind {
+            Kind::Profile(profile) => reduce(x).map_or(NAN_LIFT, |w| profile.eval_to::<D>(w)),
+            Kind::Table(spline) => reduce(x).map_or(NAN_LIFT, |w| spline.eval::<D>(w)),
+            Kind::Points(spline, _) => reduce(x).map_or(NAN_LIFT, |w| spline.eval_to::<D>(w)),
+            Kind::Fourier(fourier) => {
+                reduce(x).map_or(NAN_LIFT, |w| fourier.eval::<D>(w, sincos::sincos))
+            }
+            Kind::Linear(_) | Kind::User(_) => {
+                let lift = self.eval(angle);
+                lift_to::<D>([lift.value, lift.d1, lift.d2, lift.d3])
+            }
         }
     }
 

@@ -5,7 +5,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::split::{Helpers, Plan};
-use super::terms::{follower_cams, index, lift_acc};
+use super::terms::{follower_cams, index, lift_acc, CamOrder};
 use super::Emitter;
 
 impl Emitter<'_> {
@@ -65,7 +65,7 @@ impl Emitter<'_> {
             .iter()
             .filter(|row| row.inertial != Inertial::Plain)
             .map(solve);
-        let cams = self.cam_bindings(&self.force_cams(rows));
+        let cams = self.cam_bindings(&self.force_cams(rows), CamOrder::Acceleration);
         let forces = self.force_bindings(rows);
         let lift_acc = self.cam_accelerations(&follower_cams(rows));
         quote! {

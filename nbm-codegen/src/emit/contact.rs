@@ -10,7 +10,7 @@ use quote::quote;
 
 use nbm_core::ir::SwitchKind;
 
-use super::terms::{factor_cam, index};
+use super::terms::{factor_cam, index, CamOrder};
 use super::Emitter;
 
 impl Emitter<'_> {
@@ -69,7 +69,7 @@ impl Emitter<'_> {
             return quote! { ::nbm_runtime::contact::Engagement::NAN };
         }
         let arms = self.ir.switches.iter().enumerate().map(|(k, switch)| {
-            let bindings = self.cam_bindings(&self.switch_cams(k));
+            let bindings = self.cam_bindings(&self.switch_cams(k), CamOrder::Velocity);
             let compression = self.terms_value(&self.ir.compression_terms(k));
             let rate = self.terms_value(&self.ir.compression_rate_terms(k));
             let stiffness = self.switch_stiffness(k);
@@ -149,7 +149,7 @@ impl Emitter<'_> {
                 .iter()
                 .filter_map(|t| factor_cam(t.factor))
                 .collect();
-            let bindings = self.cam_bindings(&needed);
+            let bindings = self.cam_bindings(&needed, CamOrder::Velocity);
             let value = self.force_value(contact.element);
             let c = index(contact.cam);
             quote! { #c => { #bindings #value } }

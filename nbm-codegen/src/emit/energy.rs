@@ -6,7 +6,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::split::{Helpers, Plan};
-use super::terms::{cam, follower_cams, index};
+use super::terms::{cam, follower_cams, index, CamOrder};
 use super::Emitter;
 
 impl Emitter<'_> {
@@ -71,7 +71,7 @@ impl Emitter<'_> {
         for k in 0..self.ir.switches.len() {
             cams.extend(self.switch_cams(k));
         }
-        let cams = self.cam_bindings(&cams);
+        let cams = self.cam_bindings(&cams, CamOrder::Velocity);
         quote! {
             #cams
             let mut energy = #first;

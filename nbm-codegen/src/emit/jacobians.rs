@@ -7,7 +7,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::split::{Helpers, Plan};
-use super::terms::{cam, engaged, index, product, signed_sum, var};
+use super::terms::{cam, engaged, index, product, signed_sum, var, CamOrder};
 use super::Emitter;
 
 /// Which matrix of `Jacobians` an entry belongs to.
@@ -99,7 +99,7 @@ impl Emitter<'_> {
             };
             quote! { #matrix[#col][#row] #assign #value; }
         });
-        let factors = self.factor_bindings(terms.iter().map(|(_, t)| t));
+        let factors = self.factor_bindings(terms.iter().map(|(_, t)| t), CamOrder::Jerk);
         quote! {
             #factors
             #(#writes)*

@@ -7,7 +7,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::split::{Helpers, Plan};
-use super::terms::{index, product, signed_sum, var};
+use super::terms::{index, product, signed_sum, var, CamOrder};
 use super::Emitter;
 
 /// The output an entry belongs to, in the order the writes are emitted.
@@ -104,7 +104,7 @@ impl Emitter<'_> {
                 Output::Feq => quote! { feq[#row] = #value; },
             }
         });
-        let factors = self.factor_bindings(terms.iter().map(|(_, t)| t));
+        let factors = self.factor_bindings(terms.iter().map(|(_, t)| t), CamOrder::Acceleration);
         quote! {
             #factors
             #(#writes)*

@@ -41,6 +41,29 @@ pub fn product(parts: impl IntoIterator<Item = Option<TokenStream>>) -> TokenStr
         .unwrap_or_else(|| quote! { 1.0 })
 }
 
+/// How many derivatives of Π a method's cams are evaluated to: each method asks for what its
+/// terms use, and the cams compute nothing more (`nbm_runtime::position::Order`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CamOrder {
+    /// Π and Π′: forces and energies.
+    Velocity,
+    /// To Π″: the centripetal terms of the accelerations, the residual and the matrices.
+    Acceleration,
+    /// To Π‴: the Jacobians.
+    Jerk,
+}
+
+impl CamOrder {
+    fn tokens(self) -> TokenStream {
+        let order = quote! { ::nbm_runtime::position::Order };
+        match self {
+            CamOrder::Velocity => quote! { #order::Velocity },
+            CamOrder::Acceleration => quote! { #order::Acceleration },
+            CamOrder::Jerk => quote! { #order::Jerk },
+        }
+    }
+}
+
 /// The cam of a kinematic factor.
 pub fn factor_cam(factor: Factor) -> Option<usize> {
     match factor {
@@ -209,20 +232,23 @@ impl Emitter<'_> {
         product([gate, t.param.map(|p| self.param(p)), self.factor(t.factor)])
     }
 
-    /// Bindings `camK` for the cams in `cams`: each position function evaluated once per call.
-    pub(super) fn cam_bindings(&self, cams: &BTreeSet<usize>) -> TokenStream {
+    /// Bindings `camK` for the cams in `cams`: each position function evaluated once per call,
+    /// to `order`.
+    pub(super) fn cam_bindings(&self, cams: &BTreeSet<usize>, order: CamOrder) -> TokenStream {
+        let order = order.tokens();
         let bindings = cams.iter().map(|&c| {
             let (ident, ci, phi) = (cam(c), index(c), index(self.ir.cam_coord(c)));
-            quote! { let #ident = self.cams[#ci].eval(q[#phi]); }
+            quote! { let #ident = self.cams[#ci].eval_to(q[#phi], #order); }
         });
         quote! { #(#bindings)* }
     }
 
-    /// The bindings the coefficients of `terms` need: their cams, the drive, then the
-    /// engagement of the unilateral elements that gate them.
+    /// The bindings the coefficients of `terms` need: their cams (to `order`), the drive, then
+    /// the engagement of the unilateral elements that gate them.
     pub(super) fn factor_bindings<'t>(
         &self,
         terms: impl IntoIterator<Item = &'t Term>,
+        order: CamOrder,
     ) -> TokenStream {
         let mut cams = BTreeSet::new();
         let mut drive = false;
@@ -235,7 +261,7 @@ impl Emitter<'_> {
         for &k in &gates {
             cams.extend(self.switch_cams(k));
         }
-        let cams = self.cam_bindings(&cams);
+        let cams = self.cam_bindings(&cams, order);
         let drive = drive.then(drive_binding);
         let gates = gates.iter().map(|&k| {
             let (spring, force) = self.switch_forces(k);

@@ -14,7 +14,8 @@ use core::f64::consts::TAU;
 
 use nbm_core::lift::{LiftPoints, Smoothing};
 
-use super::{Lift, ProfileError, NAN_LIFT};
+use super::breakpoints::Breakpoints;
+use super::{lift_to, Lift, ProfileError, NAN_LIFT};
 
 const DEGREE: usize = 5;
 
@@ -58,7 +59,7 @@ pub struct FitReport {
 pub(super) struct QuinticSpline {
     /// The knots, increasing, in [0, 2π); interval k runs from knot k to knot k + 1 (the last to
     /// the first plus 2π).
-    knots: Vec<f64>,
+    knots: Breakpoints,
     /// Per interval, the Taylor coefficients at its first knot: Π = Σ c[d] tᵈ, t = φ − knot.
     pieces: Vec<[f64; ORDER]>,
 }
@@ -113,41 +114,58 @@ impl QuinticSpline {
                 piece
             })
             .collect();
-        let spline = QuinticSpline { knots, pieces };
+        let spline = QuinticSpline {
+            knots: Breakpoints::new(knots),
+            pieces,
+        };
         let report = spline.report(angles, lifts);
         Ok((spline, report))
     }
 
-    /// Π and its first three derivatives at `w` in [0, 2π].
+    /// Π and its first three derivatives at `w` in [0, 2π], the interval found by a binary
+    /// search.
     pub(super) fn eval(&self, w: f64) -> Lift {
-        let Some((piece, t)) = self.locate(w) else {
-            return NAN_LIFT;
-        };
-        let [c0, c1, c2, c3, c4, c5] = *piece;
-        Lift {
-            value: c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5)))),
-            d1: c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * 5.0 * c5))),
-            d2: 2.0 * c2 + t * (6.0 * c3 + t * (12.0 * c4 + t * 20.0 * c5)),
-            d3: 6.0 * c3 + t * (24.0 * c4 + t * 60.0 * c5),
-        }
+        let knots = self.knots.points();
+        self.eval_with::<3>(w, |w| knots.partition_point(|&knot| knot <= w))
     }
 
-    /// The piece holding `w` and `w`'s offset in it. Angles before the first knot belong to the
-    /// last interval, which closes the revolution.
-    fn locate(&self, w: f64) -> Option<(&[f64; ORDER], f64)> {
-        let first = *self.knots.first()?;
+    /// As [`QuinticSpline::eval`] to the `D`-th derivative, the interval found in O(1).
+    #[inline]
+    pub(super) fn eval_to<const D: usize>(&self, w: f64) -> Lift {
+        self.eval_with::<D>(w, |w| self.knots.count_to(w))
+    }
+
+    /// Π and its first `D` derivatives at `w`, in the interval that `count_to`, the number of
+    /// knots at or below an angle, gives. Angles before the first knot belong to the last
+    /// interval, which closes the revolution.
+    #[inline]
+    fn eval_with<const D: usize>(&self, w: f64, count_to: impl Fn(f64) -> usize) -> Lift {
+        let knots = self.knots.points();
+        let Some(&first) = knots.first() else {
+            return NAN_LIFT;
+        };
         let w = if w < first { w + TAU } else { w };
-        let k = self
-            .knots
-            .partition_point(|&knot| knot <= w)
-            .checked_sub(1)?;
-        Some((self.pieces.get(k)?, w - self.knots[k]))
+        let Some(k) = count_to(w).checked_sub(1) else {
+            return NAN_LIFT;
+        };
+        let (Some(&[c0, c1, c2, c3, c4, c5]), Some(&knot)) = (self.pieces.get(k), knots.get(k))
+        else {
+            return NAN_LIFT;
+        };
+        let t = w - knot;
+        lift_to::<D>([
+            c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5)))),
+            c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * 5.0 * c5))),
+            2.0 * c2 + t * (6.0 * c3 + t * (12.0 * c4 + t * 20.0 * c5)),
+            6.0 * c3 + t * (24.0 * c4 + t * 60.0 * c5),
+        ])
     }
 
     /// Interval k's length.
     fn length(&self, k: usize) -> f64 {
-        let next = self.knots.get(k + 1).copied();
-        next.unwrap_or(self.knots[0] + TAU) - self.knots[k]
+        let knots = self.knots.points();
+        let next = knots.get(k + 1).copied();
+        next.unwrap_or(knots[0] + TAU) - knots[k]
     }
 
     /// The peak of |d-th derivative of Π| over the revolution.
@@ -166,7 +184,7 @@ impl QuinticSpline {
             for t in [0.0, length].into_iter().chain(turning) {
                 let value = libm::fabs(horner(&polynomial, t));
                 if value > best.value {
-                    let angle = self.knots[k] + t;
+                    let angle = self.knots.points()[k] + t;
                     best = Peak {
                         value,
                         angle: if angle >= TAU { angle - TAU } else { angle },
@@ -205,7 +223,7 @@ impl QuinticSpline {
             rms_residual: libm::sqrt(squares / angles.len() as f64),
             max_residual,
             points: angles.len(),
-            knots: self.knots.len(),
+            knots: self.knots.points().len(),
         }
     }
 }
