@@ -1,5 +1,6 @@
-//! What the cams cost: one `Cam` evaluation of each kind of position function, and the 16-BM's
-//! `acceleration` they dominate.
+//! What the cams cost: one `Cam` evaluation of each kind of position function, by the reference
+//! path (`eval`, every derivative) and by the fast path at each order (`eval_to`), and the
+//! 16-BM's `acceleration` they dominate.
 //!
 //! `cargo bench --bench cams` times them with criterion. With `NBM_CALLS=n` in the environment
 //! the binary instead calls the 16-BM's `acceleration` n times, cycling through 64 random states
@@ -11,6 +12,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, Criterion};
 use nbm_runtime::nalgebra::SVector;
+use nbm_runtime::position::Order;
 use nbm_runtime::{Cam, Law, Model, PositionLaw, Segment};
 use nbm_testkit::models::Camshaft16;
 use rand::SeedableRng;
@@ -79,6 +81,11 @@ fn cams(c: &mut Criterion) {
         group.bench_function(format!("{name}/eval"), |b| {
             b.iter(|| cam.eval(black_box(angle)))
         });
+        for order in [Order::Velocity, Order::Acceleration, Order::Jerk] {
+            group.bench_function(format!("{name}/eval_to_{order:?}"), |b| {
+                b.iter(|| cam.eval_to(black_box(angle), order))
+            });
+        }
     }
     group.finish();
 

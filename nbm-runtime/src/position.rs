@@ -544,12 +544,13 @@ impl fmt::Debug for Kind {
 /// (a tiny negative remainder) and, past 2⁵³, a reduction that has lost every digit.
 #[inline]
 fn reduce(x: f64) -> Option<f64> {
+    // A cam's angle less its phase is mostly within (−2π, 2π).
     let turns = if (0.0..TAU).contains(&x) {
         return Some(x);
-    } else if (TAU..2.0 * TAU).contains(&x) {
-        1.0
     } else if (-TAU..0.0).contains(&x) {
         -1.0
+    } else if (TAU..2.0 * TAU).contains(&x) {
+        1.0
     } else if x.is_finite() {
         libm::floor(x / TAU)
     } else {

@@ -35,7 +35,8 @@ impl Breakpoints {
         }
         .max(MIN_BUCKETS);
         let scale = buckets as f64 / TAU;
-        let start = (0..buckets)
+        // One bucket more, for 2π.
+        let start = (0..=buckets)
             .map(|b| {
                 let first = b as f64 / scale;
                 points.partition_point(|&point| point <= first)
@@ -56,10 +57,12 @@ impl Breakpoints {
     /// are the pieces' ends. O(1) for `w` in [0, 2π]; beyond it, a walk from the last bucket.
     #[inline]
     pub(super) fn count_to(&self, w: f64) -> usize {
-        // `as usize` saturates; the bucket's first angle, rounded, may lie on either side of a
-        // point, which the two loops settle.
-        let bucket = ((w * self.scale) as usize).min(self.start.len().saturating_sub(1));
-        let mut k = self.start.get(bucket).copied().unwrap_or(0);
+        // `as` saturates (through i64, which takes fewer instructions than usize); 2π, rounded,
+        // lands in the extra bucket, angles past it in none and start from the last point. The
+        // bucket's first angle, rounded, may lie on either side of a point, which the two loops
+        // settle.
+        let bucket = (w * self.scale) as i64 as usize;
+        let mut k = self.start.get(bucket).copied().unwrap_or(self.points.len());
         while self.points.get(k).is_some_and(|&point| point <= w) {
             k += 1;
         }

@@ -16,9 +16,11 @@ const TERMS: usize = 8;
 #[derive(Debug)]
 pub(super) struct Formula {
     until: f64,
-    /// Coefficients of dᵈs/duᵈ, lowest power first, and the number that are not zero.
+    /// Coefficients of dᵈs/duᵈ, lowest power first.
     polynomials: [[f64; TERMS]; 4],
-    terms: [usize; 4],
+    /// Whether the polynomial is at most quadratic, as every formula but the polynomial laws':
+    /// their Horner schemes are then three terms long, unrolled.
+    quadratic: bool,
     /// The sinusoid of dᵈs/duᵈ as coefficients of sin and cos of ω u + θ; None for no sinusoid.
     sinusoid: Option<Sinusoid>,
 }
@@ -31,7 +33,7 @@ struct Sinusoid {
 }
 
 impl Formula {
-    const fn new(until: f64, p: [f64; TERMS], terms: usize, sinusoid: Option<[f64; 4]>) -> Formula {
+    const fn new(until: f64, p: [f64; TERMS], sinusoid: Option<[f64; 4]>) -> Formula {
         let mut polynomials = [p; 4];
         let mut d = 1;
         while d < 4 {
@@ -59,15 +61,16 @@ impl Formula {
                 })
             }
         };
+        let mut quadratic = true;
+        let mut j = 3;
+        while j < TERMS {
+            quadratic &= p[j] == 0.0;
+            j += 1;
+        }
         Formula {
             until,
             polynomials,
-            terms: [
-                terms,
-                terms.saturating_sub(1),
-                terms.saturating_sub(2),
-                terms.saturating_sub(3),
-            ],
+            quadratic,
             sinusoid,
         }
     }
@@ -81,8 +84,12 @@ impl Formula {
             (sinusoid, sin, cos)
         });
         for (d, value) in s.iter_mut().enumerate().take(D + 1) {
-            let coefficients = &self.polynomials[d][..self.terms[d]];
-            *value = coefficients.iter().rev().fold(0.0, |sum, &c| sum * u + c);
+            let coefficients = &self.polynomials[d];
+            *value = if self.quadratic {
+                horner::<3>(coefficients, u)
+            } else {
+                horner::<TERMS>(coefficients, u)
+            };
             if let Some((sinusoid, sin, cos)) = trig {
                 let [a, b] = sinusoid.amplitudes[d];
                 *value += a * sin + b * cos;
@@ -92,13 +99,26 @@ impl Formula {
     }
 }
 
+/// Σ c[j] uʲ over the first `N` coefficients (the others are zero); leading zeros leave the
+/// sum as it would be without them, to the bit.
+#[inline]
+fn horner<const N: usize>(c: &[f64; TERMS], u: f64) -> f64 {
+    c[..N - 1]
+        .iter()
+        .rev()
+        .fold(c[N - 1], |sum, &c| sum * u + c)
+}
+
 /// s(u) of the law of `formulas` and its first `D` derivatives (higher entries 0), u in [0, 1].
 #[inline]
 pub(super) fn eval<const D: usize>(formulas: &[Formula], u: f64) -> [f64; 4] {
-    let formula = formulas
-        .iter()
-        .find(|formula| u <= formula.until)
-        .or(formulas.last());
+    let formula = match formulas {
+        [only] => Some(only),
+        _ => formulas
+            .iter()
+            .find(|formula| u <= formula.until)
+            .or(formulas.last()),
+    };
     formula.map_or([f64::NAN; 4], |formula| formula.eval::<D>(u))
 }
 
@@ -128,29 +148,21 @@ const fn poly<const N: usize>(p: [f64; N]) -> [f64; TERMS] {
 static CYCLOIDAL: [Formula; 1] = [Formula::new(
     1.0,
     poly([0.0, 1.0]),
-    2,
     Some([-1.0 / TAU, 0.0, TAU, 0.0]),
 )];
 
 /// (1 − cos πu)/2.
-static HARMONIC: [Formula; 1] = [Formula::new(
-    1.0,
-    poly([0.5]),
-    1,
-    Some([0.0, -0.5, PI, 0.0]),
-)];
+static HARMONIC: [Formula; 1] = [Formula::new(1.0, poly([0.5]), Some([0.0, -0.5, PI, 0.0]))];
 
 static POLY345: [Formula; 1] = [Formula::new(
     1.0,
     poly([0.0, 0.0, 0.0, 10.0, -15.0, 6.0]),
-    6,
     None,
 )];
 
 static POLY4567: [Formula; 1] = [Formula::new(
     1.0,
     poly([0.0, 0.0, 0.0, 0.0, 35.0, -84.0, 70.0, -20.0]),
-    8,
     None,
 )];
 
@@ -162,19 +174,16 @@ static MODIFIED_SINE: [Formula; 3] = [
     Formula::new(
         0.125,
         poly([0.0, MS * PI]),
-        2,
         Some([-0.25 * MS, 0.0, 4.0 * PI, 0.0]),
     ),
     Formula::new(
         0.875,
         poly([2.0 * MS, MS * PI]),
-        2,
         Some([-2.25 * MS, 0.0, 4.0 * PI / 3.0, PI / 3.0]),
     ),
     Formula::new(
         1.0,
         poly([4.0 * MS, MS * PI]),
-        2,
         Some([-0.25 * MS, 0.0, 4.0 * PI, 0.0]),
     ),
 ];
@@ -187,7 +196,6 @@ static MODIFIED_TRAPEZOID: [Formula; 5] = [
     Formula::new(
         0.125,
         poly([0.0, 2.0 * MT]),
-        2,
         Some([-MT / TAU, 0.0, 4.0 * PI, 0.0]),
     ),
     Formula::new(
@@ -197,13 +205,11 @@ static MODIFIED_TRAPEZOID: [Formula; 5] = [
             MT * (2.0 - PI),
             MT * 4.0 * PI,
         ]),
-        3,
         None,
     ),
     Formula::new(
         0.625,
         poly([-0.5 * PI * MT, (2.0 + TAU) * MT]),
-        2,
         Some([MT / TAU, 0.0, 4.0 * PI, 0.0]),
     ),
     Formula::new(
@@ -213,13 +219,11 @@ static MODIFIED_TRAPEZOID: [Formula; 5] = [
             MT * (2.0 + 7.0 * PI),
             -MT * 4.0 * PI,
         ]),
-        3,
         None,
     ),
     Formula::new(
         1.0,
         poly([PI * MT, 2.0 * MT]),
-        2,
         Some([-MT / TAU, 0.0, 4.0 * PI, 0.0]),
     ),
 ];

@@ -3,8 +3,8 @@
 //! (the branches for huge arguments, NaN and infinities) is dead weight.
 //!
 //! The reduction and the two kernels are fdlibm's (the ones the `libm` crate uses, so with and
-//! without std): the results equal `libm::sincos` to within an ulp or two, which the tests below
-//! check against 1e-15 relative. Arguments beyond the reduction's range go to `libm::sincos`.
+//! without std), less the remainder's tail: the results equal `libm::sincos` to within an ulp
+//! or two, which the tests below check against 1e-15 relative. Arguments beyond the reduction's range go to `libm::sincos`.
 
 use core::f64::consts::FRAC_2_PI;
 
@@ -47,8 +47,8 @@ pub(super) fn sincos(x: f64) -> (f64, f64) {
     if !in_range {
         return libm::sincos(x);
     }
-    let (quadrant, y0, y1) = reduce(x);
-    let (s, c) = (sin_kernel(y0, y1), cos_kernel(y0, y1));
+    let (quadrant, y) = reduce(x);
+    let (s, c) = (sin_kernel(y), cos_kernel(y));
     match quadrant & 3 {
         0 => (s, c),
         1 => (c, -s),
@@ -57,11 +57,14 @@ pub(super) fn sincos(x: f64) -> (f64, f64) {
     }
 }
 
-/// x − n·π/2 as y0 + y1, with n the nearest integer to x/(π/2), for |x| below the limit.
+/// x − n·π/2 rounded, with n the nearest integer to x/(π/2), for |x| below the limit; n's last
+/// two bits, the quadrant, as the last bits of n + 1.5·2⁵². fdlibm also keeps the remainder's
+/// rounding error for the kernels; leaving it out moves the result by an ulp at most.
 #[inline]
-fn reduce(x: f64) -> (i32, f64, f64) {
+fn reduce(x: f64) -> (u64, f64) {
     let exponent = |v: f64| (v.to_bits() >> 52) as i32 & 0x7ff;
-    let n = (x * FRAC_2_PI + TO_INT) - TO_INT;
+    let shifted = x * FRAC_2_PI + TO_INT;
+    let n = shifted - TO_INT;
     let mut r = x - n * PIO2_1;
     let mut w = n * PIO2_1T;
     let mut y0 = r - w;
@@ -81,28 +84,27 @@ fn reduce(x: f64) -> (i32, f64, f64) {
             y0 = r - w;
         }
     }
-    (n as i32, y0, (r - y0) - w)
+    (shifted.to_bits(), y0)
 }
 
-/// sin(x + y) for |x| ≤ π/4, y the tail of x.
+/// sin x for |x| ≤ π/4.
 #[inline]
-fn sin_kernel(x: f64, y: f64) -> f64 {
+fn sin_kernel(x: f64) -> f64 {
     let z = x * x;
     let w = z * z;
     let r = S[1] + z * (S[2] + z * S[3]) + z * w * (S[4] + z * S[5]);
-    let v = z * x;
-    x - ((z * (0.5 * y - v * r) - y) - v * S[0])
+    x + z * x * (S[0] + z * r)
 }
 
-/// cos(x + y) for |x| ≤ π/4, y the tail of x.
+/// cos x for |x| ≤ π/4: 1 − z/2 and what its rounding lost, added back apart.
 #[inline]
-fn cos_kernel(x: f64, y: f64) -> f64 {
+fn cos_kernel(x: f64) -> f64 {
     let z = x * x;
     let w = z * z;
     let r = z * (C[0] + z * (C[1] + z * C[2])) + w * w * (C[3] + z * (C[4] + z * C[5]));
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    w + (((1.0 - w) - hz) + (z * r - x * y))
+    w + (((1.0 - w) - hz) + z * r)
 }
 
 #[cfg(test)]
