@@ -183,8 +183,8 @@ impl Piece {
 #[derive(Clone, Debug)]
 struct Profile {
     pieces: Vec<Piece>,
-    /// The pieces' ends, for the fast path.
-    ends: Breakpoints,
+    /// Where the pieces after the first start, for the fast path.
+    starts: Breakpoints,
 }
 
 impl Profile {
@@ -244,8 +244,12 @@ impl Profile {
         if libm::fabs(lift) > 1e-12 * max_lift {
             return Err(ProfileError::LiftDoesNotReturn { final_lift: lift });
         }
-        let ends = Breakpoints::new(pieces.iter().map(|piece| piece.end).collect());
-        Ok(Profile { pieces, ends })
+        // The first piece ending after an angle is the last starting at or before it: its ends
+        // but the last are the pieces' starts but the first.
+        let starts = pieces.iter().take(pieces.len().saturating_sub(1));
+        let starts = starts.map(|piece| piece.end);
+        let starts = Breakpoints::new(starts.collect());
+        Ok(Profile { pieces, starts })
     }
 
     fn eval(&self, w: f64) -> Lift {
@@ -264,12 +268,8 @@ impl Profile {
     /// last) found in O(1).
     #[inline]
     fn eval_to<const D: usize>(&self, w: f64) -> Lift {
-        let k = self
-            .ends
-            .count_to(w)
-            .min(self.pieces.len().saturating_sub(1));
         self.pieces
-            .get(k)
+            .get(self.starts.count_to(w))
             .map_or(NAN_LIFT, |piece| piece.eval_to::<D>(w))
     }
 
@@ -544,19 +544,20 @@ impl fmt::Debug for Kind {
 /// (a tiny negative remainder) and, past 2⁵³, a reduction that has lost every digit.
 #[inline]
 fn reduce(x: f64) -> Option<f64> {
-    // A cam's angle less its phase is mostly within (−2π, 2π).
-    let turns = if (0.0..TAU).contains(&x) {
-        return Some(x);
-    } else if (-TAU..0.0).contains(&x) {
-        -1.0
-    } else if (TAU..2.0 * TAU).contains(&x) {
-        1.0
-    } else if x.is_finite() {
-        libm::floor(x / TAU)
-    } else {
-        return None;
-    };
-    Some((x - TAU * turns).clamp(0.0, TAU))
+    // A cam's angle less its phase is mostly within (−2π, 2π). There no clamp is needed: x + 2π
+    // rounds to at most 2π, and x − 2π is exact.
+    if x >= 0.0 {
+        if x < TAU {
+            return Some(x);
+        }
+        if x < 2.0 * TAU {
+            return Some(x - TAU);
+        }
+    } else if x >= -TAU {
+        return Some(x + TAU);
+    }
+    x.is_finite()
+        .then(|| (x - TAU * libm::floor(x / TAU)).clamp(0.0, TAU))
 }
 
 /// Samples for the peak of a user function, which is known only through its values.

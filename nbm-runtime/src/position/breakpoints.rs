@@ -1,6 +1,6 @@
 //! Which piece of a periodic law holds an angle, in O(1): a table of uniform buckets over the
-//! revolution gives where to start, and a step or two over the breakpoints finishes. The
-//! reference path searches the breakpoints from the first; both find the same piece.
+//! revolution gives where to start, and a step or two forward over the breakpoints finishes.
+//! The reference path searches the breakpoints from the first; both find the same piece.
 
 use alloc::vec::Vec;
 use core::f64::consts::TAU;
@@ -14,7 +14,9 @@ const MAX_BUCKETS: usize = 1024;
 pub(super) struct Breakpoints {
     /// Increasing angles in [0, 2π].
     points: Vec<f64>,
-    /// Per bucket, how many points are at or below its first angle.
+    /// Per bucket, how many points lie below all its angles: those at or below its first angle
+    /// less a margin that the rounding of `w × scale` cannot cross (1e-6 of a bucket, where the
+    /// rounding is 1e-16 of it), so that the count only ever needs to go up.
     start: Vec<usize>,
     /// Buckets per radian.
     scale: f64,
@@ -38,8 +40,8 @@ impl Breakpoints {
         // One bucket more, for 2π.
         let start = (0..=buckets)
             .map(|b| {
-                let first = b as f64 / scale;
-                points.partition_point(|&point| point <= first)
+                let below = (b as f64 - 1e-6) / scale;
+                points.partition_point(|&point| point <= below)
             })
             .collect();
         Breakpoints {
@@ -54,20 +56,15 @@ impl Breakpoints {
     }
 
     /// How many points are at or below `w`: the index of the piece holding `w` when the points
-    /// are the pieces' ends. O(1) for `w` in [0, 2π]; beyond it, a walk from the last bucket.
+    /// are where the pieces after the first begin. O(1) for `w` in [0, 2π].
     #[inline]
     pub(super) fn count_to(&self, w: f64) -> usize {
         // `as` saturates (through i64, which takes fewer instructions than usize); 2π, rounded,
-        // lands in the extra bucket, angles past it in none and start from the last point. The
-        // bucket's first angle, rounded, may lie on either side of a point, which the two loops
-        // settle.
+        // lands in the extra bucket, and angles past it lie beyond every point.
         let bucket = (w * self.scale) as i64 as usize;
         let mut k = self.start.get(bucket).copied().unwrap_or(self.points.len());
         while self.points.get(k).is_some_and(|&point| point <= w) {
             k += 1;
-        }
-        while k > 0 && self.points.get(k - 1).is_some_and(|&point| point > w) {
-            k -= 1;
         }
         k
     }
