@@ -14,6 +14,7 @@ use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{default_libcall_names, Linkage, Module};
 use nbm_core::ir::{Ir, Param};
+use nbm_runtime::position::Order;
 use nbm_runtime::{DynamicModel, Engagement};
 
 use crate::lower::{Callbacks, Lowerer, Pointers, Slot, Slots, DRIVE_VALUES, LIFT_VALUES};
@@ -95,13 +96,25 @@ impl fmt::Debug for Code {
     }
 }
 
-/// Writes cam `cam`'s position function and its derivatives at `angle` to `out`.
+/// Writes cam `cam`'s position function and its derivatives at `angle` to `out`, up to the
+/// derivative `order` (1 to 3; NaN above it), as the interpreter's cams give them.
 ///
 /// # Safety
 /// `model` is the model whose IR the calling code was compiled from, `cam` one of its cams, and
 /// `out` has room for `LIFT_VALUES` numbers.
-unsafe extern "C" fn lift(model: *const DynamicModel, cam: usize, angle: f64, out: *mut f64) {
-    let lift = (*model).cams()[cam].eval(angle);
+unsafe extern "C" fn lift(
+    model: *const DynamicModel,
+    cam: usize,
+    angle: f64,
+    order: usize,
+    out: *mut f64,
+) {
+    let order = match order {
+        1 => Order::Velocity,
+        2 => Order::Acceleration,
+        _ => Order::Jerk,
+    };
+    let lift = (*model).cams()[cam].eval_to(angle, order);
     slice::from_raw_parts_mut(out, LIFT_VALUES)
         .copy_from_slice(&[lift.value, lift.d1, lift.d2, lift.d3]);
 }
@@ -167,6 +180,16 @@ impl Method {
             Method::ContactForce => ir.contacts.len(),
             Method::Engagement => ir.switches.len(),
             _ => 1,
+        }
+    }
+
+    /// The highest derivative of the cams' position functions the method uses: Π‴ enters only
+    /// the Jacobians, Π″ the equations, Π′ the energy and the contact elements.
+    fn cam_order(self) -> usize {
+        match self {
+            Method::Jacobians => 3,
+            Method::Acceleration | Method::Residual => 2,
+            Method::Energy | Method::ContactForce | Method::Engagement => 1,
         }
     }
 
@@ -262,7 +285,7 @@ fn compile(ir: &Ir, slots: &Slots, method: Method, faults: Faults) -> Result<Fun
             .declare_function(name, Linkage::Import, &signature)
             .map_err(|e| failed("a callback", &e))
     };
-    let lift_id = import(LIFT, &[pointer, pointer, types::F64, pointer])?;
+    let lift_id = import(LIFT, &[pointer, pointer, types::F64, pointer, pointer])?;
     let drive_id = import(
         DRIVE,
         &[pointer, types::F64, types::F64, types::F64, pointer],
@@ -310,7 +333,8 @@ fn compile(ir: &Ir, slots: &Slots, method: Method, faults: Faults) -> Result<Fun
                 )
                 .then(|| vectors[2]),
             };
-            let lowerer = Lowerer::new(ir, b, slots, pointers, callbacks, pointer);
+            let lowerer = Lowerer::new(ir, b, slots, pointers, callbacks, pointer)
+                .with_cam_order(method.cam_order());
             match method {
                 Method::Acceleration => lowerer.acceleration(),
                 Method::Residual => lowerer.residual(vectors[3]),

@@ -87,7 +87,8 @@ pub(crate) const DRIVE_VALUES: usize = 3;
 
 /// The runtime functions the code calls, as the function being lowered refers to them.
 pub(crate) struct Callbacks {
-    /// `(model, cam, angle, out)`: cam `cam`'s position function and its derivatives.
+    /// `(model, cam, angle, order, out)`: cam `cam`'s position function and its derivatives
+    /// up to `order`.
     pub lift: FuncRef,
     /// `(model, t, angle, speed, out)`: the drive torque and its partials.
     pub drive: FuncRef,
@@ -137,6 +138,8 @@ pub(crate) struct Lowerer<'a, 'b> {
     pointers: Pointers,
     callbacks: Callbacks,
     pointer_type: Type,
+    /// The highest derivative of a cam's position function this function reads.
+    cam_order: usize,
     /// Per cam, where its lift callback wrote, once called where the cam is first needed: a
     /// function evaluates only the cams it uses.
     lifts: HashMap<usize, Value>,
@@ -166,11 +169,21 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             pointers,
             callbacks,
             pointer_type,
+            cam_order: 3,
             lifts: HashMap::new(),
             drive: None,
             loaded: HashMap::new(),
             forces: HashMap::new(),
             gates: HashMap::new(),
+        }
+    }
+
+    /// The lowering of a function that reads the cams' position functions up to derivative
+    /// `order` only.
+    pub(crate) fn with_cam_order(self, order: usize) -> Self {
+        Lowerer {
+            cam_order: order,
+            ..self
         }
     }
 
@@ -289,10 +302,14 @@ impl<'a, 'b> Lowerer<'a, 'b> {
                 let address = self.buffer(LIFT_VALUES);
                 let index = self.b.ins().iconst(self.pointer_type, cam as i64);
                 let angle = self.q(self.ir.cam_coord(cam));
+                let order = self
+                    .b
+                    .ins()
+                    .iconst(self.pointer_type, self.cam_order as i64);
                 let model = self.pointers.model;
                 self.b
                     .ins()
-                    .call(self.callbacks.lift, &[model, index, angle, address]);
+                    .call(self.callbacks.lift, &[model, index, angle, order, address]);
                 self.lifts.insert(cam, address);
                 address
             }

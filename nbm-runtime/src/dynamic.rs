@@ -23,7 +23,7 @@ use crate::drive::{Drive, Torque};
 use crate::load::{count_error, LoadError};
 use crate::model::{JacobiansOf, MatricesOf, System};
 use crate::params::{self, validate_drive, ParamError};
-use crate::position::{Cam, Lift};
+use crate::position::{Cam, Lift, Order};
 
 /// One force of a row: sign, index into the model's forces, and the cam it acts through.
 #[derive(Clone, Copy, Debug)]
@@ -573,7 +573,7 @@ impl DynamicModel {
                 .cams
                 .iter()
                 .zip(&self.cams)
-                .map(|(site, cam)| cam.eval(q[site.station]))
+                .map(|(site, cam)| cam.eval_to(q[site.station], Order::Jerk))
                 .collect(),
             drive: self.drive.torque(t, q[0], qd[0]),
         }
