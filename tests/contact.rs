@@ -819,7 +819,8 @@ fn section_map(model: &DynamicModel, start: &State<Dyn>) -> DMatrix<f64> {
 
 /// A follower whose own motion lasts over a revolution (the contact mode keeps about a third of
 /// its amplitude), so that the multipliers carry what happens at each switch: at 850 rpm it
-/// leaves its cam once a revolution; at 900 rpm it lands, bounces twice and lands again.
+/// leaves its cam once a revolution; at 880 rpm it lands, bounces twice and lands again. (From
+/// 890 to 900 rpm its motion does not settle within the 400 revolutions the analysis allows.)
 const BOUNCING_FOLLOWER: &str = include_str!("../examples/models/bouncing_follower.yaml");
 
 /// The moduli above 1e-6 of `multipliers`, by descending size.
@@ -836,7 +837,7 @@ fn moduli(multipliers: impl IntoIterator<Item = Complex<f64>>) -> Vec<f64> {
 #[test]
 fn floquet_multipliers_through_separations_and_bounces_equal_finite_differences() {
     let model = DynamicModel::from_yaml(BOUNCING_FOLLOWER).unwrap();
-    for (rpm, landings) in [(850.0, 1), (900.0, 3)] {
+    for (rpm, landings) in [(850.0, 1), (880.0, 3)] {
         let speed = rpm * TAU / 60.0;
         let model = model.with_drive(model.drive().at_speed(speed));
         let options = FloquetOptions {

@@ -2,8 +2,9 @@
 # (c₁ = 1e6 N/m, ζ = 0.01) under a weak closing spring (60 N preload): what it does after an
 # impact lasts for a revolution. Below about 820 rpm it keeps its cam. Above, it leaves the cam
 # in the rise and lands again once a revolution, the motion still repeating every revolution
-# (850 rpm in tests/contact.rs: one separation); from about 900 rpm it bounces (three landings
-# a revolution at 900 rpm), and past about 1000 rpm its motion no longer repeats. Its
+# (850 rpm in tests/contact.rs: one separation); from about 880 rpm it bounces (three landings
+# a revolution at 880 rpm; from 890 to 900 rpm the motion takes more than 400 revolutions to
+# settle, if it does), and past about 1000 rpm its motion no longer repeats. Its
 # bifurcation diagram is in README.md; tests/contact.rs checks its Floquet multipliers through
 # the switches against finite differences.
 de:
