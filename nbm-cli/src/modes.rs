@@ -1,14 +1,17 @@
 //! `nbm modes`: natural frequencies, damping ratios and mode shapes of the model linearized at a
 //! frozen cam angle.
 
-use nbm_runtime::analysis::{frozen_state, modes, modulus, Mode, ModeKind};
+use nbm_runtime::analysis::{
+    frozen_state, lowest_modes_shift_invert, modes, modulus, Mode, ModeKind,
+};
 use nbm_runtime::simulate::{coordinates_of, NamedCoordinate};
 use serde_json::json;
 
 use crate::output::say;
 use crate::{model, summary_json, values, Failure};
 
-pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv | --json]";
+pub const USAGE: &str =
+    "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--lowest K] [--csv | --json]";
 
 /// Prints the modes of the model linearized at a frozen cam angle.
 ///
@@ -19,7 +22,9 @@ pub const USAGE: &str = "nbm modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv |
 /// torque, with its time constant τ = 1/|λ|) and, where nothing holds the shaft's angle or speed, a
 /// rigid-body rotation (eigenvalue 0). A mode shape mixes metres (y, z, w) and radians (φ),
 /// which do not compare: `largest [m]` names the translational coordinate with the largest
-/// entry, `largest [rad]` the rotational one.
+/// entry, `largest [rad]` the rotational one. With `--lowest K`, only the K lowest vibrations
+/// and the slower modes of the other kinds are found, by shift-invert, without the whole
+/// eigen-decomposition: the way to the lowest modes of a large model.
 #[derive(clap::Args)]
 #[command(override_usage = USAGE, after_help = model::AT_RPM)]
 pub struct Args {
@@ -34,6 +39,11 @@ pub struct Args {
     #[arg(long, value_name = "A", default_value_t = 0.0,
           value_parser = values::finite, allow_negative_numbers = true)]
     angle_deg: f64,
+    /// Only the K lowest oscillatory modes (with the slower rigid-body, overdamped and drive
+    /// modes), by shift-invert: the same modes as without it, faster for a large model. K is
+    /// 1 to the number of coordinates
+    #[arg(long, value_name = "K", value_parser = values::at_least(1))]
+    lowest: Option<usize>,
     /// Prints only `f_Hz,zeta_of_critical` (the frequency and the damping ratio, a fraction of
     /// critical damping) and one row per oscillatory mode, ascending
     #[arg(long, conflicts_with = "json")]
@@ -49,14 +59,25 @@ pub fn run(args: Args) -> Result<(), Failure> {
         model: path,
         rpm,
         angle_deg,
+        lowest,
         csv,
         json,
     } = args;
     let descriptor = model::Descriptor::read(&path)?;
     let model = descriptor.model(None)?.at_rpm(rpm);
     let state = frozen_state(&model, angle_deg.to_radians(), model::rad_per_s(rpm));
-    let found = modes(&model, 0.0, &state.q, &state.qd)
-        .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;
+    let found = match lowest {
+        Some(count) if count > model.dof() => {
+            return Err(Failure::Usage(format!(
+                "--lowest {count}: the model has only {} coordinates, so at most as many \
+                 oscillatory modes",
+                model.dof()
+            )))
+        }
+        Some(count) => lowest_modes_shift_invert(&model, 0.0, &state.q, &state.qd, count),
+        None => modes(&model, 0.0, &state.q, &state.qd),
+    }
+    .map_err(|e| Failure::Runtime(format!("no modes at this state: {e}")))?;
     let coordinates = coordinates_of(&model);
     if csv {
         say!("f_Hz,zeta_of_critical");
@@ -74,7 +95,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         let mut document = summary_json::head("modes", &descriptor, &names);
         document.insert(
             "options".to_string(),
-            json!({ "rpm": rpm, "angle_deg": angle_deg }),
+            json!({ "rpm": rpm, "angle_deg": angle_deg, "lowest": lowest }),
         );
         document.insert(
             "main_frequency_Hz".to_string(),

@@ -249,6 +249,12 @@ fn bad_arguments_and_models_are_one_line_errors_with_status_2() {
         ("modes {model} --rpm -5", "non-negative"),
         ("modes {model} --angle-deg east", "number"),
         ("modes {model} --csv --csv", "cannot be used multiple times"),
+        ("modes {model} --lowest 0", "must be at least 1"),
+        ("modes {model} --lowest many", "whole number"),
+        (
+            "modes {model} --lowest 66",
+            "--lowest 66: the model has only 65 coordinates",
+        ),
         ("modes {structure}", "params"),
         ("modes {broken} --csv", "broken.yaml:4:"),
         ("stability {model}", "--rpm"),
@@ -387,7 +393,7 @@ fn help_lists_every_command() {
     let text = stdout(&output);
     for usage in [
         "equations MODEL.yaml [--format text|latex|mathematica]",
-        "modes MODEL.yaml [--rpm R] [--angle-deg A] [--csv | --json]",
+        "modes MODEL.yaml [--rpm R] [--angle-deg A] [--lowest K] [--csv | --json]",
         "stability MODEL.yaml --rpm R",
         "sweep MODEL.yaml --rpm FROM:TO:STEP | --rpm R --param PATH=FROM:TO:STEP",
         "[--revs K | --steady] [--poincare COORD [--keep-revs K]] [--threads T]",
@@ -619,6 +625,22 @@ fn modes_csv(args: &[&str]) -> Vec<(f64, f64)> {
         "not ascending: {rows:?}"
     );
     rows
+}
+
+#[test]
+fn modes_lowest_gives_the_lowest_rows_of_the_whole_table() {
+    let args = [CAMSHAFT16, "--rpm", "600", "--angle-deg", "30"];
+    let all = modes_csv(&args);
+    let lowest = modes_csv(&[&args[..], &["--lowest", "7"]].concat());
+    assert_eq!(lowest.len(), 7, "{lowest:?}");
+    for (&(f, zeta), &(f_all, zeta_all)) in lowest.iter().zip(&all) {
+        assert!((f - f_all).abs() < 1e-9 * f_all, "{f} vs {f_all}");
+        assert!((zeta - zeta_all).abs() < 1e-9, "{zeta} vs {zeta_all}");
+    }
+    let output = nbm(&["modes", CAMSHAFT16, "--lowest", "3", "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let document: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(document["options"]["lowest"], 3);
 }
 
 #[test]

@@ -10,26 +10,33 @@
 //! ```
 //!
 //! Its eigenvalues come from nalgebra's real Schur decomposition of the matrix scaled and
-//! balanced by powers of two, every iteration bounded ([`eigenvalues`]); each mode shape from
-//! two steps of inverse iteration on `A` with a complex shift.
+//! balanced by powers of two, every iteration bounded ([`eigenvalues`]), and the mode shapes
+//! from the same decomposition: the eigenvectors of its quasi-triangular factor by back
+//! substitution, through its Schur vectors. For the lowest modes of a large model,
+//! [`lowest_modes_shift_invert`] finds them without the whole decomposition.
 
+mod eigen;
 mod floquet;
+mod lowest;
 mod step_limit;
 mod tracking;
 
 use alloc::vec::Vec;
 
 use nalgebra::allocator::Allocator;
-use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, Schur, U1};
+use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, U1};
 
 use crate::integrate::State;
 use crate::model::{JacobiansOf, System};
 use crate::simulate::{coordinates_of, rigid_rotation, Finish, SimulationError};
 
+use eigen::Decomposition;
+pub use eigen::SCHUR_ITERATIONS_PER_ROW;
 pub use floquet::{
     floquet, floquet_of_steady, monodromy, steady_run, steady_simulation, Floquet, FloquetOptions,
     Monodromy, Stability,
 };
+pub use lowest::lowest_modes_shift_invert;
 pub use step_limit::{fixed_step_limit, StepBound, StepLimit, StepTooLarge};
 pub use tracking::{mac, track_modes, Track};
 
@@ -222,11 +229,69 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let a = state_matrix(model, t, q, qd)?;
+    let n = model.dim().value();
+    let decomposition = Decomposition::new(&a)?;
+    let eigenvalues = decomposition.eigenvalues();
+    let scale = eigenvalues.iter().map(modulus).fold(0.0, f64::max);
+    let classify = classifier(model, q, scale);
+    // One of each complex pair and every real eigenvalue, from the slowest.
+    let mut candidates: Vec<usize> = (0..eigenvalues.len())
+        .filter(|&i| one_of_pair(&eigenvalues[i], scale))
+        .collect();
+    candidates.sort_by(|&x, &y| modulus(&eigenvalues[x]).total_cmp(&modulus(&eigenvalues[y])));
+    let mut modes: Vec<Mode> = Vec::new();
+    let mut done = 0;
+    // With a count, the shapes are found in batches from the slowest mode on, each at least
+    // twice the count, so that the fast modes' shapes are not looked for.
+    while done < candidates.len() && !enough(&modes, count) {
+        let batch = count
+            .map_or(candidates.len(), |count| (2 * count + 8).max(done))
+            .min(candidates.len() - done);
+        let indices = &candidates[done..done + batch];
+        for (&i, shape) in indices.iter().zip(decomposition.eigenvectors(indices, n)) {
+            if enough(&modes, count) {
+                break;
+            }
+            modes.push(classify(eigenvalues[i], shape));
+        }
+        done += batch;
+    }
+    Ok(Modes::ranked(modes))
+}
+
+/// Whether `modes` holds `count` oscillatory modes (never, without a count).
+fn enough(modes: &[Mode], count: Option<usize>) -> bool {
+    count.is_some_and(|count| {
+        modes
+            .iter()
+            .filter(|m| m.kind == ModeKind::Oscillatory)
+            .count()
+            >= count
+    })
+}
+
+/// Whether `eigenvalue` is reported as a mode: every real one (its imaginary part within 1e-9
+/// of `scale`, the largest |λ|) and the `+i` one of each complex pair.
+fn one_of_pair(eigenvalue: &Complex<f64>, scale: f64) -> bool {
+    let tiny = 1e-9 * scale.max(f64::MIN_POSITIVE);
+    eigenvalue.im > tiny || eigenvalue.im.abs() <= tiny
+}
+
+/// The mode of an eigenvalue and its shape at the state `q`, of the kind [`modes`] says, `scale`
+/// being the largest |λ|.
+fn classifier<'a, D: Dim, M: System<D> + ?Sized>(
+    model: &'a M,
+    q: &'a OVector<f64, D>,
+    scale: f64,
+) -> impl Fn(Complex<f64>, DVector<Complex<f64>>) -> Mode + 'a
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     let coordinates = coordinates_of(model);
     let n = coordinates.len();
     let dim = model.dim();
     let at_rest = model.energy(q, &OVector::zeros_generic(dim, U1));
-    let kinetic = |v: &DVector<f64>| {
+    let kinetic = move |v: &DVector<f64>| {
         let rates = OVector::from_iterator_generic(dim, U1, v.iter().copied());
         model.energy(q, &rates) - at_rest
     };
@@ -237,7 +302,7 @@ where
             0.0
         }
     });
-    let rigid_share = |shape: &DVector<Complex<f64>>| {
+    let rigid_share = move |shape: &DVector<Complex<f64>>| {
         let (re, im) = (shape.map(|c| c.re), shape.map(|c| c.im));
         let total = kinetic(&re) + kinetic(&im);
         let norm = kinetic(&rigid);
@@ -251,31 +316,11 @@ where
             0.0
         }
     };
-    let eigenvalues = eigenvalues(&a)?;
-    let scale = eigenvalues.iter().map(modulus).fold(0.0, f64::max);
     let tiny = 1e-9 * scale.max(f64::MIN_POSITIVE);
     // A free shaft's zero eigenvalue is double (its angle and its speed) and defective, so the
     // eigen solver splits it by about √ε of the scale: below this it cannot be told from 0.
     let zero = RIGID_BODY_EIGENVALUE * scale.max(f64::MIN_POSITIVE);
-    // One of each complex pair and every real eigenvalue, from the slowest: a shape costs an
-    // LU, so with a `count` the fast modes are not looked at.
-    let mut candidates: Vec<Complex<f64>> = eigenvalues
-        .into_iter()
-        .filter(|l| l.im > tiny || l.im.abs() <= tiny)
-        .collect();
-    candidates.sort_by(|x, y| modulus(x).total_cmp(&modulus(y)));
-    let mut modes: Vec<Mode> = Vec::new();
-    for eigenvalue in candidates {
-        if count.is_some_and(|count| {
-            modes
-                .iter()
-                .filter(|m| m.kind == ModeKind::Oscillatory)
-                .count()
-                >= count
-        }) {
-            break;
-        }
-        let shape = shape(&a, eigenvalue, n);
+    move |eigenvalue, shape| {
         let norm = modulus(&eigenvalue);
         let real = eigenvalue.im.abs() <= tiny;
         let kind = if norm <= zero {
@@ -287,7 +332,7 @@ where
         } else {
             ModeKind::Oscillatory
         };
-        modes.push(Mode {
+        Mode {
             eigenvalue,
             kind,
             frequency_hz: norm / core::f64::consts::TAU,
@@ -297,20 +342,27 @@ where
                 0.0
             },
             shape,
-        });
+        }
     }
-    let rank = |m: &Mode| match m.kind {
-        ModeKind::Oscillatory => 0,
-        ModeKind::Overdamped => 1,
-        ModeKind::Drive => 2,
-        ModeKind::RigidBody => 3,
-    };
-    modes.sort_by(|x, y| {
-        rank(x)
-            .cmp(&rank(y))
-            .then(x.frequency_hz.total_cmp(&y.frequency_hz))
-    });
-    Ok(Modes { modes })
+}
+
+impl Modes {
+    /// Oscillatory modes by ascending frequency, then overdamped ones, the drive's poles and the
+    /// rigid-body rotations.
+    fn ranked(mut modes: Vec<Mode>) -> Modes {
+        let rank = |m: &Mode| match m.kind {
+            ModeKind::Oscillatory => 0,
+            ModeKind::Overdamped => 1,
+            ModeKind::Drive => 2,
+            ModeKind::RigidBody => 3,
+        };
+        modes.sort_by(|x, y| {
+            rank(x)
+                .cmp(&rank(y))
+                .then(x.frequency_hz.total_cmp(&y.frequency_hz))
+        });
+        Modes { modes }
+    }
 }
 
 /// How many of the lowest oscillatory modes [`modes_over_revolution`] follows.
@@ -366,115 +418,9 @@ pub fn modulus(c: &Complex<f64>) -> f64 {
 /// [`AnalysisError::NoConvergence`].
 ///
 /// The matrix is first scaled by a power of two to a largest entry of order one (badly scaled
-/// models, a mass of 1e-300, give entries of 1e300), then balanced (rows and columns scaled by powers of two, a bounded number of sweeps). Both are
-/// exact similarities up to underflow, and the eigenvalues are scaled back.
+/// models, a mass of 1e-300, give entries of 1e300), then balanced (rows and columns scaled by
+/// powers of two, a bounded number of sweeps). Both are exact similarities up to underflow, and
+/// the eigenvalues are scaled back.
 pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, AnalysisError> {
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(AnalysisError::NonFinite { coordinate: 0 });
-    }
-    let largest = a.iter().fold(0.0_f64, |m, x| m.max(libm::fabs(*x)));
-    let exponent = if largest > 0.0 {
-        libm::ilogb(largest)
-    } else {
-        0
-    };
-    let mut balanced = a.map(|x| libm::scalbn(x, -exponent));
-    balance(&mut balanced);
-    let iterations = SCHUR_ITERATIONS_PER_ROW * a.nrows().max(10);
-    let schur = Schur::try_new(balanced, f64::EPSILON, iterations)
-        .ok_or(AnalysisError::NoConvergence { iterations })?;
-    Ok(schur
-        .complex_eigenvalues()
-        .iter()
-        .map(|l| Complex::new(libm::scalbn(l.re, exponent), libm::scalbn(l.im, exponent)))
-        .collect())
-}
-
-/// The QR iterations the real Schur form may take, per row of the matrix (it usually needs
-/// two or three).
-pub const SCHUR_ITERATIONS_PER_ROW: usize = 100;
-
-/// Sweeps of [`balance`] at most: each halves the imbalance of most rows, so that a few suffice
-/// for any matrix nbm builds.
-const BALANCING_SWEEPS: usize = 32;
-
-/// Parlett–Reinsch balancing by powers of two (LAPACK's `gebal` without permutations), in at
-/// most [`BALANCING_SWEEPS`] sweeps. nalgebra's `balance_parlett_reinsch` repeats its sweeps
-/// until none changes a row, which with entries near the bottom of the floating-point range
-/// (their squares underflow, so the norms it compares are rounded to nothing) may be never.
-/// Here the norms are sums of magnitudes, each row's factor is bounded by what keeps its
-/// entries finite, and a balance that would make an entry non-finite is not taken.
-fn balance(m: &mut DMatrix<f64>) {
-    let n = m.nrows();
-    for _ in 0..BALANCING_SWEEPS {
-        let mut changed = false;
-        for i in 0..n {
-            let others = || (0..n).filter(move |&j| j != i);
-            let column: f64 = others().map(|j| libm::fabs(m[(j, i)])).sum();
-            let row: f64 = others().map(|j| libm::fabs(m[(i, j)])).sum();
-            if !(column > 0.0 && row > 0.0 && (column + row).is_finite()) {
-                continue;
-            }
-            // The power of two that brings column and row closest: f = 2^k with
-            // column·f ≈ row / f.
-            let k = (libm::ilogb(row) - libm::ilogb(column)) / 2;
-            if k == 0 {
-                continue;
-            }
-            let f = libm::scalbn(1.0, k);
-            if (column * f + row / f) < 0.95 * (column + row)
-                && m.column(i).iter().all(|x| (x * f).is_finite())
-                && m.row(i).iter().all(|x| (x / f).is_finite())
-            {
-                m.column_mut(i).scale_mut(f);
-                m.row_mut(i).unscale_mut(f);
-                changed = true;
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-}
-
-/// The eigenvector of `a` for `eigenvalue`, restricted to the first `n` components (the
-/// coordinates) and scaled so that the largest is 1.
-fn shape(a: &DMatrix<f64>, eigenvalue: Complex<f64>, n: usize) -> DVector<Complex<f64>> {
-    let size = a.nrows();
-    // A shift just off the eigenvalue: (A − σ I) is regular but nearly singular, so each solve
-    // multiplies the eigenvector's share by about 1/|λ − σ|.
-    let offset = 1e-9 * modulus(&eigenvalue).max(1e-6);
-    let sigma = eigenvalue + Complex::new(offset, offset);
-    let shifted = DMatrix::from_fn(size, size, |i, j| {
-        let diagonal = if i == j {
-            sigma
-        } else {
-            Complex::new(0.0, 0.0)
-        };
-        Complex::new(a[(i, j)], 0.0) - diagonal
-    });
-    let lu = shifted.lu();
-    let mut v = DVector::from_fn(size, |i, _| Complex::new(1.0 + i as f64 * 1e-3, 0.0));
-    for _ in 0..2 {
-        match lu.solve(&v) {
-            Some(next) => {
-                let largest = next.iter().map(modulus).fold(0.0, f64::max);
-                if !(largest > 0.0 && largest.is_finite()) {
-                    break;
-                }
-                v = next.unscale(largest);
-            }
-            None => break,
-        }
-    }
-    let mut q = v.rows(0, n).into_owned();
-    if let Some(pivot) = q
-        .iter()
-        .copied()
-        .max_by(|x, y| modulus(x).total_cmp(&modulus(y)))
-        .filter(|p| modulus(p) > 0.0)
-    {
-        q.iter_mut().for_each(|c| *c /= pivot);
-    }
-    q
+    Decomposition::new(a).map(|d| d.eigenvalues())
 }
