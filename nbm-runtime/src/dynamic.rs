@@ -72,15 +72,23 @@ struct Springs {
     additional: Vec<(f64, f64)>,
 }
 
-/// The IR's forces and rows as the evaluation walks them.
+/// The IR's forces and rows as the evaluation walks them. The bending forces are not among the
+/// terms: their dense blocks are evaluated as blocks ([`DynamicModel::bending_forces`]).
 #[derive(Clone, Debug)]
 struct ForceTables {
     forces: Vec<Force>,
+    /// Per force, its terms (none for a bending force).
     force_terms: Vec<Vec<Term>>,
     /// Per force, the unilateral element (index into `switches`) it is the force of.
     force_switches: Vec<Option<usize>>,
     row_forces: Vec<Vec<RowForce>>,
+    /// Per row, its terms but the bending forces'.
     row_terms: Vec<Vec<Term>>,
+    /// Each use of a bending force by a row: the row, the bending station, and whether the
+    /// force is subtracted. They are the last terms of their rows.
+    bending_rows: Vec<(usize, usize, bool)>,
+    /// The coordinate of each bending station.
+    bending_coords: Vec<usize>,
     /// Per cam, the index in `forces` of its contact element.
     contacts: Vec<usize>,
     switches: Vec<SwitchTable>,
@@ -210,8 +218,20 @@ impl ForceTables {
     fn of(ir: &Ir) -> ForceTables {
         let forces = ir.forces();
         let index_of = |force: Force| forces.iter().position(|&f| f == force).unwrap_or(0);
+        let is_bending = |term: &Term| {
+            matches!(
+                term.param,
+                Some(Param::BendingStiffness(..) | Param::BendingDamping(..))
+            )
+        };
         ForceTables {
-            force_terms: forces.iter().map(|&f| ir.force_terms(f)).collect(),
+            force_terms: forces
+                .iter()
+                .map(|&f| match f {
+                    Force::Bending(_) => Vec::new(),
+                    _ => ir.force_terms(f),
+                })
+                .collect(),
             force_switches: forces.iter().map(|&f| ir.switch_of(f)).collect(),
             row_forces: ir
                 .rows
@@ -227,7 +247,29 @@ impl ForceTables {
                         .collect()
                 })
                 .collect(),
-            row_terms: ir.rows.iter().map(|row| ir.row_terms(row)).collect(),
+            row_terms: ir
+                .rows
+                .iter()
+                .map(|row| {
+                    let mut terms = ir.row_terms(row);
+                    terms.retain(|t| !is_bending(t));
+                    terms
+                })
+                .collect(),
+            bending_rows: ir
+                .rows
+                .iter()
+                .enumerate()
+                .flat_map(|(i, row)| {
+                    row.forces
+                        .iter()
+                        .filter_map(move |usage| match usage.force {
+                            Force::Bending(b) => Some((i, b, usage.negative)),
+                            _ => None,
+                        })
+                })
+                .collect(),
+            bending_coords: ir.layout.bendings.iter().map(|w| w.coord).collect(),
             contacts: ir
                 .contacts
                 .iter()
@@ -499,7 +541,8 @@ impl DynamicModel {
         (compression, self.param(table.stiffness) * compression)
     }
 
-    /// The element force of `force` (an index into `forces`, not the drive) before any law.
+    /// The element force of `force` (an index into `forces`, not the drive nor a bending force)
+    /// before any law.
     fn element_force(
         &self,
         k: &Kinematics,
@@ -532,6 +575,53 @@ impl DynamicModel {
                 contact::engagement(spring, force)
             })
             .collect()
+    }
+
+    /// `Σ_l K_bl w_l + B_bl ẇ_l` for every bending station b (without the damping where `qd`
+    /// is None), as products with the stored matrices, a column of each at a time. Each sum
+    /// adds its terms in the order of the bending force's terms in the IR (`K_b0 w_0`,
+    /// `B_b0 ẇ_0`, `K_b1 w_1`, …), so that it is theirs to the bit.
+    fn bending_forces(&self, q: &DVector<f64>, qd: Option<&DVector<f64>>) -> Vec<f64> {
+        let coords = &self.tables.bending_coords;
+        let stations = coords.len();
+        // −0.0, the neutral element `Iterator::sum` starts from.
+        let mut forces = vec![-0.0; stations];
+        if stations == 0 {
+            return forces;
+        }
+        let stiffness = self.bending_stiffness.as_slice().chunks_exact(stations);
+        let damping = self.bending_damping.as_slice().chunks_exact(stations);
+        for ((&coord, k), b) in coords.iter().zip(stiffness).zip(damping) {
+            let w = q[coord];
+            match qd {
+                Some(qd) => {
+                    let wd = qd[coord];
+                    for ((f, k), b) in forces.iter_mut().zip(k).zip(b) {
+                        *f += k * w;
+                        *f += b * wd;
+                    }
+                }
+                None => {
+                    for (f, k) in forces.iter_mut().zip(k) {
+                        *f += k * w;
+                    }
+                }
+            }
+        }
+        forces
+    }
+
+    /// The bending forces' blocks of a row-by-column matrix: `K` into `positions` and `B` into
+    /// `rates`, with the sign of each row's use.
+    fn add_bending_blocks(&self, positions: &mut DMatrix<f64>, rates: &mut DMatrix<f64>) {
+        let coords = &self.tables.bending_coords;
+        for &(row, b, negative) in &self.tables.bending_rows {
+            let sign = if negative { -1.0 } else { 1.0 };
+            for (l, &coord) in coords.iter().enumerate() {
+                positions[(row, coord)] += sign * self.bending_stiffness[(b, l)];
+                rates[(row, coord)] += sign * self.bending_damping[(b, l)];
+            }
+        }
     }
 
     fn param(&self, param: Param) -> f64 {
@@ -614,12 +704,14 @@ impl DynamicModel {
 
     /// Every element force, in the order of `self.forces`.
     fn force_values(&self, k: &Kinematics, q: &DVector<f64>, qd: &DVector<f64>) -> Vec<f64> {
+        let bending = self.bending_forces(q, Some(qd));
         self.tables
             .forces
             .iter()
             .enumerate()
-            .map(|(f, force)| match force {
+            .map(|(f, force)| match *force {
                 Force::Drive => k.drive.value,
+                Force::Bending(b) => bending[b],
                 _ => self.transmitted(k, q, f, self.element_force(k, q, qd, f)),
             })
             .collect()
@@ -716,6 +808,7 @@ impl DynamicModel {
                 }
             }
         }
+        self.add_bending_blocks(&mut out.mc, &mut out.mb);
     }
 
     /// `∂r/∂q`, `∂r/∂q̇`, `∂r/∂q̈` at a state, analytic: through each term's variable and through
@@ -769,12 +862,14 @@ impl DynamicModel {
                 }
             }
         }
+        self.add_bending_blocks(&mut out.dr_dq, &mut out.dr_dqd);
     }
 
     /// Total mechanical energy (kinetic plus potential; docs/model.md, "Energy").
     pub fn energy(&self, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         let k = self.kinematics(0.0, q, qd);
         let l = &self.ir.layout;
+        let kw = self.bending_forces(q, None);
         let mut energy = 0.0;
         for (i, row) in self.ir.rows.iter().enumerate() {
             let v = match row.inertial {
@@ -807,16 +902,7 @@ impl DynamicModel {
                     let (c, _, g) = self.closing[i];
                     energy += (0.5 * c * x + g) * x;
                 }
-                Force::Bending(b) => {
-                    let wb = l.bendings[b].coord;
-                    let kw: f64 = l
-                        .bendings
-                        .iter()
-                        .enumerate()
-                        .map(|(m, other)| self.bending_stiffness[(b, m)] * q[other.coord])
-                        .sum();
-                    energy += 0.5 * q[wb] * kw;
-                }
+                Force::Bending(b) => energy += 0.5 * q[l.bendings[b].coord] * kw[b],
             }
         }
         energy

@@ -13,14 +13,14 @@ use crate::model::System;
 
 /// How close a Ritz pair of `(A − σI)⁻¹` must be to an eigenpair to be taken: its residual
 /// over its Ritz value.
-const RESIDUAL: f64 = 1e-10;
+const RESIDUAL: f64 = 1e-9;
 
 /// The residual under which a Ritz pair is taken for an eigenvalue on its way to convergence.
 const EMERGING: f64 = 1e-4;
 
 /// How little the modes taken may move from one extension of the space to the next, relative,
 /// to be the space's answer: a missing eigenvalue among them would move them.
-const SETTLED: f64 = 1e-9;
+const SETTLED: f64 = 1e-8;
 
 /// The shift, in units of the largest |λ|: below the slowest vibrations, and away from the
 /// eigenvalue 0 of a free shaft (whose Jordan block the Krylov space would take at a cost).
