@@ -80,14 +80,16 @@ where
     // The modes taken at the last extension, by ascending |λ|.
     let mut before: Vec<Complex<f64>> = Vec::new();
     loop {
-        space.extend(&operator, block);
-        let pairs = space.ritz_pairs(operator.sigma, n)?;
+        // About half the space again at each Rayleigh–Ritz step, so that there are few of them.
+        space.extend(&operator, block, (space.dimension() / (2 * block)).max(1));
         let complete = space.dimension() == size;
-        let mut candidates: Vec<&RitzPair> = pairs
+        // The lowest Ritz values only: beside each vibration's pair, room for the Ritz values
+        // that belong to no eigenvalue yet.
+        let examined = if complete { size } else { 4 * count + 16 };
+        let pairs = space.ritz_pairs(operator.sigma, n, examined)?;
+        let candidates = pairs
             .iter()
-            .filter(|p| (complete || p.residual <= RESIDUAL) && one_of_pair(&p.eigenvalue, scale))
-            .collect();
-        candidates.sort_by(|x, y| modulus(&x.eigenvalue).total_cmp(&modulus(&y.eigenvalue)));
+            .filter(|p| (complete || p.residual <= RESIDUAL) && one_of_pair(&p.eigenvalue, scale));
         let mut modes: Vec<Mode> = Vec::new();
         for pair in candidates {
             if enough(&modes, Some(count)) {
@@ -132,7 +134,7 @@ impl ShiftInvert {
         let lower_right = a.view((n, n), (n, n)).into_owned();
         let mut sigma = -shift.max(f64::MIN_POSITIVE);
         for _ in 0..8 {
-            let mut pencil = &lower_left + &lower_right * sigma;
+            let mut pencil = lower_left + &lower_right * sigma;
             for i in 0..n {
                 pencil[(i, i)] -= sigma * sigma;
             }
@@ -234,15 +236,17 @@ impl Krylov {
         false
     }
 
-    /// A block of `block` new basis vectors from the images of the last ones, and their
-    /// images.
-    fn extend(&mut self, operator: &ShiftInvert, block: usize) {
-        self.image(operator);
-        let columns = self.dimension();
-        for k in columns.saturating_sub(block)..columns {
-            let v = self.images().column(k).into_owned();
-            if !self.append(v) {
-                break;
+    /// `steps` blocks of `block` new basis vectors, each from the images of the block before,
+    /// and their images.
+    fn extend(&mut self, operator: &ShiftInvert, block: usize, steps: usize) {
+        for _ in 0..steps {
+            self.image(operator);
+            let columns = self.dimension();
+            for k in columns.saturating_sub(block)..columns {
+                let v = self.images().column(k).into_owned();
+                if !self.append(v) {
+                    break;
+                }
             }
         }
         self.image(operator);
@@ -256,9 +260,15 @@ impl Krylov {
         }
     }
 
-    /// The Rayleigh–Ritz pairs of `Vᵀ W`, as eigenpairs of `A` (`λ = σ + 1/θ`), each with the
-    /// first `rows` components of its vector `V y`.
-    fn ritz_pairs(&self, sigma: f64, rows: usize) -> Result<Vec<RitzPair>, AnalysisError> {
+    /// The `count` Rayleigh–Ritz pairs of `Vᵀ W` of the least |λ|, as eigenpairs of `A`
+    /// (`λ = σ + 1/θ`) by ascending |λ|, each with the first `rows` components of its vector
+    /// `V y`.
+    fn ritz_pairs(
+        &self,
+        sigma: f64,
+        rows: usize,
+        count: usize,
+    ) -> Result<Vec<RitzPair>, AnalysisError> {
         let (v, w) = (self.basis(), self.images());
         let mut projected = v.tr_mul(&w);
         let mut decomposition = Decomposition::new(&projected);
@@ -279,12 +289,19 @@ impl Krylov {
         let decomposition = decomposition?;
         let thetas = decomposition.eigenvalues();
         let m = thetas.len();
-        let all: Vec<usize> = (0..m).collect();
-        let vectors = decomposition.eigenvectors(&all, m);
-        let pairs = thetas
+        let eigenvalue =
+            |theta: &Complex<f64>| Complex::new(sigma, 0.0) + Complex::new(1.0, 0.0) / theta;
+        let mut lowest: Vec<usize> = (0..m).collect();
+        lowest.sort_by(|&x, &y| {
+            modulus(&eigenvalue(&thetas[x])).total_cmp(&modulus(&eigenvalue(&thetas[y])))
+        });
+        lowest.truncate(count);
+        let vectors = decomposition.eigenvectors(&lowest, m);
+        let pairs = lowest
             .iter()
+            .map(|&i| thetas[i])
             .zip(vectors)
-            .map(|(&theta, y)| {
+            .map(|(theta, y)| {
                 let (y_re, y_im) = (y.map(|c| c.re), y.map(|c| c.im));
                 let (x_re, x_im) = (v * &y_re, v * &y_im);
                 // W y − θ V y, against |θ| ‖V y‖.
@@ -294,7 +311,7 @@ impl Krylov {
                 let size = modulus(&theta) * libm::hypot(x_re.norm(), x_im.norm());
                 let shape = DVector::from_fn(rows, |i, _| Complex::new(x_re[i], x_im[i]));
                 RitzPair {
-                    eigenvalue: Complex::new(sigma, 0.0) + Complex::new(1.0, 0.0) / theta,
+                    eigenvalue: eigenvalue(&theta),
                     shape: unit_largest(shape),
                     residual: residual / size,
                 }
