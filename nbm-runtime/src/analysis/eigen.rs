@@ -35,13 +35,9 @@ pub(super) struct Decomposition {
 }
 
 impl Decomposition {
-    /// The decomposition in at most [`SCHUR_ITERATIONS_PER_ROW`] iterations a row, else
+    /// The decomposition of `a`, scaled and balanced as [`eigenvalues`](super::eigenvalues)
+    /// says, in at most [`SCHUR_ITERATIONS_PER_ROW`] iterations a row, else
     /// [`AnalysisError::NoConvergence`].
-    ///
-    /// The matrix is first scaled by a power of two to a largest entry of order one (badly scaled
-    /// models, a mass of 1e-300, give entries of 1e300), then balanced (rows and columns scaled
-    /// by powers of two, a bounded number of sweeps). Both are exact similarities up to
-    /// underflow.
     pub(super) fn new(a: &DMatrix<f64>) -> Result<Decomposition, AnalysisError> {
         if a.iter().any(|x| !x.is_finite()) {
             return Err(AnalysisError::NonFinite { coordinate: 0 });

@@ -40,11 +40,14 @@ const POWER_ITERATIONS: usize = 48;
 /// The modes are the Ritz pairs of a block Krylov space of `(A − σI)⁻¹`, `σ` a small negative
 /// shift, with one LU factorization of an N × N matrix (the state matrix's `(A − σI) x = b`
 /// reduces to the quadratic pencil `L₁ + σ L₂ − σ² I` of its lower blocks); the space grows
-/// until every eigenvalue below the highest mode reported has converged (residual 1e-10 of its
-/// Ritz value). Its blocks are of `2 count + 4` vectors, so that an eigenvalue repeated up to
-/// that many times (identical branches in a dwell) is found as often as it is repeated. The
-/// frequencies and damping ratios agree with [`modes`](super::modes) to about 1e-10; the
-/// kinds are decided alike, with the largest |λ| estimated by power iteration.
+/// until the modes reported have converged (residual 1e-9 of their Ritz values), no Ritz value
+/// below them is still converging, and they did not move since the space was last grown. Its
+/// blocks are of `2 count + 4` vectors, so that an eigenvalue repeated up to that many times
+/// (identical branches in a dwell) is found as often as it is repeated. The frequencies and
+/// damping ratios agree with [`modes`](super::modes) to about 1e-10 where the modes are well
+/// apart, 1e-8 inside a tight cluster; the kinds are decided alike, with the largest |λ|
+/// estimated by power iteration. It is the faster for a large model and a few well-separated
+/// lowest modes; where the last mode asked for lies in a tight cluster, the space grows large.
 ///
 /// `count` is at least 1 and at most the number of coordinates
 /// ([`AnalysisError::InvalidOptions`] otherwise); a model with fewer oscillatory modes gives
