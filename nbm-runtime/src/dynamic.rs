@@ -586,6 +586,7 @@ impl DynamicModel {
         let stations = coords.len();
         // −0.0, the neutral element `Iterator::sum` starts from.
         let mut forces = vec![-0.0; stations];
+        // The columns are chunks of the stations' count, which must not be 0.
         if stations == 0 {
             return forces;
         }
