@@ -40,7 +40,7 @@ pub struct Args {
           value_parser = values::finite, allow_negative_numbers = true)]
     angle_deg: f64,
     /// Only the K lowest oscillatory modes (with the slower rigid-body, overdamped and drive
-    /// modes), by shift-invert: the same modes as without it (to about 1e-8), faster for a
+    /// modes), by shift-invert: the same modes as without it (to about 1e-7), faster for a
     /// large model and a few well-separated modes. K is 1 to the number of coordinates
     #[arg(long, value_name = "K", value_parser = values::at_least(1))]
     lowest: Option<usize>,

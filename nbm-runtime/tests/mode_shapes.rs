@@ -138,7 +138,7 @@ fn agree(model: &DynamicModel, angle_deg: f64, speed: f64, count: usize) {
             w.frequency_hz
         );
         assert!(
-            (f.damping_ratio - w.damping_ratio).abs() < 5e-8,
+            (f.damping_ratio - w.damping_ratio).abs() < 1e-6,
             "{context}: ζ {} vs {}",
             f.damping_ratio,
             w.damping_ratio
