@@ -45,7 +45,7 @@ const POWER_ITERATIONS: usize = 48;
 /// blocks are of `2 count + 4` vectors, so that an eigenvalue repeated up to that many times
 /// (identical branches in a dwell) is found as often as it is repeated. The frequencies and
 /// damping ratios agree with [`modes`](super::modes) to about 1e-10 where the modes are well
-/// apart, 1e-8 and 1e-7 inside a tight cluster; the kinds are decided alike, with the largest |λ|
+/// apart, 1e-7 inside a tight cluster; the kinds are decided alike, with the largest |λ|
 /// estimated by power iteration. It is the faster for a large model and a few well-separated
 /// lowest modes; where the last mode asked for lies in a tight cluster, the space grows large.
 ///
