@@ -138,6 +138,20 @@ unsafe extern "C" fn drive(
     ]);
 }
 
+/// The most terms (over all rows) a model may have to be compiled. Compiling `acceleration`
+/// costs about 55k instructions a term (callgrind: 64 M for the 16-BM's 1,170 terms, some 20
+/// ms); at this limit it takes about a second, which a few revolutions of such a model repay.
+const TERM_LIMIT: usize = 20_000;
+
+/// `Err(TooLarge)` where `ir` has more than `limit` terms.
+pub(crate) fn within(ir: &Ir, limit: usize) -> Result<(), JitError> {
+    let terms: usize = ir.rows.iter().map(|row| ir.row_terms(row).len()).sum();
+    if terms > limit {
+        return Err(JitError::TooLarge { terms, limit });
+    }
+    Ok(())
+}
+
 const LIFT: &str = "nbm_lift";
 const DRIVE: &str = "nbm_drive";
 
@@ -366,6 +380,7 @@ impl Code {
     /// The code of `ir`'s models, with `acceleration`, which every run needs, compiled now:
     /// a machine where Cranelift cannot compile shows it here.
     pub(crate) fn new(ir: &Ir, faults: Faults) -> Result<Code, JitError> {
+        within(ir, TERM_LIMIT)?;
         let code = Code {
             ir: ir.clone(),
             slots: Slots::of_ir(ir),

@@ -192,6 +192,26 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_model_is_compiled_up_to_a_number_of_terms() {
+        let text = include_str!("../../examples/models/camshaft16.yaml");
+        let ir = DynamicModel::from_yaml(text).unwrap().ir().clone();
+        let terms: usize = ir.rows.iter().map(|row| ir.row_terms(row).len()).sum();
+        assert!(crate::code::within(&ir, terms).is_ok());
+        let error = crate::code::within(&ir, terms - 1).unwrap_err();
+        assert_eq!(
+            error,
+            JitError::TooLarge {
+                terms,
+                limit: terms - 1
+            }
+        );
+        assert!(error
+            .to_string()
+            .starts_with(&format!("the model has {terms} terms")));
+        println!("the 16-BM has {terms} terms");
+    }
+
+    #[test]
     fn a_method_that_fails_to_compile_on_first_use_is_interpreted() {
         let text = include_str!("../../examples/models/valve_bounce.yaml");
         let dynamic = DynamicModel::from_yaml(text).unwrap();

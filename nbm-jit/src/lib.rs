@@ -54,6 +54,13 @@ pub enum JitError {
     /// Cranelift could not compile the model on this machine.
     #[error("the JIT could not compile the model: {0}")]
     Compile(String),
+    /// The model has more terms than straight-line code serves well: compiling would take
+    /// longer than interpreting saves (a dense bending block of many stations).
+    #[error(
+        "the model has {terms} terms, more than the JIT compiles ({limit}): a dense bending \
+         block of many stations"
+    )]
+    TooLarge { terms: usize, limit: usize },
     /// The model given to [`JitModel::with_model`] has another structure than the compiled one.
     #[error("the model's structure differs from the compiled one")]
     Structure,
