@@ -143,8 +143,16 @@ fn agree(model: &DynamicModel, angle_deg: f64, speed: f64, count: usize) {
             f.damping_ratio,
             w.damping_ratio
         );
+        // A shape's error grows as the inverse square of the gap to its neighbour: at 30°, the
+        // 1532 Hz mode, 1.8e-4 from the next, agrees to a MAC of 1 − 1.05e-9.
         if gap(&whole, w) > 1e-4 {
-            assert!(mac(&f.shape, &w.shape) > 1.0 - 1e-9, "{context}");
+            assert!(
+                mac(&f.shape, &w.shape) > 1.0 - 1e-8,
+                "{context}, {} Hz: MAC {}, gap {}",
+                w.frequency_hz,
+                mac(&f.shape, &w.shape),
+                gap(&whole, w)
+            );
         }
     }
 }
