@@ -42,9 +42,9 @@ type JacobiansFn = unsafe extern "C" fn(
     *mut f64,
     *mut f64,
 );
-type EnergyFn =
+/// The energy and the contact forces: one number of `(q, q̇)`.
+type ScalarFn =
     unsafe extern "C" fn(*const DynamicModel, *const f64, *const f64, *const f64) -> f64;
-type ContactForceFn = EnergyFn;
 type EngagementFn =
     unsafe extern "C" fn(*const DynamicModel, *const f64, *const f64, *const f64, *mut f64);
 
@@ -551,13 +551,7 @@ impl Code {
         q: &[f64],
         qd: &[f64],
     ) -> Option<f64> {
-        self.check(model, params, &[q, qd]);
-        let address = self.function(Method::Energy, 0)?;
-        // SAFETY: as in `acceleration`.
-        unsafe {
-            let f = std::mem::transmute::<*const u8, EnergyFn>(address);
-            Some(f(model, params.as_ptr(), q.as_ptr(), qd.as_ptr()))
-        }
+        self.scalar(Method::Energy, 0, model, params, q, qd)
     }
 
     /// The contact force of cam `cam`; None out of range.
@@ -569,11 +563,24 @@ impl Code {
         q: &[f64],
         qd: &[f64],
     ) -> Option<f64> {
+        self.scalar(Method::ContactForce, cam, model, params, q, qd)
+    }
+
+    /// Function `part` of a method that gives one number of `(q, q̇)`.
+    fn scalar(
+        &self,
+        method: Method,
+        part: usize,
+        model: &DynamicModel,
+        params: &[f64],
+        q: &[f64],
+        qd: &[f64],
+    ) -> Option<f64> {
         self.check(model, params, &[q, qd]);
-        let address = self.function(Method::ContactForce, cam)?;
+        let address = self.function(method, part)?;
         // SAFETY: as in `acceleration`.
         unsafe {
-            let f = std::mem::transmute::<*const u8, ContactForceFn>(address);
+            let f = std::mem::transmute::<*const u8, ScalarFn>(address);
             Some(f(model, params.as_ptr(), q.as_ptr(), qd.as_ptr()))
         }
     }
