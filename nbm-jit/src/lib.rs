@@ -1,10 +1,10 @@
 //! Models known only at run time, at compiled speed.
 //!
-//! [`JitModel`] lowers the IR of a [`DynamicModel`] to machine code with Cranelift: the same IR
-//! that `nbm_model!` lowers to Rust, compiled in milliseconds while the program runs. It
-//! implements [`System<Dyn>`], so every integrator, the simulation driver, the analyses and the
-//! sweeps take it as they take `DynamicModel`, which stays the portable reference and the oracle
-//! the tests hold it to.
+//! [`JitModel`] lowers the IR of a [`DynamicModel`](nbm_runtime::DynamicModel) to machine code
+//! with Cranelift: the same IR that `nbm_model!` lowers to Rust, compiled in milliseconds while
+//! the program runs. It implements [`System<Dyn>`](nbm_runtime::System), so every integrator,
+//! the simulation driver, the analyses and the sweeps take it as they take `DynamicModel`,
+//! which stays the portable reference and the oracle the tests hold it to.
 //!
 //! The code is produced only from the validated IR, never from user text. Its memory accesses are
 //! all at offsets fixed when it is compiled, into vectors whose lengths every call checks first.

@@ -263,11 +263,21 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         }
     }
 
-    /// A left-to-right sum, as an iterator's `sum` is (0 when empty).
-    fn sum(&mut self, values: Vec<Value>) -> Value {
-        let mut values = values.into_iter();
-        match values.next() {
-            Some(first) => values.fold(first, |acc, v| self.add(acc, v)),
+    /// `sum ± value`: a left-to-right sum, as an iterator's `sum` is, grown where each value is
+    /// computed (computing them all first would keep them all in registers or on the stack).
+    /// Adding `−x` is subtracting `x`, and `(−c) v` is `−(c v)`, to the bit.
+    fn accumulate(&mut self, sum: Option<Value>, negative: bool, value: Value) -> Value {
+        match sum {
+            None => self.signed(negative, value),
+            Some(sum) if negative => self.b.ins().fsub(sum, value),
+            Some(sum) => self.add(sum, value),
+        }
+    }
+
+    /// The sum that `accumulate` built, 0 when there was nothing to add.
+    fn total(&mut self, sum: Option<Value>) -> Value {
+        match sum {
+            Some(sum) => sum,
             None => self.constant(0.0),
         }
     }
@@ -376,16 +386,26 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         self.signed(term.negative, value)
     }
 
-    fn term(&mut self, term: &Term) -> Value {
-        let coefficient = self.coefficient(term);
+    /// A term without its sign.
+    fn magnitude(&mut self, term: &Term) -> Value {
+        let param = term.param.map(|p| self.param(p));
+        let factor = self.factor(term.factor);
+        let coefficient = match self.times(param, factor) {
+            Some(value) => value,
+            None => self.constant(1.0),
+        };
         let variable = self.variable(term.var);
         self.times(Some(coefficient), variable)
             .expect("a coefficient")
     }
 
     fn terms(&mut self, terms: &[Term]) -> Value {
-        let values = terms.iter().map(|t| self.term(t)).collect();
-        self.sum(values)
+        let mut sum = None;
+        for term in terms {
+            let value = self.magnitude(term);
+            sum = Some(self.accumulate(sum, term.negative, value));
+        }
+        self.total(sum)
     }
 
     /// The element force of `force` (not the drive) before any law.
@@ -452,19 +472,17 @@ impl<'a, 'b> Lowerer<'a, 'b> {
         value
     }
 
-    /// `Σ ± force` of a row: the residual without its inertial part.
-    fn row_force_sum(&mut self, row: &Row) -> Value {
-        let values = row
-            .forces
-            .iter()
-            .map(|usage| {
-                let force = self.force(usage.force);
-                let slope = usage.through_cam.map(|c| self.lift(c, 1));
-                let value = self.times(Some(force), slope).expect("a force");
-                self.signed(usage.negative, value)
-            })
-            .collect();
-        self.sum(values)
+    /// `Σ ± force` of a row: the residual without its inertial part; with every sign flipped
+    /// when `negated`, which is `−Σ` to the bit.
+    fn row_force_sum(&mut self, row: &Row, negated: bool) -> Value {
+        let mut sum = None;
+        for usage in &row.forces {
+            let force = self.force(usage.force);
+            let slope = usage.through_cam.map(|c| self.lift(c, 1));
+            let value = self.times(Some(force), slope).expect("a force");
+            sum = Some(self.accumulate(sum, usage.negative != negated, value));
+        }
+        self.total(sum)
     }
 
     /// `Π′ φ̈ + Π″ φ̇²` of cam `cam`, with φ̈ given.
@@ -492,8 +510,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
                 if follower.is_some() != pass_followers {
                     continue;
                 }
-                let sum = self.row_force_sum(row);
-                let minus = self.b.ins().fneg(sum);
+                let minus = self.row_force_sum(row, true);
                 let inverse = self.inverse_inertia(i);
                 let mut value = self.mul(minus, inverse);
                 if let Some(cam) = follower {
@@ -523,7 +540,7 @@ impl<'a, 'b> Lowerer<'a, 'b> {
             };
             let inertia = self.param(Param::Inertia(i));
             let inertial = self.mul(inertia, acceleration);
-            let sum = self.row_force_sum(row);
+            let sum = self.row_force_sum(row, false);
             let value = self.add(inertial, sum);
             self.store(out, i, value);
         }
@@ -531,32 +548,29 @@ impl<'a, 'b> Lowerer<'a, 'b> {
     }
 
     /// The Jacobians' structural nonzeros into `outputs` (∂r/∂q, ∂r/∂q̇, ∂r/∂q̈, column-major
-    /// N × N, zero elsewhere: the caller clears them).
+    /// N × N, zero elsewhere: the caller clears them), each row's stored once it is summed.
     pub(crate) fn jacobians(mut self, outputs: [Value; 3]) {
         let ir = self.ir;
         let n = ir.dof();
-        let mut entries: Vec<(Jacobian, usize, usize)> = Vec::new();
-        let mut sums: HashMap<(Jacobian, usize, usize), Value> = HashMap::new();
-        let mut accumulate = |this: &mut Self, entry: (Jacobian, usize, usize), value: Value| {
-            let sum = match sums.get(&entry) {
-                Some(&sum) => this.add(sum, value),
-                None => {
-                    entries.push(entry);
-                    value
-                }
-            };
-            sums.insert(entry, sum);
-        };
         for (i, row) in ir.rows.iter().enumerate() {
             self.next_row();
+            // Row i's entries (matrix, column) in the order first reached, with their sums.
+            let mut sums: Vec<((Jacobian, usize), Value)> = Vec::new();
+            let mut add = |this: &mut Self, entry: (Jacobian, usize), value: Value| match sums
+                .iter_mut()
+                .find(|(e, _)| *e == entry)
+            {
+                Some((_, sum)) => *sum = this.add(*sum, value),
+                None => sums.push((entry, value)),
+            };
             for term in ir.row_terms(row) {
                 let gate = term.gate.map(|g| self.gate(g));
                 let coefficient = self.coefficient(&term);
                 let c = self.times(gate, Some(coefficient)).expect("a coefficient");
                 match term.var {
-                    Var::Acc(j) => accumulate(&mut self, (Jacobian::Qdd, i, j), c),
-                    Var::Vel(j) => accumulate(&mut self, (Jacobian::Qd, i, j), c),
-                    Var::Pos(j) => accumulate(&mut self, (Jacobian::Q, i, j), c),
+                    Var::Acc(j) => add(&mut self, (Jacobian::Qdd, j), c),
+                    Var::Vel(j) => add(&mut self, (Jacobian::Qd, j), c),
+                    Var::Pos(j) => add(&mut self, (Jacobian::Q, j), c),
                     Var::One | Var::Constant(_) => {}
                 }
                 if term.factor == Factor::One {
@@ -582,30 +596,29 @@ impl<'a, 'b> Lowerer<'a, 'b> {
                         };
                         let derivative = self.lift(cam, order);
                         let value = self.mul(scale, derivative);
-                        accumulate(&mut self, (Jacobian::Q, i, ir.cam_coord(cam)), value);
+                        add(&mut self, (Jacobian::Q, ir.cam_coord(cam)), value);
                     }
                     Factor::CurvatureRate(cam) => {
                         let phi = ir.cam_coord(cam);
                         let (d2, d3, rate) = (self.lift(cam, 2), self.lift(cam, 3), self.qd(phi));
                         let scaled = self.mul(scale, d3);
                         let along_angle = self.mul(scaled, rate);
-                        accumulate(&mut self, (Jacobian::Q, i, phi), along_angle);
+                        add(&mut self, (Jacobian::Q, phi), along_angle);
                         let along_speed = self.mul(scale, d2);
-                        accumulate(&mut self, (Jacobian::Qd, i, phi), along_speed);
+                        add(&mut self, (Jacobian::Qd, phi), along_speed);
                     }
                     Factor::Drive => {
                         let (d_angle, d_speed) = (self.drive(1), self.drive(2));
                         let along_angle = self.mul(scale, d_angle);
-                        accumulate(&mut self, (Jacobian::Q, i, 0), along_angle);
+                        add(&mut self, (Jacobian::Q, 0), along_angle);
                         let along_speed = self.mul(scale, d_speed);
-                        accumulate(&mut self, (Jacobian::Qd, i, 0), along_speed);
+                        add(&mut self, (Jacobian::Qd, 0), along_speed);
                     }
                 }
             }
-        }
-        for entry @ (matrix, i, j) in entries {
-            let out = outputs[matrix as usize];
-            self.store(out, j * n + i, sums[&entry]);
+            for ((matrix, j), sum) in sums {
+                self.store(outputs[matrix as usize], j * n + i, sum);
+            }
         }
         self.finish(&[]);
     }
@@ -674,17 +687,14 @@ impl<'a, 'b> Lowerer<'a, 'b> {
                         self.mul(sum, x)
                     }
                     Force::Bending(b) => {
-                        let values = l
-                            .bendings
-                            .iter()
-                            .enumerate()
-                            .map(|(m, other)| {
-                                let k = self.param(Param::BendingStiffness(b, m));
-                                let w = self.q(other.coord);
-                                self.mul(k, w)
-                            })
-                            .collect();
-                        let kw = self.sum(values);
+                        let mut sum = None;
+                        for (m, other) in l.bendings.iter().enumerate() {
+                            let k = self.param(Param::BendingStiffness(b, m));
+                            let w = self.q(other.coord);
+                            let kw = self.mul(k, w);
+                            sum = Some(self.accumulate(sum, false, kw));
+                        }
+                        let kw = self.total(sum);
                         let w = self.q(l.bendings[b].coord);
                         let half_w = self.mul(half, w);
                         self.mul(half_w, kw)
