@@ -111,7 +111,7 @@ enum Load {
 }
 
 /// The three matrices of the Jacobians, in the order of their output pointers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Jacobian {
     Q,
     Qd,

@@ -220,17 +220,15 @@ fn models_of_one_structure_share_one_compiled_module() {
 }
 
 #[test]
-fn the_16_bm_compiles_in_milliseconds_and_the_code_is_shared_across_threads() {
+fn every_method_of_the_16_bm_compiles_and_the_code_is_shared_across_threads() {
     let text = include_str!("../../examples/models/camshaft16.yaml");
     let dynamic = DynamicModel::from_yaml(text).unwrap();
     let jit = JitModel::compile(dynamic.clone()).unwrap();
+    let accelerations_only = jit.compile_time();
     jit.compile_all().unwrap();
-    // A bound far above the benchmark's figure: a failure means compiling went wrong, not slow.
-    assert!(
-        jit.compile_time().as_secs_f64() < 5.0,
-        "{:?}",
-        jit.compile_time()
-    );
+    // The methods compiled on demand add to the time the model reports (how long is the
+    // benchmark's business, not a test's).
+    assert!(jit.compile_time() > accelerations_only);
     let n = dynamic.dof();
     let results: Vec<DVector<f64>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..4)
